@@ -1,0 +1,27 @@
+# Helpers shared by every pats target: warnings and the test registration.
+
+# pats_warnings(<target>): the project's warning set; warnings in our code are fixed, not silenced.
+function(pats_warnings target)
+  target_compile_options(${target} PRIVATE -Wall -Wextra -Wpedantic -Wshadow -Wnon-virtual-dtor
+                                           -Wold-style-cast -Woverloaded-virtual)
+endfunction()
+
+# pats_add_gtest(<name> LABELS <label>... SOURCES <file>... LIBS <target>...)
+# One GoogleTest executable; its cases are discovered into CTest with the given labels
+# (unit, integration, ui, bench). PATS_SHARED_DATA_DIR and PATS_SOURCE_DIR are compiled in.
+function(pats_add_gtest name)
+  cmake_parse_arguments(ARG "" "TIMEOUT" "LABELS;SOURCES;LIBS" ${ARGN})
+  add_executable(${name} ${ARG_SOURCES})
+  target_link_libraries(${name} PRIVATE ${ARG_LIBS} GTest::gtest GTest::gmock GTest::gtest_main)
+  target_compile_definitions(${name} PRIVATE
+      PATS_SHARED_DATA_DIR="${PATS_SHARED_DATA_DIR}"
+      PATS_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+      PATS_BINARY_DIR="${PROJECT_BINARY_DIR}")
+  pats_warnings(${name})
+  set_target_properties(${name} PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/tests)
+  if(NOT ARG_TIMEOUT)
+    set(ARG_TIMEOUT 300)
+  endif()
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60
+                       PROPERTIES LABELS "${ARG_LABELS}" TIMEOUT ${ARG_TIMEOUT})
+endfunction()
