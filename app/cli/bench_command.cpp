@@ -1,0 +1,191 @@
+#include <CLI/CLI.hpp>
+
+#include <sys/resource.h>
+
+#include <algorithm>
+#include <chrono>
+#include <iomanip>
+#include <iostream>
+
+#include <nlohmann/json.hpp>
+#include <opencv2/core/utility.hpp>
+#include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
+#include <opencv2/ximgproc/segmentation.hpp>
+
+#include "commands.hpp"
+#include "input_files.hpp"
+#include "pats/vision/segmenter.hpp"
+
+namespace pats::cli {
+namespace {
+
+namespace fs = std::filesystem;
+using pats::vision::StageTimings;
+
+struct BenchArgs {
+  std::vector<std::string> inputs;
+  std::string variant = pats::vision::variants().front().name;
+  int repeat = 3;
+  int scalingImages = 8;
+  bool json = false;
+  bool noPeer = false;
+};
+
+double median(std::vector<double> v) {
+  if (v.empty()) return 0;
+  std::sort(v.begin(), v.end());
+  const std::size_t m = v.size() / 2;
+  return v.size() % 2 ? v[m] : 0.5 * (v[m - 1] + v[m]);
+}
+
+/// Per-image median over `repeat` runs of every stage.
+StageTimings timeImage(const cv::Mat& img, const pats::vision::SegmenterOptions& o, int repeat,
+                       int* atoms) {
+  std::vector<double> c, g, w, f, k, s;
+  for (int i = 0; i < repeat; ++i) {
+    const auto seg = pats::vision::segment(img, o);
+    const StageTimings& t = seg.timings;
+    c.push_back(t.colour);
+    g.push_back(t.gradient);
+    w.push_back(t.watershed);
+    f.push_back(t.foundation);
+    k.push_back(t.clustering);
+    s.push_back(t.saliency);
+    if (atoms) *atoms = seg.atoms;
+  }
+  return {median(c), median(g), median(w), median(f), median(k), median(s)};
+}
+
+double timePeer(const cv::Mat& img, int repeat) {
+  // OpenCV's defaults of Felzenszwalb & Huttenlocher's graph segmentation.
+  auto gs = cv::ximgproc::segmentation::createGraphSegmentation();
+  std::vector<double> ms;
+  cv::Mat out;
+  for (int i = 0; i < repeat; ++i) {
+    const auto t0 = std::chrono::steady_clock::now();
+    gs->processImage(img, out);
+    ms.push_back(std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count());
+  }
+  return median(ms);
+}
+
+double peakRssMb() {
+  rusage u{};
+  getrusage(RUSAGE_SELF, &u);
+  return u.ru_maxrss / 1024.0;  // Linux reports kilobytes
+}
+
+int runBench(const BenchArgs& a) {
+  cv::setNumThreads(0);  // one core: no OpenCV worker threads
+  const auto& options = pats::vision::variantByName(a.variant).options;
+  std::vector<std::string> errors;
+  const auto files = collectImages(a.inputs, errors);
+  std::vector<cv::Mat> images;
+  for (const auto& f : files) {
+    cv::Mat m = cv::imread(f.string(), cv::IMREAD_COLOR);  // decoding is not timed
+    if (m.empty()) {
+      errors.push_back(f.string() + ": not a readable image");
+      continue;
+    }
+    images.push_back(m);
+  }
+  if (images.empty()) {
+    if (errors.empty()) errors.push_back("no input image");
+    return reportErrors(errors, 0);
+  }
+  pats::vision::segment(images.front(), options);  // warm caches and allocators
+
+  std::vector<double> st[6], total, peer, atoms, pixels;
+  Progress progress("bench", images.size());
+  for (const cv::Mat& img : images) {
+    progress.step();
+    int n = 0;
+    const StageTimings t = timeImage(img, options, a.repeat, &n);
+    const double v[6] = {t.colour, t.gradient, t.watershed, t.foundation, t.clustering, t.saliency};
+    for (int i = 0; i < 6; ++i) st[i].push_back(v[i]);
+    total.push_back(t.total());
+    atoms.push_back(n);
+    pixels.push_back(static_cast<double>(img.total()));
+    if (!a.noPeer) peer.push_back(timePeer(img, a.repeat));
+  }
+
+  struct Row {
+    double scale, pixels, ms;
+  };
+  std::vector<Row> scaling;
+  const int k = std::min<int>(a.scalingImages, static_cast<int>(images.size()));
+  for (double scale : {0.5, 1.0, 2.0, 4.0}) {
+    std::vector<double> ms, px;
+    for (int i = 0; i < k; ++i) {
+      cv::Mat r;
+      cv::resize(images[i], r, cv::Size(), scale, scale, scale < 1 ? cv::INTER_AREA : cv::INTER_LINEAR);
+      ms.push_back(timeImage(r, options, 1, nullptr).total());
+      px.push_back(static_cast<double>(r.total()));
+    }
+    scaling.push_back({scale, median(px), median(ms)});
+  }
+
+  const char* names[6] = {"colour", "gradient", "watershed", "foundation", "clustering", "saliency"};
+  const double mTotal = median(total), mPeer = median(peer);
+  if (a.json) {
+    nlohmann::json j;
+    j["n"] = images.size();
+    j["variant"] = a.variant;
+    j["median_pixels"] = median(pixels);
+    j["median_atoms"] = median(atoms);
+    for (int i = 0; i < 6; ++i) j["median_ms"][names[i]] = median(st[i]);
+    j["median_ms_total"] = mTotal;
+    if (!a.noPeer) {
+      j["median_ms_peer"] = mPeer;
+      j["peer"] = "opencv ximgproc GraphSegmentation (Felzenszwalb)";
+      j["speedup_vs_peer"] = mTotal > 0 ? mPeer / mTotal : 0;
+    }
+    for (const Row& r : scaling) {
+      j["scaling"].push_back({{"scale", r.scale}, {"pixels", r.pixels}, {"median_ms_total", r.ms},
+                              {"ns_per_pixel", r.ms * 1e6 / r.pixels}});
+    }
+    j["peak_rss_mb"] = peakRssMb();
+    std::cout << j.dump() << "\n";
+  } else {
+    std::cout << std::fixed << std::setprecision(2);
+    std::cout << "pats bench: " << images.size() << " images, median " << median(pixels)
+              << " px, " << median(atoms) << " atoms, variant " << a.variant
+              << ", one thread, " << a.repeat << " runs each\n";
+    for (int i = 0; i < 6; ++i) std::cout << "  " << std::setw(11) << names[i] << "  " << median(st[i]) << " ms\n";
+    std::cout << "  " << std::setw(11) << "total" << "  " << mTotal << " ms (median)\n";
+    if (!a.noPeer) {
+      std::cout << "  peer Felzenszwalb (OpenCV ximgproc)  " << mPeer << " ms  -> pats is "
+                << (mTotal > 0 ? mPeer / mTotal : 0) << "x faster\n";
+    }
+    std::cout << "  scaling (first " << k << " images):\n";
+    for (const Row& r : scaling) {
+      std::cout << "    " << std::setw(4) << r.scale << "x  " << std::setw(9) << r.pixels << " px  "
+                << std::setw(8) << r.ms << " ms  " << r.ms * 1e6 / r.pixels << " ns/px\n";
+    }
+    std::cout << "  peak memory " << peakRssMb() << " MB\n";
+  }
+  return reportErrors(errors, images.size());
+}
+
+}  // namespace
+
+void addBenchCommand(CLI::App& app) {
+  auto args = std::make_shared<BenchArgs>();
+  CLI::App* cmd = app.add_subcommand(
+      "bench", "Time the segmentation stages on one core against OpenCV's Felzenszwalb segmentation");
+  cmd->add_option("inputs", args->inputs, "Image files or folders of images")->required();
+  cmd->add_option("--variant", args->variant, "PaTS variant to time");
+  cmd->add_option("--repeat", args->repeat, "Runs per image (the median is kept)")
+      ->check(CLI::Range(1, 100));
+  cmd->add_option("--scaling-images", args->scalingImages, "Images used for the scaling table")
+      ->check(CLI::Range(1, 1000));
+  cmd->add_flag("--no-peer", args->noPeer, "Skip the Felzenszwalb peer");
+  cmd->add_flag("--json", args->json, "Print the figures as one JSON object");
+  cmd->callback([args] {
+    const int rc = runBench(*args);
+    if (rc != 0) throw CLI::RuntimeError(rc);
+  });
+}
+
+}  // namespace pats::cli

@@ -1,0 +1,53 @@
+#include <CLI/CLI.hpp>
+
+#include "commands.hpp"
+#include "image_maps.hpp"
+#include "pats/vision/ucm.hpp"
+
+namespace pats::cli {
+namespace {
+
+std::string variantHelp() {
+  std::string s = "PaTS variant (RaDiG sigma term and contrast reading); one of:";
+  for (const auto& v : pats::vision::variants()) s += " " + v.name;
+  return s + " (default: " + pats::vision::variants().front().name + ")";
+}
+
+void addMapCommand(CLI::App& app, const char* name, const char* help, bool saliency) {
+  auto job = std::make_shared<MapJob>();
+  auto variant = std::make_shared<std::string>(pats::vision::variants().front().name);
+  auto sheet = std::make_shared<std::string>();
+  CLI::App* cmd = app.add_subcommand(name, help);
+  cmd->add_option("--out", job->outDir, "Output folder (created if missing)")->required();
+  cmd->add_option("--variant", *variant, variantHelp());
+  cmd->add_option("--sheet", *sheet, "Also write a contact sheet (image beside map) to this PNG");
+  cmd->add_option("inputs", job->inputs, "Image files or folders of images")->required();
+  job->label = name;
+  if (saliency) {
+    job->render = [](const pats::vision::Segmentation& s) {
+      return pats::vision::renderSaliency(s.tree, s.saliency);
+    };
+  } else {
+    job->render = [](const pats::vision::Segmentation& s) { return pats::vision::renderUcm(s.tree); };
+  }
+  cmd->callback([job, variant, sheet] {
+    job->options = pats::vision::variantByName(*variant).options;
+    job->sheet = *sheet;
+    const int rc = runMapJob(*job);
+    if (rc != 0) throw CLI::RuntimeError(rc);
+  });
+}
+
+}  // namespace
+
+void addSaliencyCommand(CLI::App& app) {
+  addMapCommand(app, "saliency",
+                "Write PaTS saliency maps DIR/<stem>.png (8-bit, input size, 255 = most salient)",
+                true);
+}
+
+void addUcmCommand(CLI::App& app) {
+  addMapCommand(app, "ucm", "Write ultrametric contour maps DIR/<stem>.png (8-bit)", false);
+}
+
+}  // namespace pats::cli

@@ -1,0 +1,51 @@
+#pragma once
+/// \file
+/// \brief The whole pipeline: image → Lab → gradient → watershed → foundation → RaDiG → PaTS.
+/// Stateless and single-threaded per call; several calls may run in parallel threads.
+
+#include <string>
+
+#include <opencv2/core.hpp>
+
+#include "pats/vision/partition_tree.hpp"
+#include "pats/vision/radig.hpp"
+#include "pats/vision/saliency.hpp"
+
+namespace pats::vision {
+
+struct SegmenterOptions {
+  RadigOptions radig;
+  SaliencyOptions saliency;
+};
+
+/// Wall-clock milliseconds per stage of one segment() call.
+struct StageTimings {
+  double colour = 0, gradient = 0, watershed = 0, foundation = 0, clustering = 0, saliency = 0;
+  double total() const { return colour + gradient + watershed + foundation + clustering + saliency; }
+};
+
+struct Segmentation {
+  PartitionTree tree;
+  Saliency saliency;
+  int atoms = 0;  ///< atomic segments (leaves)
+  StageTimings timings;
+};
+
+/// A named variant: the RaDiG σ term and the PaTS contrast reading.
+struct Variant {
+  std::string name;
+  SegmenterOptions options;
+};
+/// The measured variants; the first is the default (docs/vision.md gives their scores).
+const std::vector<Variant>& variants();
+/// Finds a variant by name; throws std::invalid_argument listing the known names otherwise.
+const Variant& variantByName(const std::string& name);
+
+/// Accepts CV_8UC1 (grey), CV_8UC3 (BGR) or CV_8UC4 (BGRA) and 16-bit versions of them.
+/// Throws std::invalid_argument for an empty image or another type.
+Segmentation segment(const cv::Mat& image, const SegmenterOptions& options = {});
+
+/// The 8-bit BGR image segment() works on (conversion of the accepted input types).
+cv::Mat toBgr8(const cv::Mat& image);
+
+}  // namespace pats::vision

@@ -1,0 +1,275 @@
+#include "pats/vision/radig.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <queue>
+#include <stdexcept>
+#include <string>
+
+namespace pats::vision {
+namespace {
+
+/// Pooled Gaussian statistics of a current cluster (exact: raw sums).
+struct Cluster {
+  double area = 0;
+  std::array<double, 3> sum{}, sumSq{};
+  LabStats stats;
+  std::vector<int> boundaries;  ///< ids into Edge storage; may hold dead ids (skipped lazily)
+  bool alive = true;
+};
+
+/// A current boundary between two clusters.
+struct Edge {
+  NodeId a = kNoNode, b = kNoNode;
+  double length = 0;
+  double inverseSum = 0;  ///< Σ l_i / δ_i: δ = length / inverseSum (length-weighted harmonic mean)
+  double product = 0;     ///< (ω+ε)(δ+ε)(η+ε) = exp(D)
+  bool alive = true;
+  NodeId other(NodeId n) const { return a == n ? b : a; }
+};
+
+struct HeapEntry {
+  double product;
+  NodeId node;
+  unsigned stamp;
+  bool operator>(const HeapEntry& o) const {
+    return product > o.product || (product == o.product && node > o.node);
+  }
+};
+
+LabStats statsFromSums(double area, const std::array<double, 3>& sum,
+                       const std::array<double, 3>& sumSq) {
+  LabStats s;
+  for (int k = 0; k < 3; ++k) {
+    const double mean = sum[k] / area;
+    s.mean[k] = static_cast<float>(mean);
+    s.sigma[k] = static_cast<float>(std::sqrt(std::max(0.0, sumSq[k] / area - mean * mean)));
+  }
+  return s;
+}
+
+class Clusterer {
+ public:
+  Clusterer(RegionGraph& g, const RadigOptions& o) : options_(o) {
+    const int n = static_cast<int>(g.leaves.size());
+    clusters_.resize(static_cast<std::size_t>(2 * n - 1));
+    for (int i = 0; i < n; ++i) {
+      const LeafInfo& l = g.leaves[i];
+      Cluster& c = clusters_[i];
+      c.area = l.area;
+      c.sum = l.sum;
+      c.sumSq = l.sumSq;
+      c.stats = l.stats;
+    }
+    // Degree count first so each list is allocated once.
+    std::vector<int> degree(n, 0);
+    for (const Boundary& b : g.boundaries) {
+      ++degree[b.a];
+      ++degree[b.b];
+    }
+    for (int i = 0; i < n; ++i) clusters_[i].boundaries.reserve(degree[i]);
+    edges_.reserve(g.boundaries.size());
+    for (const Boundary& b : g.boundaries) {
+      const int id = static_cast<int>(edges_.size());
+      Edge e;
+      e.a = b.a;
+      e.b = b.b;
+      e.length = b.length;
+      const double delta0 = std::max(w1Distance(clusters_[b.a].stats, clusters_[b.b].stats,
+                                                options_.sigmaTerm),
+                                     options_.epsilon);
+      e.inverseSum = b.length / delta0;
+      e.product = product(clusters_[b.a], clusters_[b.b], e);
+      edges_.push_back(e);
+      clusters_[b.a].boundaries.push_back(id);
+      clusters_[b.b].boundaries.push_back(id);
+    }
+    nearest_.assign(clusters_.size(), -1);
+    stamp_.assign(clusters_.size(), 0);
+    slot_.assign(clusters_.size(), -1);
+    nodes_ = n;
+    for (int i = 0; i < n; ++i) refreshNearest(i);
+  }
+
+  std::vector<Merge> run() {
+    const int leaves = static_cast<int>((clusters_.size() + 1) / 2);
+    std::vector<Merge> merges;
+    merges.reserve(static_cast<std::size_t>(leaves - 1));
+    while (nodes_ < static_cast<int>(clusters_.size()) && !heap_.empty()) {
+      const HeapEntry top = heap_.top();
+      heap_.pop();
+      if (!clusters_[top.node].alive || stamp_[top.node] != top.stamp) continue;
+      const Edge& e = edges_[nearest_[top.node]];
+      merges.push_back({e.a, e.b, std::log(e.product)});
+      merge(e.a, e.b);
+    }
+    // A disconnected graph (not produced by a 4-connected label image) is joined at the top.
+    if (nodes_ < static_cast<int>(clusters_.size())) {
+      double top = merges.empty() ? 0.0 : merges.front().distance;
+      for (const Merge& m : merges) top = std::max(top, m.distance);
+      std::vector<NodeId> roots;
+      for (NodeId i = 0; i < nodes_; ++i) {
+        if (clusters_[i].alive) roots.push_back(i);
+      }
+      NodeId acc = roots.front();
+      for (std::size_t k = 1; k < roots.size(); ++k) {
+        merges.push_back({acc, roots[k], top});
+        acc = nodes_++;
+      }
+    }
+    return merges;
+  }
+
+ private:
+  double product(const Cluster& p, const Cluster& q, const Edge& e) const {
+    const double eps = options_.epsilon;
+    const double w1 = w1Distance(p.stats, q.stats, options_.sigmaTerm);
+    const double omega = w1 * w1 * p.area * q.area / (p.area + q.area);  // Ward with W1
+    const double delta = e.length / e.inverseSum;
+    const double eta = std::sqrt(std::sqrt(p.area * q.area)) / e.length;
+    return (omega + eps) * (delta + eps) * (eta + eps);
+  }
+
+  /// Recomputes a cluster's nearest neighbour from its boundary list (dropping dead ids).
+  void refreshNearest(NodeId n) {
+    std::vector<int>& list = clusters_[n].boundaries;
+    int best = -1;
+    double bestValue = std::numeric_limits<double>::infinity();
+    std::size_t out = 0;
+    for (int id : list) {
+      if (!edges_[id].alive) continue;
+      list[out++] = id;
+      const double v = edges_[id].product;
+      if (v < bestValue ||
+          (v == bestValue && best >= 0 && edges_[id].other(n) < edges_[best].other(n))) {
+        bestValue = v;
+        best = id;
+      }
+    }
+    list.resize(out);
+    setNearest(n, best);
+  }
+
+  void setNearest(NodeId n, int edge) {
+    nearest_[n] = edge;
+    ++stamp_[n];
+    if (edge >= 0) heap_.push({edges_[edge].product, n, stamp_[n]});
+  }
+
+  void merge(NodeId p, NodeId q) {
+    const NodeId r = nodes_++;
+    Cluster& cp = clusters_[p];
+    Cluster& cq = clusters_[q];
+    Cluster& cr = clusters_[r];
+    cr.area = cp.area + cq.area;
+    for (int k = 0; k < 3; ++k) {
+      cr.sum[k] = cp.sum[k] + cq.sum[k];
+      cr.sumSq[k] = cp.sumSq[k] + cq.sumSq[k];
+    }
+    cr.stats = statsFromSums(cr.area, cr.sum, cr.sumSq);
+    cp.alive = cq.alive = false;
+
+    // The parent's boundary list: the longer child's list, extended by the other's. A
+    // neighbour that touched both children keeps one boundary: the two concatenate.
+    const bool pLonger = cp.boundaries.size() >= cq.boundaries.size();
+    std::vector<int> list = std::move(pLonger ? cp.boundaries : cq.boundaries);
+    const std::vector<int>& other = pLonger ? cq.boundaries : cp.boundaries;
+    list.insert(list.end(), other.begin(), other.end());
+    std::vector<int>().swap(cp.boundaries);
+    std::vector<int>().swap(cq.boundaries);
+    std::size_t out = 0;
+    for (int id : list) {
+      Edge& e = edges_[id];
+      if (!e.alive) continue;
+      const NodeId child = (e.a == p || e.a == q) ? e.a : e.b;
+      const NodeId x = e.other(child);
+      if (x == p || x == q) {  // the boundary between the two children disappears
+        e.alive = false;
+        continue;
+      }
+      if (slot_[x] < 0) {
+        slot_[x] = id;
+        (e.a == child ? e.a : e.b) = r;
+        list[out++] = id;
+      } else {
+        Edge& keep = edges_[slot_[x]];
+        keep.length += e.length;
+        keep.inverseSum += e.inverseSum;
+        e.alive = false;
+      }
+    }
+    list.resize(out);
+    cr.boundaries = std::move(list);
+
+    int best = -1;
+    double bestValue = std::numeric_limits<double>::infinity();
+    for (int id : cr.boundaries) {
+      Edge& e = edges_[id];
+      const NodeId x = e.other(r);
+      slot_[x] = -1;
+      e.product = product(cr, clusters_[x], e);
+      if (e.product < bestValue ||
+          (e.product == bestValue && best >= 0 && x < edges_[best].other(r))) {
+        bestValue = e.product;
+        best = id;
+      }
+      const int xn = nearest_[x];
+      const NodeId xNearest = xn >= 0 ? edges_[xn].other(x) : kNoNode;
+      if (xn < 0 || !edges_[xn].alive || xNearest == r) {
+        // The old nearest was one of the children (its edge now leads to r, or died).
+        refreshNearest(x);
+      } else if (e.product < edges_[xn].product) {
+        setNearest(x, id);
+      }
+    }
+    setNearest(r, best);
+  }
+
+  RadigOptions options_;
+  std::vector<Cluster> clusters_;
+  std::vector<Edge> edges_;
+  std::vector<int> nearest_;
+  std::vector<unsigned> stamp_;
+  std::vector<int> slot_;
+  std::priority_queue<HeapEntry, std::vector<HeapEntry>, std::greater<>> heap_;
+  NodeId nodes_ = 0;
+};
+
+}  // namespace
+
+std::string_view toString(SigmaTerm s) {
+  return s == SigmaTerm::kSumDifference ? "sum" : "per-channel";
+}
+
+SigmaTerm sigmaTermFromString(std::string_view s) {
+  if (s == "sum") return SigmaTerm::kSumDifference;
+  if (s == "per-channel") return SigmaTerm::kPerChannel;
+  throw std::invalid_argument("unknown sigma term '" + std::string(s) +
+                              "' (expected sum or per-channel)");
+}
+
+double w1Distance(const LabStats& p, const LabStats& q, SigmaTerm sigmaTerm) {
+  double d = 0;
+  for (int k = 0; k < 3; ++k) d += std::abs(static_cast<double>(p.mean[k]) - q.mean[k]);
+  if (sigmaTerm == SigmaTerm::kSumDifference) {
+    const double sp = static_cast<double>(p.sigma[0]) + p.sigma[1] + p.sigma[2];
+    const double sq = static_cast<double>(q.sigma[0]) + q.sigma[1] + q.sigma[2];
+    d += std::abs(sp - sq);
+  } else {
+    for (int k = 0; k < 3; ++k) d += std::abs(static_cast<double>(p.sigma[k]) - q.sigma[k]);
+  }
+  return d;
+}
+
+PartitionTree cluster(cv::Mat1i leafLabels, RegionGraph graph, const RadigOptions& options) {
+  if (graph.leaves.empty()) throw std::invalid_argument("cluster: no segments");
+  std::vector<Merge> merges;
+  if (graph.leaves.size() > 1) {
+    Clusterer c(graph, options);
+    merges = c.run();
+  }
+  return PartitionTree(std::move(leafLabels), std::move(graph.leaves), merges);
+}
+
+}  // namespace pats::vision
