@@ -1,0 +1,11 @@
+# Operator -> executor (/pats/place_request, reliable, keep all).
+# "Put the held object down at `pixel` of the snapshot stamped `snapshot_stamp`."
+# Answered by a pats_msgs/Plan with the same request_id.
+
+std_msgs/Header header                  # stamp: when sent; frame_id: camera optical frame of the snapshot
+string request_id                       # unique per request
+string grasp_request_id                 # the grasp whose object is being placed (empty if unknown)
+builtin_interfaces/Time expiry          # reject after this wall-clock time
+builtin_interfaces/Time snapshot_stamp  # header.stamp of the colour image the target was tapped on
+uint32 pixel_u                          # column of the place target (pixels)
+uint32 pixel_v                          # row of the place target (pixels)

@@ -1,0 +1,103 @@
+#include "pats/comms/request_validation.hpp"
+
+#include <algorithm>
+#include <chrono>
+
+#include "pats/comms/dds_error.hpp"
+#include "pats/comms/image_conversion.hpp"
+
+namespace pats::comms {
+
+namespace {
+constexpr std::uint8_t kRejectExpired = pats_msgs_msg_dds__Plan_Constants_REJECT_EXPIRED_;
+constexpr std::uint8_t kRejectInvalid = pats_msgs_msg_dds__Plan_Constants_REJECT_INVALID_;
+constexpr std::uint8_t kActionConfirm = pats_msgs_msg_dds__Command_Constants_ACTION_CONFIRM_;
+constexpr std::uint8_t kActionCancel = pats_msgs_msg_dds__Command_Constants_ACTION_CANCEL_;
+constexpr std::uint8_t kActionStop = pats_msgs_msg_dds__Command_Constants_ACTION_STOP_;
+
+std::string formatLateness(const msg::Time& expiry, Clock::time_point now) {
+  if (isZero(expiry)) return "request has no expiry time";
+  const auto late =
+      std::chrono::duration_cast<std::chrono::milliseconds>(now - toTimePoint(expiry));
+  return "request expired " + std::to_string(late.count()) + " ms ago";
+}
+
+std::optional<Rejection> checkCommon(std::string_view request_id, const msg::Time& expiry,
+                                     Clock::time_point now) {
+  if (isExpired(expiry, now)) return Rejection{kRejectExpired, formatLateness(expiry, now)};
+  if (request_id.empty()) return Rejection{kRejectInvalid, "request id is empty"};
+  return std::nullopt;
+}
+}  // namespace
+
+bool isExpired(const msg::Time& expiry, Clock::time_point now) {
+  return isZero(expiry) || now > toTimePoint(expiry);
+}
+bool isExpired(const msg::GraspRequest& request, Clock::time_point now) {
+  return isExpired(request.expiry_, now);
+}
+bool isExpired(const msg::PlaceRequest& request, Clock::time_point now) {
+  return isExpired(request.expiry_, now);
+}
+bool isExpired(const msg::Command& command, Clock::time_point now) {
+  return command.action_ != kActionStop && isExpired(command.expiry_, now);
+}
+bool isExpired(const msg::GripperCommand& command, Clock::time_point now) {
+  return isExpired(command.expiry_, now);
+}
+
+std::optional<Rejection> checkGraspRequest(const msg::GraspRequest& request,
+                                           Clock::time_point now) {
+  if (auto r = checkCommon(viewString(request.request_id_), request.expiry_, now)) return r;
+  const msg::Image& mask = request.mask_;
+  if (viewString(mask.encoding_) != encoding::kMono8) {
+    return Rejection{kRejectInvalid, "mask encoding is '" +
+                                         std::string(viewString(mask.encoding_)) +
+                                         "', expected mono8"};
+  }
+  try {
+    validateImage(mask);
+  } catch (const MessageError& e) {
+    return Rejection{kRejectInvalid, std::string("mask: ") + e.what()};
+  }
+  if (request.pixel_u_ >= mask.width_ || request.pixel_v_ >= mask.height_) {
+    return Rejection{kRejectInvalid, "pixel (" + std::to_string(request.pixel_u_) + ", " +
+                                         std::to_string(request.pixel_v_) +
+                                         ") lies outside the " + std::to_string(mask.width_) +
+                                         "x" + std::to_string(mask.height_) + " mask"};
+  }
+  const auto pixels = viewSequence(mask.data_);
+  if (std::all_of(pixels.begin(), pixels.end(), [](std::uint8_t v) { return v == 0; })) {
+    return Rejection{kRejectInvalid, "mask selects no pixel"};
+  }
+  return std::nullopt;
+}
+
+std::optional<Rejection> checkPlaceRequest(const msg::PlaceRequest& request,
+                                           Clock::time_point now) {
+  return checkCommon(viewString(request.request_id_), request.expiry_, now);
+}
+
+std::optional<Rejection> checkCommand(const msg::Command& command, Clock::time_point now) {
+  if (command.action_ == kActionStop) return std::nullopt;
+  if (command.action_ != kActionConfirm && command.action_ != kActionCancel) {
+    return Rejection{kRejectInvalid, "unknown command action " + std::to_string(command.action_)};
+  }
+  return checkCommon(viewString(command.request_id_), command.expiry_, now);
+}
+
+Message<msg::Plan> makeRejection(std::string_view request_id, std::uint8_t kind,
+                                 const Rejection& rejection, Clock::time_point now,
+                                 std::string_view frame_id) {
+  Message<msg::Plan> plan;
+  setHeader(plan->header_, now, frame_id);
+  assignString(plan->request_id_, request_id);
+  plan->kind_ = kind;
+  plan->accepted_ = false;
+  plan->reject_code_ = rejection.code;
+  assignString(plan->reason_, rejection.reason);
+  plan->pose_.orientation_.w_ = 1.0;
+  return plan;
+}
+
+}  // namespace pats::comms

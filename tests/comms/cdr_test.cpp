@@ -1,0 +1,86 @@
+// The bytes Cyclone produces for a small Image equal a CDR buffer computed by hand from the
+// rules in ros2_msgs/NOTES.md (classic little-endian CDR, encapsulation header 00 01 00 00).
+#include <gtest/gtest.h>
+
+#include <dds/ddsi/ddsi_serdata.h>
+
+#include <cstdint>
+#include <cstring>
+#include <thread>
+#include <vector>
+
+#include "pats/comms/dds_environment.hpp"
+#include "pats/comms/participant.hpp"
+#include "pats/comms/reader.hpp"
+#include "pats/comms/writer.hpp"
+
+namespace pats::comms {
+namespace {
+
+constexpr dds_domainid_t kDomain = 41;
+
+void putU32(std::vector<std::uint8_t>& b, std::uint32_t v) {
+  for (int i = 0; i < 4; ++i) b.push_back(static_cast<std::uint8_t>(v >> (8 * i)));
+}
+void putString(std::vector<std::uint8_t>& b, const char* s) {
+  const std::uint32_t n = static_cast<std::uint32_t>(std::strlen(s)) + 1;  // length counts NUL
+  putU32(b, n);
+  for (std::uint32_t i = 0; i < n; ++i) b.push_back(static_cast<std::uint8_t>(s[i]));
+}
+void padTo4(std::vector<std::uint8_t>& b) {
+  // Alignment counts from the end of the 4-byte encapsulation header.
+  while ((b.size() - 4) % 4 != 0) b.push_back(0);
+}
+
+TEST(CdrTest, SmallImageMatchesHandComputedBuffer) {
+  useLoopbackConfigUnlessUserSet();
+  Participant participant(kDomain);
+  Reader<msg::Image> reader(participant, "rt/camera/color/image_raw", reliableQos());
+  Writer<msg::Image> writer(participant, "rt/camera/color/image_raw", reliableQos());
+  ASSERT_TRUE(writer.waitForReaders(1, std::chrono::seconds(10)));
+
+  Message<msg::Image> image;
+  image->header_.stamp_ = msg::Time{1, 2};
+  assignString(image->header_.frame_id_, "cam");
+  image->height_ = 2;
+  image->width_ = 4;
+  assignString(image->encoding_, "mono8");
+  image->is_bigendian_ = 0;
+  image->step_ = 4;
+  const std::vector<std::uint8_t> pixels{10, 11, 12, 13, 20, 21, 22, 23};
+  assignSequence(image->data_, std::span<const std::uint8_t>(pixels));
+  writer.write(*image);
+
+  std::vector<std::uint8_t> expected{0x00, 0x01, 0x00, 0x00};  // CDR_LE, options 0
+  putU32(expected, 1);      // stamp.sec
+  putU32(expected, 2);      // stamp.nanosec
+  putString(expected, "cam");
+  padTo4(expected);
+  putU32(expected, 2);      // height
+  putU32(expected, 4);      // width
+  putString(expected, "mono8");
+  expected.push_back(0);    // is_bigendian (octet)
+  padTo4(expected);
+  putU32(expected, 4);      // step
+  putU32(expected, 8);      // data length
+  expected.insert(expected.end(), pixels.begin(), pixels.end());
+  ASSERT_EQ(expected.size(), 56u);
+
+  struct ddsi_serdata* serdata = nullptr;
+  dds_sample_info_t info{};
+  dds_return_t n = 0;
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(10);
+  while ((n = dds_takecdr(reader.handle(), &serdata, 1, &info, DDS_ANY_STATE)) == 0 &&
+         std::chrono::steady_clock::now() < deadline) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(5));
+  }
+  ASSERT_EQ(n, 1) << "no serialized sample";
+  const std::uint32_t size = ddsi_serdata_size(serdata);
+  std::vector<std::uint8_t> bytes(size);
+  ddsi_serdata_to_ser(serdata, 0, size, bytes.data());
+  ddsi_serdata_unref(serdata);
+  EXPECT_EQ(bytes, expected);
+}
+
+}  // namespace
+}  // namespace pats::comms

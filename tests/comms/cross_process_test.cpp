@@ -1,0 +1,100 @@
+// Across processes on loopback: a killed status writer is seen as not alive within its
+// liveliness lease; an expired grasp request is rejected by the executor side.
+#include <gtest/gtest.h>
+
+#include <string>
+#include <thread>
+
+#include "child_process.hpp"
+#include "pats/comms/dds_environment.hpp"
+#include "pats/comms/participant.hpp"
+#include "pats/comms/reader.hpp"
+#include "pats/comms/request_validation.hpp"
+#include "pats/comms/topic_names.hpp"
+#include "pats/comms/writer.hpp"
+
+namespace pats::comms {
+namespace {
+
+using testing::ChildProcess;
+using namespace std::chrono_literals;
+
+TEST(CrossProcessTest, KilledWriterLosesLivelinessWithinLease) {
+  useLoopbackConfigUnlessUserSet();
+  constexpr dds_domainid_t kDomain = 43;
+  Participant participant(kDomain);
+  const TopicCatalog topics;
+  Reader<msg::ExecutorStatus> reader(participant, topics.status(), statusQos());
+  ChildProcess child({PATS_COMMS_TEST_PEER, "status-writer", std::to_string(kDomain)});
+  ASSERT_TRUE(child.waitForLine("ready", 20s));
+  auto first = reader.take(20s);
+  ASSERT_TRUE(first.has_value()) << "no status from the child process";
+  EXPECT_EQ(viewString((*first)->message_).substr(0, 5), "alive");
+  ASSERT_EQ(reader.livelinessStatus().alive_count, 1u);
+
+  child.killNow();
+  const auto killed = std::chrono::steady_clock::now();
+  // The lease is 1 s; allow generous scheduling slack on a loaded machine, but far less than
+  // the participant lease (which would also notice, after ~10 s).
+  const auto limit = kStatusLivelinessLease + 4s;
+  std::uint32_t alive = 1;
+  while (std::chrono::steady_clock::now() - killed < limit + 2s) {
+    alive = reader.livelinessStatus().alive_count;
+    if (alive == 0) break;
+    std::this_thread::sleep_for(20ms);
+  }
+  const auto noticed = std::chrono::steady_clock::now() - killed;
+  EXPECT_EQ(alive, 0u) << "writer still alive after the child was killed";
+  EXPECT_LT(noticed, limit) << "liveliness lost only after "
+                            << std::chrono::duration_cast<std::chrono::milliseconds>(noticed).count()
+                            << " ms";
+}
+
+Message<msg::GraspRequest> request(const std::string& id, Clock::time_point expiry) {
+  Message<msg::GraspRequest> r;
+  setHeader(r->header_, Clock::now(), "camera_color_optical_frame");
+  assignString(r->request_id_, id);
+  r->expiry_ = toTimeMsg(expiry);
+  r->snapshot_stamp_ = toTimeMsg(Clock::now() - 100ms);
+  r->mask_.width_ = 8;
+  r->mask_.height_ = 4;
+  r->mask_.step_ = 8;
+  assignString(r->mask_.encoding_, "mono8");
+  resizeSequence(r->mask_.data_, 32);
+  r->mask_.data_._buffer[13] = 255;
+  r->pixel_u_ = 5;
+  r->pixel_v_ = 1;
+  return r;
+}
+
+TEST(CrossProcessTest, ExpiredRequestIsRejectedValidOneAccepted) {
+  useLoopbackConfigUnlessUserSet();
+  constexpr dds_domainid_t kDomain = 44;
+  Participant participant(kDomain);
+  const TopicCatalog topics;
+  Reader<msg::Plan> plans(participant, topics.plan(), reliableQos());
+  Writer<msg::GraspRequest> requests(participant, topics.graspRequest(), commandQos());
+  ChildProcess executor({PATS_COMMS_TEST_PEER, "grasp-executor", std::to_string(kDomain), "2"});
+  ASSERT_TRUE(executor.waitForLine("ready", 20s));
+  ASSERT_TRUE(requests.waitForReaders(1, 20s));
+  ASSERT_TRUE(plans.waitForWriters(1, 20s));
+
+  requests.write(*request("stale", Clock::now() - 2s));
+  requests.write(*request("fresh", Clock::now() + 30s));
+
+  auto p1 = plans.take(20s);
+  ASSERT_TRUE(p1.has_value());
+  EXPECT_EQ(viewString((*p1)->request_id_), "stale");
+  EXPECT_FALSE((*p1)->accepted_);
+  EXPECT_EQ((*p1)->reject_code_, pats_msgs_msg_dds__Plan_Constants_REJECT_EXPIRED_);
+  EXPECT_NE(viewString((*p1)->reason_).find("expired"), std::string_view::npos);
+
+  auto p2 = plans.take(20s);
+  ASSERT_TRUE(p2.has_value());
+  EXPECT_EQ(viewString((*p2)->request_id_), "fresh");
+  EXPECT_TRUE((*p2)->accepted_);
+  EXPECT_EQ(executor.wait(20s), 0);
+}
+
+}  // namespace
+}  // namespace pats::comms

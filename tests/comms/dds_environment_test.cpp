@@ -1,0 +1,50 @@
+#include <gtest/gtest.h>
+
+#include <cstdlib>
+#include <stdexcept>
+#include <string>
+
+#include "pats/comms/dds_environment.hpp"
+
+namespace pats::comms {
+namespace {
+
+TEST(DdsEnvironmentTest, DomainFromFlagThenRosDomainIdThenZero) {
+  ASSERT_EQ(unsetenv("ROS_DOMAIN_ID"), 0);
+  EXPECT_EQ(resolveDomainId(std::nullopt), 0u);
+  ASSERT_EQ(setenv("ROS_DOMAIN_ID", "17", 1), 0);
+  EXPECT_EQ(resolveDomainId(std::nullopt), 17u);
+  EXPECT_EQ(resolveDomainId(5), 5u);
+  ASSERT_EQ(setenv("ROS_DOMAIN_ID", "seventeen", 1), 0);
+  EXPECT_THROW(resolveDomainId(std::nullopt), std::invalid_argument);
+  ASSERT_EQ(unsetenv("ROS_DOMAIN_ID"), 0);
+  EXPECT_THROW(resolveDomainId(233), std::invalid_argument);
+  EXPECT_THROW(resolveDomainId(-1), std::invalid_argument);
+  EXPECT_THROW(parseDomainId("12x"), std::invalid_argument);
+  EXPECT_EQ(parseDomainId("232"), 232u);
+}
+
+TEST(DdsEnvironmentTest, LoopbackConfigOnlyWhenUserSetNone) {
+  ASSERT_EQ(setenv("CYCLONEDDS_URI", "file:///etc/my-cyclone.xml", 1), 0);
+  EXPECT_EQ(useLoopbackConfigUnlessUserSet(), DdsConfigSource::kUser);
+  EXPECT_STREQ(std::getenv("CYCLONEDDS_URI"), "file:///etc/my-cyclone.xml");
+  ASSERT_EQ(unsetenv("CYCLONEDDS_URI"), 0);
+  EXPECT_EQ(useLoopbackConfigUnlessUserSet(), DdsConfigSource::kLoopback);
+  const std::string uri = std::getenv("CYCLONEDDS_URI");
+  EXPECT_NE(uri.find("<NetworkInterface name=\"lo\""), std::string::npos);
+  EXPECT_NE(uri.find("<AllowMulticast>false</AllowMulticast>"), std::string::npos);
+}
+
+TEST(DdsEnvironmentTest, CompiledInConfigIsTheResourceFile) {
+  FILE* f = std::fopen(PATS_SOURCE_DIR "/resources/dds/loopback.xml", "rb");
+  ASSERT_NE(f, nullptr);
+  std::string text;
+  char buf[4096];
+  std::size_t n;
+  while ((n = std::fread(buf, 1, sizeof buf, f)) > 0) text.append(buf, n);
+  std::fclose(f);
+  EXPECT_EQ(std::string(loopbackConfigXml()), text);
+}
+
+}  // namespace
+}  // namespace pats::comms

@@ -1,0 +1,55 @@
+#include <gtest/gtest.h>
+
+#include <stdexcept>
+
+#include "pats/comms/topic_names.hpp"
+
+namespace pats::comms {
+namespace {
+
+TEST(TopicNamesTest, AbsoluteRosNameGetsRtPrefix) {
+  EXPECT_EQ(ddsTopicName("/camera/color/image_raw"), "rt/camera/color/image_raw");
+  EXPECT_EQ(ddsTopicName("/grasp/target_pose", "/robot2"), "rt/grasp/target_pose");
+}
+
+TEST(TopicNamesTest, RelativeNameResolvesInNamespace) {
+  EXPECT_EQ(resolveRosName("status", "/pats"), "/pats/status");
+  EXPECT_EQ(ddsTopicName("status", "/robot_2"), "rt/robot_2/status");
+  EXPECT_EQ(ddsTopicName("joint_states", "/"), "rt/joint_states");
+}
+
+TEST(TopicNamesTest, InvalidNamesAreRejected) {
+  EXPECT_THROW(resolveRosName(""), std::invalid_argument);
+  EXPECT_THROW(resolveRosName("/a//b"), std::invalid_argument);
+  EXPECT_THROW(resolveRosName("/a/"), std::invalid_argument);
+  EXPECT_THROW(resolveRosName("/a b"), std::invalid_argument);
+  EXPECT_THROW(resolveRosName("/1abc"), std::invalid_argument);
+  EXPECT_THROW(resolveRosName("x", "relative_ns"), std::invalid_argument);
+}
+
+TEST(TopicNamesTest, CatalogMatchesInterfacesTable) {
+  const TopicCatalog t;
+  EXPECT_EQ(t.colorImage(), "rt/camera/color/image_raw");
+  EXPECT_EQ(t.colorCameraInfo(), "rt/camera/color/camera_info");
+  EXPECT_EQ(t.depthPoints(), "rt/camera/depth/points");
+  EXPECT_EQ(t.jointStates(), "rt/joint_states");
+  EXPECT_EQ(t.armTrajectory(), "rt/arm/joint_trajectory");
+  EXPECT_EQ(t.gripperCommand(), "rt/gripper/command");
+  EXPECT_EQ(t.gripperState(), "rt/gripper/state");
+  EXPECT_EQ(t.cloudPreview(), "rt/pats/cloud_preview");
+  EXPECT_EQ(t.graspRequest(), "rt/pats/grasp_request");
+  EXPECT_EQ(t.placeRequest(), "rt/pats/place_request");
+  EXPECT_EQ(t.plan(), "rt/pats/plan");
+  EXPECT_EQ(t.command(), "rt/pats/command");
+  EXPECT_EQ(t.status(), "rt/pats/status");
+}
+
+TEST(TopicNamesTest, CatalogWithRobotNamespaces) {
+  const TopicCatalog t("/robot2", "/robot2/driver");
+  EXPECT_EQ(t.status(), "rt/robot2/status");
+  EXPECT_EQ(t.colorImage(), "rt/robot2/driver/camera/color/image_raw");
+  EXPECT_THROW(TopicCatalog("robot2"), std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace pats::comms
