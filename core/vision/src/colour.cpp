@@ -19,7 +19,7 @@ cv::Mat3f toLab(const cv::Mat& bgr) {
   return lab;
 }
 
-cv::Mat1f gradientMagnitude(const cv::Mat3f& lab) {
+cv::Mat1f gradientMagnitude(const cv::Mat3f& lab, float quantum) {
   if (lab.empty()) throw std::invalid_argument("gradientMagnitude: empty image");
   const cv::Mat d(1, 5, CV_32F, const_cast<float*>(FaridKernels::derivative.data()));
   const cv::Mat p(1, 5, CV_32F, const_cast<float*>(FaridKernels::prefilter.data()));
@@ -28,6 +28,8 @@ cv::Mat1f gradientMagnitude(const cv::Mat3f& lab) {
   // the transpose for y. Correlation flips the sign, which the squares remove.
   cv::sepFilter2D(lab, gx, CV_32F, d, p, cv::Point(-1, -1), 0, cv::BORDER_REFLECT_101);
   cv::sepFilter2D(lab, gy, CV_32F, p, d, cv::Point(-1, -1), 0, cv::BORDER_REFLECT_101);
+  if (quantum < 0) throw std::invalid_argument("gradientMagnitude: negative quantum");
+  const float inverse = quantum > 0 ? 1.0f / quantum : 0.0f;
   cv::Mat1f out(lab.size());
   for (int y = 0; y < lab.rows; ++y) {
     const float* x = gx.ptr<float>(y);
@@ -38,7 +40,8 @@ cv::Mat1f gradientMagnitude(const cv::Mat3f& lab) {
       const float* ay = v + 3 * i;
       const float lum = ax[0] * ax[0] + ay[0] * ay[0];
       const float chroma = ax[1] * ax[1] + ay[1] * ay[1] + ax[2] * ax[2] + ay[2] * ay[2];
-      o[i] = std::sqrt(lum) + std::sqrt(2.0f * chroma);
+      const float g = std::sqrt(lum) + std::sqrt(2.0f * chroma);
+      o[i] = quantum > 0 ? std::floor(g * inverse) : g;
     }
   }
   return out;

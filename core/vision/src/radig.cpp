@@ -3,7 +3,6 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
-#include <queue>
 #include <stdexcept>
 #include <string>
 
@@ -29,13 +28,89 @@ struct Edge {
   NodeId other(NodeId n) const { return a == n ? b : a; }
 };
 
-struct HeapEntry {
-  double product;
-  NodeId node;
-  unsigned stamp;
-  bool operator>(const HeapEntry& o) const {
-    return product > o.product || (product == o.product && node > o.node);
+/// Min-heap of nodes keyed by their nearest-neighbour product, with the node's position kept so
+/// a key can change in place (one entry per live node, no stale entries). Ties: lower node id.
+class NodeHeap {
+ public:
+  explicit NodeHeap(std::size_t nodes) : pos_(nodes, -1) { heap_.reserve(nodes); }
+  bool empty() const { return heap_.empty(); }
+  NodeId top() const { return heap_.front().node; }
+  /// Inserts the node or changes its key.
+  void set(NodeId n, double key) {
+    int i = pos_[n];
+    if (i < 0) {
+      i = static_cast<int>(heap_.size());
+      heap_.push_back({key, n});
+      pos_[n] = i;
+      up(i);
+      return;
+    }
+    const double old = heap_[i].key;
+    heap_[i].key = key;
+    if (key < old) {
+      up(i);
+    } else {
+      down(i);
+    }
   }
+  void erase(NodeId n) {
+    const int i = pos_[n];
+    if (i < 0) return;
+    pos_[n] = -1;
+    const Entry last = heap_.back();
+    heap_.pop_back();
+    if (i == static_cast<int>(heap_.size())) return;
+    heap_[i] = last;
+    pos_[last.node] = i;
+    if (i > 0 && less(heap_[i], heap_[(i - 1) / kArity])) {
+      up(i);
+    } else {
+      down(i);
+    }
+  }
+
+ private:
+  static constexpr int kArity = 4;  // shallower than binary; children share cache lines
+  struct Entry {
+    double key;
+    NodeId node;
+  };
+  static bool less(const Entry& a, const Entry& b) {
+    return a.key < b.key || (a.key == b.key && a.node < b.node);
+  }
+  void up(int i) {
+    const Entry e = heap_[i];
+    while (i > 0) {
+      const int parent = (i - 1) / kArity;
+      if (!less(e, heap_[parent])) break;
+      heap_[i] = heap_[parent];
+      pos_[heap_[i].node] = i;
+      i = parent;
+    }
+    heap_[i] = e;
+    pos_[e.node] = i;
+  }
+  void down(int i) {
+    const Entry e = heap_[i];
+    const int n = static_cast<int>(heap_.size());
+    while (true) {
+      const int first = kArity * i + 1;
+      if (first >= n) break;
+      int best = first;
+      const int last = std::min(first + kArity, n);
+      for (int c = first + 1; c < last; ++c) {
+        if (less(heap_[c], heap_[best])) best = c;
+      }
+      if (!less(heap_[best], e)) break;
+      heap_[i] = heap_[best];
+      pos_[heap_[i].node] = i;
+      i = best;
+    }
+    heap_[i] = e;
+    pos_[e.node] = i;
+  }
+  std::vector<Entry> heap_;
+  std::vector<int> pos_;
 };
 
 LabStats statsFromSums(double area, const std::array<double, 3>& sum,
@@ -51,7 +126,8 @@ LabStats statsFromSums(double area, const std::array<double, 3>& sum,
 
 class Clusterer {
  public:
-  Clusterer(RegionGraph& g, const RadigOptions& o) : options_(o) {
+  Clusterer(RegionGraph& g, const RadigOptions& o)
+      : options_(o), heap_(2 * g.leaves.size() - 1) {
     const int n = static_cast<int>(g.leaves.size());
     clusters_.resize(static_cast<std::size_t>(2 * n - 1));
     for (int i = 0; i < n; ++i) {
@@ -86,7 +162,6 @@ class Clusterer {
       clusters_[b.b].boundaries.push_back(id);
     }
     nearest_.assign(clusters_.size(), -1);
-    stamp_.assign(clusters_.size(), 0);
     slot_.assign(clusters_.size(), -1);
     nodes_ = n;
     for (int i = 0; i < n; ++i) refreshNearest(i);
@@ -97,10 +172,7 @@ class Clusterer {
     std::vector<Merge> merges;
     merges.reserve(static_cast<std::size_t>(leaves - 1));
     while (nodes_ < static_cast<int>(clusters_.size()) && !heap_.empty()) {
-      const HeapEntry top = heap_.top();
-      heap_.pop();
-      if (!clusters_[top.node].alive || stamp_[top.node] != top.stamp) continue;
-      const Edge& e = edges_[nearest_[top.node]];
+      const Edge& e = edges_[nearest_[heap_.top()]];
       merges.push_back({e.a, e.b, std::log(e.product)});
       merge(e.a, e.b);
     }
@@ -153,8 +225,11 @@ class Clusterer {
 
   void setNearest(NodeId n, int edge) {
     nearest_[n] = edge;
-    ++stamp_[n];
-    if (edge >= 0) heap_.push({edges_[edge].product, n, stamp_[n]});
+    if (edge >= 0) {
+      heap_.set(n, edges_[edge].product);
+    } else {
+      heap_.erase(n);
+    }
   }
 
   void merge(NodeId p, NodeId q) {
@@ -169,6 +244,8 @@ class Clusterer {
     }
     cr.stats = statsFromSums(cr.area, cr.sum, cr.sumSq);
     cp.alive = cq.alive = false;
+    heap_.erase(p);
+    heap_.erase(q);
 
     // The parent's boundary list: the longer child's list, extended by the other's. A
     // neighbour that touched both children keeps one boundary: the two concatenate.
@@ -230,9 +307,8 @@ class Clusterer {
   std::vector<Cluster> clusters_;
   std::vector<Edge> edges_;
   std::vector<int> nearest_;
-  std::vector<unsigned> stamp_;
   std::vector<int> slot_;
-  std::priority_queue<HeapEntry, std::vector<HeapEntry>, std::greater<>> heap_;
+  NodeHeap heap_;
   NodeId nodes_ = 0;
 };
 

@@ -27,7 +27,10 @@ std::vector<Variant> makeVariants() {
     for (Contrast c : {Contrast::kExpGamma, Contrast::kExp, Contrast::kShifted, Contrast::kAltitude}) {
       Variant v;
       v.name = std::string(toString(c));
-      if (sigma != SigmaTerm::kSumDifference) v.name += ":" + std::string(toString(sigma));
+      if (sigma != SigmaTerm::kSumDifference) {
+        v.name += ':';
+        v.name += toString(sigma);
+      }
       v.options.radig.sigmaTerm = sigma;
       v.options.saliency.contrast = c;
       out.push_back(std::move(v));
@@ -76,7 +79,7 @@ Segmentation segment(const cv::Mat& image, const SegmenterOptions& options) {
   auto t = Clock::now();
   const cv::Mat3f lab = toLab(bgr);
   out.timings.colour = msSince(t);
-  const cv::Mat1f grad = gradientMagnitude(lab);
+  const cv::Mat1f grad = gradientMagnitude(lab, options.gradientQuantum);
   out.timings.gradient = msSince(t);
   AtomicPartition atoms = watershed(grad);
   out.timings.watershed = msSince(t);

@@ -25,7 +25,8 @@ struct FaridKernels {
 
 /// Gradient magnitude with luminance and chroma as independent parts:
 /// |∇| = sqrt(Lx² + Ly²) + sqrt(2·(ax² + ay² + bx² + by²)). Input CV_32FC3 Lab, output CV_32F of
-/// the same size; image borders are mirrored (reflect-101).
-cv::Mat1f gradientMagnitude(const cv::Mat3f& lab);
+/// the same size; image borders are mirrored (reflect-101). With `quantum` > 0 every value is
+/// floored to a multiple of it (in units of quantum), so nearly flat areas become plateaus.
+cv::Mat1f gradientMagnitude(const cv::Mat3f& lab, float quantum = 0.0f);
 
 }  // namespace pats::vision
