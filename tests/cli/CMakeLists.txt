@@ -1,0 +1,10 @@
+if(NOT TARGET pats)
+  return()
+endif()
+find_package(OpenCV 4 REQUIRED COMPONENTS core imgcodecs)
+find_package(nlohmann_json REQUIRED)
+
+pats_add_gtest(pats_cli_tests LABELS integration
+  SOURCES cli_test.cpp
+  LIBS opencv_core opencv_imgcodecs nlohmann_json::nlohmann_json)
+add_dependencies(pats_cli_tests pats)
