@@ -1,12 +1,35 @@
 // pats: the command-line tool over the vision core (and, as layers land, the rest).
 #include <CLI/CLI.hpp>
 
+#include <malloc.h>
+
 #include <exception>
 #include <iostream>
 
 #include "commands.hpp"
+#ifdef PATS_HAVE_COMMS
+#include "bench_dds_command.hpp"
+#endif
+#ifdef PATS_HAVE_SESSION
+#include "clicks_command.hpp"
+#endif
+
+namespace {
+
+/// Keeps freed memory in the process instead of returning it to the kernel: every frame's
+/// segmentation allocates a few megabytes, and on virtual machines the page faults of fresh
+/// mmap'd memory cost more than the segmentation's own arithmetic (measured: ~15 % of a run).
+void keepHeapMemory() {
+  constexpr int kMmapThreshold = 512 << 20;  // larger blocks still come from mmap
+  constexpr int kTrimThreshold = 1024 << 20;
+  mallopt(M_MMAP_THRESHOLD, kMmapThreshold);
+  mallopt(M_TRIM_THRESHOLD, kTrimThreshold);
+}
+
+}  // namespace
 
 int main(int argc, char** argv) {
+  keepHeapMemory();
   CLI::App app{"pats: Partition Tree Saliency for assisted pick-and-place"};
   app.require_subcommand(1);
   app.set_version_flag("--version", "pats 0.1.0");
@@ -14,6 +37,12 @@ int main(int argc, char** argv) {
   pats::cli::addUcmCommand(app);
   pats::cli::addEvalCommand(app);
   pats::cli::addBenchCommand(app);
+#ifdef PATS_HAVE_COMMS
+  pats::cli::addBenchDdsCommand(app);
+#endif
+#ifdef PATS_HAVE_SESSION
+  pats::cli::addClicksCommand(app);
+#endif
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

@@ -1,74 +1,48 @@
 #include "pats/vision/region_graph.hpp"
 
 #include <algorithm>
-#include <bit>
 #include <cmath>
-#include <cstdint>
-#include <limits>
 #include <stdexcept>
 
 namespace pats::vision {
 namespace {
 
-/// Open-addressing map from a label pair (a < b) to its boundary index.
-class PairIndex {
+/// Boundary lookup during the scan: the boundaries of each atom a (as the smaller label) form
+/// a singly linked list in discovery order. An atom has about three such boundaries and they are
+/// found close together in memory, so a linear walk beats hashing (measured: the hash probes
+/// were 40 % of the scan, mostly cache misses).
+class BoundaryIndex {
  public:
-  explicit PairIndex(std::size_t expected) {
-    const std::size_t cap = std::bit_ceil(std::max<std::size_t>(16, expected * 2));
-    keys_.assign(cap, kEmpty);
-    values_.resize(cap);
-    mask_ = cap - 1;
+  BoundaryIndex(int atoms, std::vector<Boundary>& boundaries)
+      : first_(atoms, -1), boundaries_(boundaries) {
+    next_.reserve(boundaries.capacity());
   }
-  /// Index of the pair, inserting `fresh` when absent.
-  int findOrInsert(std::uint64_t key, int fresh, bool& inserted) {
-    std::size_t i = hash(key) & mask_;
-    while (true) {
-      if (keys_[i] == key) {
-        inserted = false;
-        return values_[i];
-      }
-      if (keys_[i] == kEmpty) {
-        keys_[i] = key;
-        values_[i] = fresh;
-        inserted = true;
-        if (++size_ * 2 > keys_.size()) grow();
-        return fresh;
-      }
-      i = (i + 1) & mask_;
+  /// Adds `len` to the boundary between a and b, creating it on first sight.
+  void add(int a, int b, double len) {
+    if (a > b) std::swap(a, b);
+    if (a == lastA_ && b == lastB_) {
+      boundaries_[lastId_].length += len;
+      return;
     }
+    int id = first_[a];
+    while (id >= 0 && boundaries_[id].b != b) id = next_[id];
+    if (id < 0) {
+      id = static_cast<int>(boundaries_.size());
+      boundaries_.push_back({a, b, 0.0});
+      next_.push_back(first_[a]);
+      first_[a] = id;
+    }
+    boundaries_[id].length += len;
+    lastA_ = a;
+    lastB_ = b;
+    lastId_ = id;
   }
 
  private:
-  static constexpr std::uint64_t kEmpty = std::numeric_limits<std::uint64_t>::max();
-  static std::size_t hash(std::uint64_t k) {
-    k ^= k >> 33;
-    k *= 0xff51afd7ed558ccdULL;
-    k ^= k >> 33;
-    return static_cast<std::size_t>(k);
-  }
-  void grow() {
-    std::vector<std::uint64_t> keys = std::move(keys_);
-    std::vector<int> values = std::move(values_);
-    keys_.assign(keys.size() * 2, kEmpty);
-    values_.resize(keys_.size());
-    mask_ = keys_.size() - 1;
-    size_ = 0;
-    for (std::size_t j = 0; j < keys.size(); ++j) {
-      if (keys[j] == kEmpty) continue;
-      bool ins = false;
-      findOrInsert(keys[j], values[j], ins);
-    }
-  }
-  std::vector<std::uint64_t> keys_;
-  std::vector<int> values_;
-  std::size_t mask_ = 0, size_ = 0;
+  std::vector<int> first_, next_;
+  std::vector<Boundary>& boundaries_;
+  int lastA_ = -1, lastB_ = -1, lastId_ = -1;
 };
-
-inline std::uint64_t pairKey(int a, int b) {
-  if (a > b) std::swap(a, b);
-  return (static_cast<std::uint64_t>(static_cast<std::uint32_t>(a)) << 32) |
-         static_cast<std::uint32_t>(b);
-}
 
 /// Staircase test of one 2×2 block: p and q are the edge's pixels, pp and qq their neighbours
 /// in the block (pp beside p, qq beside q).
@@ -86,16 +60,8 @@ RegionGraph buildRegionGraph(const cv::Mat1i& labels, int count, const cv::Mat3f
   g.leaves.resize(count);
   std::vector<int> x0(count, w), y0(count, h), x1(count, -1), y1(count, -1);
   // Expected boundaries: about three per atom in a planar graph.
-  PairIndex index(static_cast<std::size_t>(count) * 3);
   g.boundaries.reserve(static_cast<std::size_t>(count) * 3);
-
-  auto addEdge = [&](int a, int b, double len) {
-    bool inserted = false;
-    const int id = index.findOrInsert(pairKey(a, b), static_cast<int>(g.boundaries.size()),
-                                      inserted);
-    if (inserted) g.boundaries.push_back({std::min(a, b), std::max(a, b), 0.0});
-    g.boundaries[id].length += len;
-  };
+  BoundaryIndex index(count, g.boundaries);
 
   for (int y = 0; y < h; ++y) {
     const int* row = labels.ptr<int>(y);
@@ -123,13 +89,13 @@ RegionGraph buildRegionGraph(const cv::Mat1i& labels, int count, const cv::Mat3f
         const int r = row[x + 1];
         const bool diag = up && down && diagonalBlock(l, r, up[x], up[x + 1]) &&
                           diagonalBlock(l, r, down[x], down[x + 1]);
-        addEdge(l, r, diag ? kDiagonalEdgeLength : 1.0);
+        index.add(l, r, diag ? kDiagonalEdgeLength : 1.0);
       }
       if (down && down[x] != l) {  // horizontal edge to the lower neighbour
         const int d = down[x];
         const bool diag = x > 0 && x + 1 < w && diagonalBlock(l, d, row[x - 1], down[x - 1]) &&
                           diagonalBlock(l, d, row[x + 1], down[x + 1]);
-        addEdge(l, d, diag ? kDiagonalEdgeLength : 1.0);
+        index.add(l, d, diag ? kDiagonalEdgeLength : 1.0);
       }
     }
   }

@@ -1,5 +1,6 @@
 #include "pats/vision/watershed.hpp"
 
+#include <limits>
 #include <stdexcept>
 #include <vector>
 
@@ -7,122 +8,125 @@ namespace pats::vision {
 namespace {
 
 constexpr int kUnassigned = -1;
+/// Value of the one-pixel frame around the image: higher than any gradient, so frame pixels
+/// are never anyone's lower or equal neighbour and the loops need no bounds checks.
+constexpr float kFrame = std::numeric_limits<float>::infinity();
 
 }  // namespace
 
 AtomicPartition watershed(const cv::Mat1f& gradient) {
   if (gradient.empty()) throw std::invalid_argument("watershed: empty gradient image");
-  const int w = gradient.cols, h = gradient.rows, n = w * h;
-  cv::Mat1f g = gradient.isContinuous() ? gradient : gradient.clone();
-  const float* gv = g.ptr<float>(0);
+  const int w = gradient.cols, h = gradient.rows;
+  const int W = w + 2;  // padded row stride
+  const int n = W * (h + 2);
 
-  // 1. Steepest descent: each pixel points to its lowest strictly lower 4-neighbour.
-  std::vector<int> next(n, kUnassigned);
-  std::vector<int> flat;    // pixels with an equal-valued neighbour, raster order
-  std::vector<int> minima;  // pixels with no lower neighbour, raster order
+  std::vector<float> g(n, kFrame);
   for (int y = 0; y < h; ++y) {
-    const int row = y * w;
-    for (int x = 0; x < w; ++x) {
-      const int p = row + x;
-      float best = gv[p];
-      int arg = kUnassigned;
-      bool equal = false;
-      auto consider = [&](int q) {
-        const float v = gv[q];
-        if (v < best) {
-          best = v;
-          arg = q;
-        } else if (v == gv[p]) {
-          equal = true;
-        }
-      };
-      if (y > 0) consider(p - w);
-      if (x > 0) consider(p - 1);
-      if (x + 1 < w) consider(p + 1);
-      if (y + 1 < h) consider(p + w);
-      next[p] = arg;
-      if (equal) flat.push_back(p);
-      if (arg == kUnassigned) minima.push_back(p);
+    const float* src = gradient.ptr<float>(y);
+    std::copy(src, src + w, g.data() + (y + 1) * W + 1);
+  }
+  const float* gv = g.data();
+
+  // 1. Steepest descent: each pixel points to its lowest strictly lower 4-neighbour (ties:
+  // up, left, right, down). Pixels without a lower one are listed for the plateau passes.
+  std::vector<int> next(n, kUnassigned);
+  // Appended without a branch (the test is unpredictable): sized for the worst case.
+  std::vector<int> minima(static_cast<std::size_t>(w) * h);
+  std::size_t mins = 0;
+  const int offsets[4] = {-W, -1, 1, W};
+  for (int y = 1; y <= h; ++y) {
+    const int row = y * W;
+    for (int p = row + 1; p <= row + w; ++p) {
+      const float c = gv[p], up = gv[p - W], left = gv[p - 1], right = gv[p + 1], down = gv[p + W];
+      const float m = std::min(std::min(up, left), std::min(right, down));
+      int offset = W;
+      offset = right == m ? 1 : offset;
+      offset = left == m ? -1 : offset;
+      offset = up == m ? -W : offset;
+      const bool lower = m < c;
+      next[p] = lower ? p + offset : kUnassigned;
+      minima[mins] = p;
+      mins += !lower;
     }
   }
+  minima.resize(mins);
 
-  // 2. Plateaus: pixels without a lower neighbour flow to the nearest plateau exit (BFS).
-  {
-    std::vector<int> queue;
-    for (int p : flat) {
-      if (next[p] == kUnassigned) continue;
-      const int x = p % w, y = p / w;
-      const float v = gv[p];
-      if ((y > 0 && next[p - w] == kUnassigned && gv[p - w] == v) ||
-          (x > 0 && next[p - 1] == kUnassigned && gv[p - 1] == v) ||
-          (x + 1 < w && next[p + 1] == kUnassigned && gv[p + 1] == v) ||
-          (y + 1 < h && next[p + w] == kUnassigned && gv[p + w] == v)) {
-        queue.push_back(p);
+  // 2. Plateaus: a pixel without a lower neighbour flows to the nearest exit of its plateau
+  // (breadth-first; the first layer are the plateau pixels beside an exit, in raster order;
+  // an exit is an equal-valued pixel that descends, i.e. points strictly lower).
+  std::vector<int> queue;
+  queue.reserve(minima.size());
+  for (int q : minima) {
+    const float v = gv[q];
+    for (int o : offsets) {
+      const int p = q + o;
+      if (gv[p] == v && next[p] >= 0 && gv[next[p]] < v) {
+        next[q] = p;
+        queue.push_back(q);
+        break;
       }
     }
-    for (std::size_t head = 0; head < queue.size(); ++head) {
-      const int p = queue[head];
-      const int x = p % w, y = p / w;
-      const float v = gv[p];
-      auto visit = [&](int q) {
+  }
+  for (std::size_t head = 0; head < queue.size(); ++head) {
+    const int p = queue[head];
+    const float v = gv[p];
+    for (int o : offsets) {
+      const int q = p + o;
+      if (next[q] == kUnassigned && gv[q] == v) {
+        next[q] = p;
+        queue.push_back(q);
+      }
+    }
+  }
+  // Pixels still unassigned lie on regional-minimum plateaus: one basin each, rooted at the
+  // plateau's first pixel in raster order.
+  std::vector<int>& stack = queue;
+  for (int p : minima) {
+    if (next[p] != kUnassigned) continue;
+    next[p] = p;
+    stack.clear();
+    stack.push_back(p);
+    while (!stack.empty()) {
+      const int c = stack.back();
+      stack.pop_back();
+      const float v = gv[c];
+      for (int o : offsets) {
+        const int q = c + o;
         if (next[q] == kUnassigned && gv[q] == v) {
           next[q] = p;
-          queue.push_back(q);
+          stack.push_back(q);
         }
-      };
-      if (y > 0) visit(p - w);
-      if (x > 0) visit(p - 1);
-      if (x + 1 < w) visit(p + 1);
-      if (y + 1 < h) visit(p + w);
-    }
-    // Remaining unassigned pixels form regional-minimum plateaus: one basin each, rooted at
-    // the plateau's first pixel in raster order.
-    std::vector<int> stack;
-    for (int p : minima) {
-      if (next[p] != kUnassigned) continue;
-      next[p] = p;
-      stack.push_back(p);
-      while (!stack.empty()) {
-        const int c = stack.back();
-        stack.pop_back();
-        const int x = c % w, y = c / w;
-        const float v = gv[c];
-        auto visit = [&](int q) {
-          if (next[q] == kUnassigned && gv[q] == v) {
-            next[q] = p;
-            stack.push_back(q);
-          }
-        };
-        if (y > 0) visit(c - w);
-        if (x > 0) visit(c - 1);
-        if (x + 1 < w) visit(c + 1);
-        if (y + 1 < h) visit(c + w);
       }
     }
   }
 
   // 3. Resolve every pixel to its minimum; labels in raster order of the basin's first pixel.
+  // `next` is reused: a resolved pixel stores −2 − label.
   AtomicPartition out;
   out.labels.create(h, w);
-  int* label = out.labels.ptr<int>(0);
-  std::fill(label, label + n, kUnassigned);
   std::vector<int> path;
   int count = 0;
-  for (int p = 0; p < n; ++p) {
-    if (label[p] != kUnassigned) continue;
-    int c = p;
-    while (label[c] == kUnassigned && next[c] != kUnassigned && next[c] != c) {
-      path.push_back(c);
-      c = next[c];
+  auto resolved = [](int v) { return v <= -2; };
+  for (int y = 1; y <= h; ++y) {
+    int* dst = out.labels.ptr<int>(y - 1);
+    for (int x = 1; x <= w; ++x) {
+      const int p = y * W + x;
+      int c = p;
+      while (!resolved(next[c]) && next[c] != c) {
+        path.push_back(c);
+        c = next[c];
+      }
+      int label;
+      if (resolved(next[c])) {
+        label = -2 - next[c];
+      } else {  // c is a minimum reached for the first time
+        label = count++;
+        next[c] = -2 - label;
+      }
+      for (int q : path) next[q] = -2 - label;
+      path.clear();
+      dst[x - 1] = label;
     }
-    int l = label[c];
-    if (l == kUnassigned) {
-      // c is a minimum (or a plateau root) not labelled yet.
-      l = count++;
-      label[c] = l;
-    }
-    for (int q : path) label[q] = l;
-    path.clear();
   }
   out.count = count;
   return out;
