@@ -1,0 +1,37 @@
+# pats::sim — the simulated world: scenes, objects, Panda arm + hand, RGB-D camera, physics.
+find_package(mujoco 2.2 REQUIRED)
+find_package(Eigen3 3.4 REQUIRED NO_MODULE)
+find_package(PNG REQUIRED)
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(OSMESA REQUIRED IMPORTED_TARGET osmesa)
+
+add_library(pats_sim
+    src/camera_info.cpp
+    src/image_io.cpp
+    src/joint_trajectory.cpp
+    src/offscreen_renderer.cpp
+    src/real_time_pacer.cpp
+    src/resource_locator.cpp
+    src/segmentation_image.cpp
+    src/simulator.cpp
+    src/trajectory_follower.cpp)
+add_library(pats::sim ALIAS pats_sim)
+target_include_directories(pats_sim PUBLIC
+    $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
+    $<INSTALL_INTERFACE:include>)
+target_link_libraries(pats_sim
+    PUBLIC Eigen3::Eigen
+    PRIVATE mujoco::mujoco PkgConfig::OSMESA PNG::PNG)
+# Resource lookup falls back to the source tree's resources/ (see resource_locator.hpp).
+target_compile_definitions(pats_sim PRIVATE PATS_SIM_SOURCE_RESOURCE_DIR="${PROJECT_SOURCE_DIR}/resources")
+pats_warnings(pats_sim)
+
+# pats-sim-render: writes one colour (and segmentation) PNG per scene, to look at the scenes.
+add_executable(pats_sim_render tools/render_scenes.cpp)
+set_target_properties(pats_sim_render PROPERTIES OUTPUT_NAME pats-sim-render)
+target_link_libraries(pats_sim_render PRIVATE pats::sim)
+pats_warnings(pats_sim_render)
+
+install(TARGETS pats_sim pats_sim_render)
+install(DIRECTORY ${PROJECT_SOURCE_DIR}/resources/sim DESTINATION share/pats/resources
+        PATTERN "generate_scenes.py" EXCLUDE)

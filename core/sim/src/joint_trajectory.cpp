@@ -1,0 +1,103 @@
+#include "pats/sim/joint_trajectory.hpp"
+
+#include <cmath>
+#include <sstream>
+
+#include "pats/sim/sim_error.hpp"
+
+namespace pats::sim {
+namespace {
+
+// Round-off allowance on limits, so a trajectory planned exactly at a limit is accepted.
+constexpr double kLimitSlackRad = 1e-6;
+// Relative allowance on the velocity limit for the mean speed of a segment.
+constexpr double kVelocitySlack = 0.05;
+
+[[noreturn]] void reject(const std::string& what) { throw SimError("bad trajectory: " + what); }
+
+bool allFinite(const std::vector<double>& values) {
+  for (double v : values) {
+    if (!std::isfinite(v)) return false;
+  }
+  return true;
+}
+
+}  // namespace
+
+JointTrajectory normalizeTrajectory(const JointTrajectory& trajectory, const JointLimits& limits,
+                                    const std::vector<double>& current) {
+  const std::size_t n = limits.names.size();
+  if (trajectory.points.empty()) reject("no points");
+  if (trajectory.joint_names.size() != n) {
+    reject(std::to_string(trajectory.joint_names.size()) + " joint names, the arm has " + std::to_string(n));
+  }
+  if (current.size() != n) reject("internal: current state has the wrong size");
+  // column[j] = index in the trajectory of limits joint j.
+  std::vector<std::size_t> column(n, n);
+  for (std::size_t k = 0; k < n; ++k) {
+    const auto& name = trajectory.joint_names[k];
+    std::size_t j = 0;
+    while (j < n && limits.names[j] != name) ++j;
+    if (j == n) reject("unknown joint '" + name + "'");
+    if (column[j] != n) reject("joint '" + name + "' named twice");
+    column[j] = k;
+  }
+
+  JointTrajectory out;
+  out.joint_names = limits.names;
+  double previous_time = 0.0;
+  std::vector<double> previous = current;
+  for (std::size_t p = 0; p < trajectory.points.size(); ++p) {
+    const auto& point = trajectory.points[p];
+    const std::string where = "point " + std::to_string(p) + ": ";
+    if (point.positions.size() != n) {
+      reject(where + std::to_string(point.positions.size()) + " positions for " + std::to_string(n) + " joints");
+    }
+    if (!point.velocities.empty() && point.velocities.size() != n) {
+      reject(where + std::to_string(point.velocities.size()) + " velocities for " + std::to_string(n) + " joints");
+    }
+    if (!allFinite(point.positions) || !allFinite(point.velocities) || !std::isfinite(point.time_from_start)) {
+      reject(where + "non-finite value");
+    }
+    if (point.time_from_start < 0.0) reject(where + "negative time_from_start");
+    if (p > 0 && point.time_from_start <= previous_time) reject(where + "time_from_start not increasing");
+    if (p > 0 && point.velocities.empty() != trajectory.points[0].velocities.empty()) {
+      reject(where + "velocities given for some points only");
+    }
+    JointTrajectoryPoint reordered;
+    reordered.time_from_start = point.time_from_start;
+    reordered.positions.resize(n);
+    if (!point.velocities.empty()) reordered.velocities.resize(n);
+    for (std::size_t j = 0; j < n; ++j) {
+      const double q = point.positions[column[j]];
+      if (q < limits.lower[j] - kLimitSlackRad || q > limits.upper[j] + kLimitSlackRad) {
+        std::ostringstream msg;
+        msg << where << limits.names[j] << " = " << q << " rad outside [" << limits.lower[j] << ", "
+            << limits.upper[j] << "]";
+        reject(msg.str());
+      }
+      reordered.positions[j] = q;
+      if (!point.velocities.empty()) reordered.velocities[j] = point.velocities[column[j]];
+      const double dt = point.time_from_start - previous_time;
+      const double speed_limit = limits.max_velocity[j] * (1.0 + kVelocitySlack);
+      if (dt > 0.0 && std::abs(q - previous[j]) / dt > speed_limit) {
+        std::ostringstream msg;
+        msg << where << limits.names[j] << " would move at " << std::abs(q - previous[j]) / dt
+            << " rad/s, above its limit " << limits.max_velocity[j] << " rad/s";
+        reject(msg.str());
+      }
+      if (dt == 0.0 && std::abs(q - previous[j]) > kLimitSlackRad && p == 0) {
+        // A first point at t = 0 that is not where the arm is would be a jump.
+        std::ostringstream msg;
+        msg << where << "starts at t = 0 away from the current position of " << limits.names[j];
+        reject(msg.str());
+      }
+    }
+    previous = reordered.positions;
+    previous_time = point.time_from_start;
+    out.points.push_back(std::move(reordered));
+  }
+  return out;
+}
+
+}  // namespace pats::sim

@@ -1,0 +1,15 @@
+if(NOT TARGET pats::sim)
+  return()
+endif()
+
+pats_add_gtest(pats_sim_unit_tests LABELS unit
+    SOURCES camera_info_test.cpp joint_trajectory_test.cpp resource_locator_test.cpp
+            segmentation_image_test.cpp trajectory_follower_test.cpp
+    LIBS pats::sim)
+
+# The integration suite runs real MuJoCo physics and OSMesa rendering; the IK helper loads the
+# same scene into MuJoCo directly to find joint configurations for given hand poses.
+find_package(mujoco 2.2 REQUIRED)
+pats_add_gtest(pats_sim_integration_tests LABELS integration
+    SOURCES simulator_test.cpp grasp_test.cpp scene_ik.cpp
+    LIBS pats::sim mujoco::mujoco)
