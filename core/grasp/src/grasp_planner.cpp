@@ -1,0 +1,261 @@
+#include "pats/grasp/grasp_planner.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <limits>
+
+#include "pats/grasp/convex_hull_2d.hpp"
+
+namespace pats::grasp {
+
+namespace {
+
+constexpr double kCentimetresPerMetre = 100.0;
+constexpr double kDegreesPerRadian = 180.0 / M_PI;
+// Below this |n × g| the normal is parallel to gravity and gives no horizontal axis.
+constexpr double kParallelEpsilon = 1e-6;
+
+double angleBetween(const Eigen::Vector3d& a, const Eigen::Vector3d& b) {
+  return std::atan2(a.cross(b).norm(), a.dot(b));
+}
+
+// Any unit vector perpendicular to n.
+Eigen::Vector3d perpendicular(const Eigen::Vector3d& n) {
+  const Eigen::Vector3d seed =
+      std::abs(n.x()) < std::abs(n.y()) ? Eigen::Vector3d::UnitX() : Eigen::Vector3d::UnitY();
+  return n.cross(seed).normalized();
+}
+
+// The object's bottom along `down`: its lowest visible point, or the surface it stands on when
+// that lies lower (sides hidden from the camera), taken as the median of the non-object points
+// around the object's footprint.
+double objectBottom(const OrganizedCloud& cloud, const MaskView& mask, const ObjectPoints& obj,
+                    const Eigen::Vector3d& down, const GraspParams& p) {
+  double lowest = -std::numeric_limits<double>::infinity();
+  Eigen::Vector3d centroid = Eigen::Vector3d::Zero();
+  int uMin = cloud.width, uMax = -1, vMin = cloud.height, vMax = -1;
+  const auto width = static_cast<std::size_t>(cloud.width);
+  for (std::size_t j = 0; j < obj.points.size(); ++j) {
+    lowest = std::max(lowest, obj.points[j].dot(down));
+    centroid += obj.points[j];
+    const int u = static_cast<int>(obj.cloudIndices[j] % width);
+    const int v = static_cast<int>(obj.cloudIndices[j] / width);
+    uMin = std::min(uMin, u);
+    uMax = std::max(uMax, u);
+    vMin = std::min(vMin, v);
+    vMax = std::max(vMax, v);
+  }
+  centroid /= static_cast<double>(obj.points.size());
+  auto horizontal = [&](const Eigen::Vector3d& q) {
+    const Eigen::Vector3d d = q - centroid;
+    return (d - d.dot(down) * down).norm();
+  };
+  double radius = 0.0;
+  for (const auto& q : obj.points) radius = std::max(radius, horizontal(q));
+  std::vector<double> support;
+  for (int v = std::max(0, vMin - p.supportMarginPx); v <= std::min(cloud.height - 1, vMax + p.supportMarginPx); ++v) {
+    for (int u = std::max(0, uMin - p.supportMarginPx); u <= std::min(cloud.width - 1, uMax + p.supportMarginPx); ++u) {
+      if (mask.at(u, v) || !cloud.isValid(u, v)) continue;
+      const Eigen::Vector3d q = cloud.points[cloud.index(u, v)].cast<double>();
+      const double h = q.dot(down);
+      if (h < lowest - p.planeMemberDistance || h > lowest + p.maxHiddenHeight) continue;
+      if (horizontal(q) > radius + p.supportRingWidth) continue;
+      support.push_back(h);
+    }
+  }
+  if (support.size() < p.minSupportPoints) return lowest;
+  auto mid = support.begin() + static_cast<std::ptrdiff_t>(support.size() / 2);
+  std::nth_element(support.begin(), mid, support.end());
+  return std::max(lowest, *mid);
+}
+
+}  // namespace
+
+const char* toString(GraspType type) { return type == GraspType::Top ? "top" : "side"; }
+
+std::string formatCentimetres(double metres) {
+  char text[32];
+  const double cm = std::round(metres * kCentimetresPerMetre * 10.0) / 10.0;
+  if (std::abs(cm - std::round(cm)) < 0.05)
+    std::snprintf(text, sizeof text, "%.0f cm", cm);
+  else
+    std::snprintf(text, sizeof text, "%.1f cm", cm);
+  return text;
+}
+
+Outcome<GraspProposal> GraspPlanner::planGrasp(const OrganizedCloud& cloud, const MaskView& mask,
+                                               Pixel pixel, const Eigen::Vector3d& gravity) const {
+  const GraspParams& p = params_;
+  if (!cloud.isConsistent())
+    return reject(RejectionCode::InvalidInput, "the cloud is empty or its size does not match width × height");
+  if (!gravity.allFinite() || gravity.norm() < kParallelEpsilon)
+    return reject(RejectionCode::InvalidInput, "the gravity direction is not a finite non-zero vector");
+  if (!cloud.contains(pixel.u, pixel.v)) {
+    return reject(RejectionCode::InvalidInput,
+                  "grasp pixel (" + std::to_string(pixel.u) + ", " + std::to_string(pixel.v) +
+                      ") is outside the " + std::to_string(cloud.width) + "×" +
+                      std::to_string(cloud.height) + " image");
+  }
+  if (cloud.validCount() == 0)
+    return reject(RejectionCode::EmptyCloud, "the cloud has no valid depth (every point is NaN)");
+  const Eigen::Vector3d down = gravity.normalized();
+  const Eigen::Vector3d up = -down;
+
+  auto object = extractObjectPoints(cloud, mask, pixel, p.filter);
+  if (!object) return object.rejection();
+  const ObjectPoints& obj = object.value();
+
+  // Anchor: the filtered object point nearest (in pixels) to the tap, within the search window.
+  const std::size_t width = static_cast<std::size_t>(cloud.width);
+  std::size_t anchorIdx = obj.points.size();
+  long bestDist = std::numeric_limits<long>::max();
+  const long window = static_cast<long>(p.tapSearchRadius);
+  for (std::size_t j = 0; j < obj.points.size(); ++j) {
+    const long du = static_cast<long>(obj.cloudIndices[j] % width) - pixel.u;
+    const long dv = static_cast<long>(obj.cloudIndices[j] / width) - pixel.v;
+    if (std::abs(du) > window || std::abs(dv) > window) continue;
+    if (du * du + dv * dv < bestDist) {
+      bestDist = du * du + dv * dv;
+      anchorIdx = j;
+    }
+  }
+  if (anchorIdx == obj.points.size()) {
+    return reject(RejectionCode::NoDepth,
+                  "no valid depth under the tap (no object point within " +
+                      std::to_string(p.tapSearchRadius) + " px of it)");
+  }
+  Eigen::Vector3d anchor = obj.points[anchorIdx];
+
+  // The geometry at an anchor point; run again at the centred grasp point, whose own surface
+  // normal is the better approach direction (on a cylinder tapped off-centre, for instance).
+  GraspProposal proposal;
+  Plane plane;
+  for (int pass = 0; pass <= p.refinementPasses; ++pass) {
+    if (pass > 0) {
+      double best = std::numeric_limits<double>::infinity();
+      for (const auto& q : obj.points) {
+        const double d = (q - proposal.graspPoint).squaredNorm();
+        if (d < best) {
+          best = d;
+          anchor = q;
+        }
+      }
+    }
+    proposal = GraspProposal{};
+
+    // Grasp plane: robust fit on the object points around the anchor.
+    std::vector<Eigen::Vector3d> local;
+    for (const auto& q : obj.points) {
+      if ((q - anchor).norm() <= p.graspPlaneRadius) local.push_back(q);
+    }
+    if (local.size() < p.minPlanePoints) {
+      return reject(RejectionCode::TooFewPoints,
+                    "only " + std::to_string(local.size()) + " object points within " +
+                        formatCentimetres(p.graspPlaneRadius) +
+                        " of the tap: too few to find the grasp surface");
+    }
+    auto fit = fitPlane(local, p.planeFit, &anchor);
+    if (!fit) return reject(fit.rejection().code, "no grasp surface at the tap: " + fit.rejection().reason);
+    plane = fit->plane;
+    plane.orientTowards(Eigen::Vector3d::Zero());  // the camera sits at the frame's origin
+
+    proposal.normal = plane.normal;
+    proposal.normalToUpAngle = angleBetween(plane.normal, up);
+    proposal.objectPoints = obj.points.size();
+    if (proposal.normalToUpAngle > p.downwardLimit) {
+      return reject(RejectionCode::FacesDownward,
+                    "the surface at the tap faces downwards (" +
+                        std::to_string(static_cast<int>(std::lround(proposal.normalToUpAngle * kDegreesPerRadian))) +
+                        "° from up); the hand cannot reach under it");
+    }
+    proposal.type = proposal.normalToUpAngle <= p.topGraspTolerance ? GraspType::Top : GraspType::Side;
+    Eigen::Vector3d graspPoint = plane.project(anchor);
+
+    if (proposal.type == GraspType::Top) {
+      // Convex hull of the grasp-plane points in a plane basis; jaws close across the minimal extent.
+      const Eigen::Vector3d e1 = perpendicular(plane.normal);
+      const Eigen::Vector3d e2 = plane.normal.cross(e1);
+      std::vector<Eigen::Vector2d> flat;
+      for (const auto& q : obj.points) {
+        if (std::abs(plane.signedDistance(q)) <= p.planeMemberDistance) {
+          const Eigen::Vector3d d = q - graspPoint;
+          flat.emplace_back(d.dot(e1), d.dot(e2));
+        }
+      }
+      proposal.planePoints = flat.size();
+      const auto hull = convexHull2d(flat);
+      const MinimalExtent extent = minimalExtent(hull);
+      proposal.width = extent.width;
+      proposal.closingAxis = (extent.direction.x() * e1 + extent.direction.y() * e2).normalized();
+      // The tap projects to 0 along the closing axis; move it to the extent's centre.
+      graspPoint += extent.centre() * proposal.closingAxis;
+    } else {
+      // Jaws perpendicular to gravity: they close along the horizontal axis in the grasp plane.
+      const Eigen::Vector3d axis = plane.normal.cross(down);
+      if (axis.norm() < kParallelEpsilon)
+        return reject(RejectionCode::PlaneFitFailed, "the grasp surface has no horizontal direction");
+      proposal.closingAxis = axis.normalized();
+      // The points the jaws close on: a horizontal slab at the grasp height, as deep as the fingers.
+      double lo = std::numeric_limits<double>::infinity();
+      double hi = -lo;
+      for (const auto& q : obj.points) {
+        const Eigen::Vector3d d = q - graspPoint;
+        const double depth = -d.dot(plane.normal);
+        if (std::abs(d.dot(down)) > p.sideSlabHalfHeight) continue;
+        if (depth < -p.planeMemberDistance || depth > p.fingerDepth) continue;
+        const double s = d.dot(proposal.closingAxis);
+        lo = std::min(lo, s);
+        hi = std::max(hi, s);
+        ++proposal.planePoints;
+      }
+      if (proposal.planePoints == 0) {
+        lo = hi = 0.0;
+      }
+      proposal.width = hi - lo;
+      graspPoint += 0.5 * (lo + hi) * proposal.closingAxis;
+    }
+
+    proposal.graspPoint = graspPoint;
+  }
+  Eigen::Vector3d graspPoint = proposal.graspPoint;
+  if (proposal.width + p.jawClearance > p.handAperture) {
+    std::string reason = "object " + formatCentimetres(proposal.width) + " wide, hand opens " +
+                         formatCentimetres(p.handAperture);
+    if (proposal.width <= p.handAperture)
+      reason += " (needs " + formatCentimetres(p.jawClearance) + " clearance)";
+    return reject(RejectionCode::TooWide, reason);
+  }
+  if (proposal.width < p.minGraspWidth) {
+    return reject(RejectionCode::TooThin, "object " + formatCentimetres(proposal.width) +
+                                              " wide at the grasp point: too thin to hold");
+  }
+
+  // Height above the object's lowest point along gravity (kept for placing).
+  const double lowest = objectBottom(cloud, mask, obj, down, p);
+  proposal.heightAboveBottom = std::max(0.0, lowest - graspPoint.dot(down));
+  proposal.graspPoint = graspPoint;
+
+  Eigen::Vector3d tcp = graspPoint;
+  if (proposal.type == GraspType::Top) {
+    const double depth =
+        std::clamp(proposal.heightAboveBottom - p.floorClearance, 0.0, p.graspDepth);
+    tcp -= depth * plane.normal;
+    proposal.tcpHeightAboveBottom = proposal.heightAboveBottom - depth * plane.normal.dot(up);
+  } else {
+    proposal.tcpHeightAboveBottom = proposal.heightAboveBottom;
+  }
+  const Eigen::Vector3d z = -plane.normal;
+  const Eigen::Vector3d y = (proposal.closingAxis - proposal.closingAxis.dot(z) * z).normalized();
+  Eigen::Matrix3d rotation;
+  rotation.col(0) = y.cross(z);
+  rotation.col(1) = y;
+  rotation.col(2) = z;
+  proposal.tcpPose = Eigen::Isometry3d::Identity();
+  proposal.tcpPose.linear() = rotation;
+  proposal.tcpPose.translation() = tcp;
+  proposal.preGraspPoint = tcp + p.approachDistance * plane.normal;
+  return proposal;
+}
+
+}  // namespace pats::grasp

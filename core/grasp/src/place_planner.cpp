@@ -1,0 +1,119 @@
+#include "pats/grasp/place_planner.hpp"
+
+#include <cmath>
+#include <limits>
+#include <string>
+
+namespace pats::grasp {
+
+namespace {
+constexpr double kDegreesPerRadian = 180.0 / M_PI;
+constexpr double kParallelEpsilon = 1e-6;
+}  // namespace
+
+HeldObject HeldObject::fromProposal(const GraspProposal& proposal) {
+  HeldObject held;
+  held.type = proposal.type;
+  held.tcpHeightAboveBottom = proposal.tcpHeightAboveBottom;
+  held.tcpOrientation = proposal.tcpPose.linear();
+  return held;
+}
+
+Pixel PlacePlanner::nearestValidPixel(const OrganizedCloud& cloud, Pixel pixel, int radius) {
+  Pixel best{-1, -1};
+  int bestDist = std::numeric_limits<int>::max();
+  for (int dv = -radius; dv <= radius; ++dv) {
+    for (int du = -radius; du <= radius; ++du) {
+      const int u = pixel.u + du;
+      const int v = pixel.v + dv;
+      if (!cloud.isValid(u, v)) continue;
+      const int d = du * du + dv * dv;
+      if (d < bestDist) {
+        bestDist = d;
+        best = {u, v};
+      }
+    }
+  }
+  return best;
+}
+
+Outcome<PlaceProposal> PlacePlanner::planPlace(const OrganizedCloud& cloud, Pixel pixel,
+                                               const Eigen::Vector3d& gravity,
+                                               const HeldObject& held) const {
+  const PlaceParams& p = params_;
+  if (!cloud.isConsistent())
+    return reject(RejectionCode::InvalidInput, "the cloud is empty or its size does not match width × height");
+  if (!gravity.allFinite() || gravity.norm() < kParallelEpsilon)
+    return reject(RejectionCode::InvalidInput, "the gravity direction is not a finite non-zero vector");
+  if (!cloud.contains(pixel.u, pixel.v)) {
+    return reject(RejectionCode::InvalidInput,
+                  "place pixel (" + std::to_string(pixel.u) + ", " + std::to_string(pixel.v) +
+                      ") is outside the " + std::to_string(cloud.width) + "×" +
+                      std::to_string(cloud.height) + " image");
+  }
+  const Eigen::Vector3d down = gravity.normalized();
+  const Eigen::Vector3d up = -down;
+  const Pixel hit = nearestValidPixel(cloud, pixel, p.depthSearchRadius);
+  if (hit.u < 0) return reject(RejectionCode::NoDepth, "no valid depth under the tap");
+  const Eigen::Vector3d target = cloud.points[cloud.index(hit.u, hit.v)].cast<double>();
+
+  std::vector<Eigen::Vector3d> support;
+  for (int v = hit.v - p.supportWindow; v <= hit.v + p.supportWindow; ++v) {
+    for (int u = hit.u - p.supportWindow; u <= hit.u + p.supportWindow; ++u) {
+      if (!cloud.isValid(u, v)) continue;
+      const Eigen::Vector3d q = cloud.points[cloud.index(u, v)].cast<double>();
+      if ((q - target).norm() <= p.supportRadius) support.push_back(q);
+    }
+  }
+  if (support.size() < p.minSupportPoints) {
+    return reject(RejectionCode::TooFewPoints,
+                  "too little surface around the place target (" + std::to_string(support.size()) +
+                      " points with depth)");
+  }
+  auto fit = fitPlane(support, p.surfaceFit);
+  if (!fit) return reject(fit.rejection().code, "no surface at the place target: " + fit.rejection().reason);
+  Plane surface = fit->plane;
+  surface.orientTowards(Eigen::Vector3d::Zero());
+
+  PlaceProposal place;
+  place.surfaceNormal = surface.normal;
+  place.tiltAngle = std::atan2(surface.normal.cross(up).norm(), surface.normal.dot(up));
+  if (place.tiltAngle > p.horizontalTolerance) {
+    return reject(RejectionCode::NotHorizontal,
+                  "target not on a horizontal surface (tilted " +
+                      std::to_string(static_cast<int>(std::lround(place.tiltAngle * kDegreesPerRadian))) +
+                      "°)");
+  }
+  place.targetPoint = surface.project(target);
+
+  // Orientation: top grasps come straight down keeping their yaw; side grasps keep their heading,
+  // levelled so the jaws stay horizontal.
+  Eigen::Matrix3d rotation;
+  if (held.type == GraspType::Top) {
+    const Eigen::Vector3d z = down;
+    Eigen::Vector3d y = held.tcpOrientation.col(1) - held.tcpOrientation.col(1).dot(z) * z;
+    if (y.norm() < kParallelEpsilon) y = z.unitOrthogonal();
+    y.normalize();
+    rotation.col(0) = y.cross(z);
+    rotation.col(1) = y;
+    rotation.col(2) = z;
+  } else {
+    Eigen::Vector3d z = held.tcpOrientation.col(2) - held.tcpOrientation.col(2).dot(down) * down;
+    if (z.norm() < kParallelEpsilon) z = down.unitOrthogonal();
+    z.normalize();
+    Eigen::Vector3d y = z.cross(down).normalized();
+    if (y.dot(held.tcpOrientation.col(1)) < 0.0) y = -y;
+    rotation.col(0) = y.cross(z);
+    rotation.col(1) = y;
+    rotation.col(2) = z;
+  }
+  place.tcpPose = Eigen::Isometry3d::Identity();
+  place.tcpPose.linear() = rotation;
+  place.tcpPose.translation() =
+      place.targetPoint + (held.tcpHeightAboveBottom + p.placeClearance) * up;
+  place.prePlacePoint = place.tcpPose.translation() + p.lowerDistance * up;
+  place.retreatPoint = place.tcpPose.translation() - p.retreatDistance * rotation.col(2);
+  return place;
+}
+
+}  // namespace pats::grasp

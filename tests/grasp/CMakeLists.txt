@@ -1,0 +1,10 @@
+if(NOT TARGET pats::grasp)
+  return()
+endif()
+
+pats_add_gtest(pats_grasp_unit_tests LABELS unit
+    SOURCES convex_hull_2d_test.cpp plane_fit_test.cpp grasp_planner_test.cpp place_planner_test.cpp
+    LIBS pats::grasp)
+pats_add_gtest(pats_grasp_mosd_tests LABELS integration
+    SOURCES mosd_grasp_test.cpp
+    LIBS pats::grasp)
