@@ -1,0 +1,194 @@
+#include "pats/motion/collision_scene.hpp"
+
+#include <algorithm>
+#include <set>
+
+#include <fcl/geometry/bvh/BVH_model.h>
+#include <fcl/geometry/octree/octree.h>
+#include <fcl/geometry/shape/box.h>
+#include <fcl/geometry/shape/cylinder.h>
+#include <fcl/geometry/shape/sphere.h>
+#include <fcl/narrowphase/collision.h>
+#include <fcl/narrowphase/collision_object.h>
+#include <octomap/OcTree.h>
+
+namespace pats::motion {
+
+namespace {
+
+std::shared_ptr<fcl::CollisionGeometryd> makeGeometry(const CollisionShape& shape) {
+  switch (shape.kind) {
+    case CollisionShape::Kind::Box:
+      return std::make_shared<fcl::Boxd>(shape.size.x(), shape.size.y(), shape.size.z());
+    case CollisionShape::Kind::Sphere:
+      return std::make_shared<fcl::Sphered>(shape.size.x());
+    case CollisionShape::Kind::Cylinder:
+      return std::make_shared<fcl::Cylinderd>(shape.size.x(), shape.size.y());
+    case CollisionShape::Kind::Mesh:
+      break;
+  }
+  auto bvh = std::make_shared<fcl::BVHModel<fcl::OBBRSSd>>();
+  std::vector<fcl::Triangle> triangles;
+  triangles.reserve(shape.mesh.triangles.size());
+  for (const auto& t : shape.mesh.triangles)
+    triangles.emplace_back(static_cast<std::size_t>(t.x()), static_cast<std::size_t>(t.y()),
+                           static_cast<std::size_t>(t.z()));
+  bvh->beginModel();
+  bvh->addSubModel(shape.mesh.vertices, triangles);
+  bvh->endModel();
+  return bvh;
+}
+
+bool collide(const fcl::CollisionObjectd& a, const fcl::CollisionObjectd& b) {
+  if (!a.getAABB().overlap(b.getAABB())) return false;
+  fcl::CollisionRequestd request;
+  fcl::CollisionResultd result;
+  fcl::collide(&a, &b, request, result);
+  return result.isCollision();
+}
+
+}  // namespace
+
+struct CollisionScene::Impl {
+  struct LinkObjects {
+    std::vector<std::unique_ptr<fcl::CollisionObjectd>> objects;
+    std::vector<Eigen::Isometry3d> origins;
+    bool movable = true;
+  };
+  std::vector<LinkObjects> links;
+  std::vector<std::pair<std::size_t, std::size_t>> selfPairs;
+  std::vector<std::unique_ptr<fcl::CollisionObjectd>> environment;
+  std::vector<std::string> environmentNames;
+};
+
+CollisionScene::CollisionScene(std::shared_ptr<const ArmModel> model)
+    : model_(std::move(model)), impl_(std::make_unique<Impl>()) {
+  const auto& links = model_->collisionLinks();
+  for (const auto& link : links) {
+    Impl::LinkObjects objects;
+    objects.movable = link.chainFrame >= 0;
+    for (const auto& shape : link.shapes) {
+      objects.objects.push_back(std::make_unique<fcl::CollisionObjectd>(makeGeometry(shape)));
+      objects.origins.push_back(shape.origin);
+    }
+    impl_->links.push_back(std::move(objects));
+  }
+  std::set<std::pair<std::string, std::string>> disabled(model_->disabledPairs().begin(),
+                                                         model_->disabledPairs().end());
+  for (std::size_t i = 0; i < links.size(); ++i) {
+    for (std::size_t j = i + 1; j < links.size(); ++j) {
+      const auto key = links[i].name < links[j].name ? std::make_pair(links[i].name, links[j].name)
+                                                     : std::make_pair(links[j].name, links[i].name);
+      // Two links fixed to the base never move relative to each other.
+      if (!impl_->links[i].movable && !impl_->links[j].movable) continue;
+      if (!disabled.count(key)) impl_->selfPairs.emplace_back(i, j);
+    }
+  }
+}
+
+CollisionScene::~CollisionScene() = default;
+
+std::size_t CollisionScene::enabledSelfPairs() const { return impl_->selfPairs.size(); }
+
+std::size_t CollisionScene::setEnvironmentCloud(const EnvironmentCloud& cloud,
+                                                const Eigen::Vector3d& graspPoint,
+                                                const EnvironmentParams& params) {
+  // Drop the previous octree (boxes stay).
+  for (std::size_t i = 0; i < impl_->environment.size();) {
+    if (impl_->environmentNames[i] == "environment") {
+      impl_->environment.erase(impl_->environment.begin() + static_cast<std::ptrdiff_t>(i));
+      impl_->environmentNames.erase(impl_->environmentNames.begin() + static_cast<std::ptrdiff_t>(i));
+    } else {
+      ++i;
+    }
+  }
+  auto tree = std::make_shared<octomap::OcTree>(params.resolution);
+  octomap::KeySet keys;
+  for (std::size_t i = 0; i < cloud.points.size(); ++i) {
+    const Eigen::Vector3d& p = cloud.points[i];
+    if (!p.allFinite() || p.norm() > params.maxRange || p.norm() < params.baseClearanceRadius) continue;
+    const bool isTarget = i < cloud.target.size() && cloud.target[i];
+    if (isTarget && (p - graspPoint).norm() < params.targetContactRadius) continue;
+    octomap::OcTreeKey key;
+    if (tree->coordToKeyChecked(octomap::point3d(static_cast<float>(p.x()), static_cast<float>(p.y()),
+                                                 static_cast<float>(p.z())),
+                                key))
+      keys.insert(key);
+  }
+  for (const auto& key : keys) tree->updateNode(key, true, true);
+  tree->updateInnerOccupancy();
+  if (keys.empty()) return 0;
+  auto geometry = std::make_shared<fcl::OcTreed>(tree);
+  auto object = std::make_unique<fcl::CollisionObjectd>(geometry);
+  object->computeAABB();
+  impl_->environment.push_back(std::move(object));
+  impl_->environmentNames.emplace_back("environment");
+  return keys.size();
+}
+
+void CollisionScene::addBox(const Eigen::Vector3d& size, const Eigen::Isometry3d& pose) {
+  auto object = std::make_unique<fcl::CollisionObjectd>(std::make_shared<fcl::Boxd>(size.x(), size.y(), size.z()));
+  object->setTransform(pose);
+  object->computeAABB();
+  impl_->environment.push_back(std::move(object));
+  impl_->environmentNames.emplace_back("box obstacle");
+}
+
+void CollisionScene::clearEnvironment() {
+  impl_->environment.clear();
+  impl_->environmentNames.clear();
+}
+
+void CollisionScene::place(const Eigen::VectorXd& q) {
+  const auto poses = model_->collisionLinkPoses(q);
+  for (std::size_t i = 0; i < impl_->links.size(); ++i) {
+    auto& link = impl_->links[i];
+    for (std::size_t k = 0; k < link.objects.size(); ++k) {
+      link.objects[k]->setTransform(poses[i] * link.origins[k]);
+      link.objects[k]->computeAABB();
+    }
+  }
+}
+
+bool CollisionScene::checkSelf(CollisionReport* report) {
+  const auto& names = model_->collisionLinks();
+  for (const auto& [i, j] : impl_->selfPairs) {
+    for (const auto& a : impl_->links[i].objects) {
+      for (const auto& b : impl_->links[j].objects) {
+        if (collide(*a, *b)) {
+          if (report) *report = {true, names[i].name, names[j].name};
+          return true;
+        }
+      }
+    }
+  }
+  return false;
+}
+
+bool CollisionScene::checkEnvironment(CollisionReport* report) {
+  const auto& names = model_->collisionLinks();
+  for (std::size_t i = 0; i < impl_->links.size(); ++i) {
+    if (!impl_->links[i].movable) continue;
+    for (const auto& a : impl_->links[i].objects) {
+      for (std::size_t e = 0; e < impl_->environment.size(); ++e) {
+        if (collide(*a, *impl_->environment[e])) {
+          if (report) *report = {true, names[i].name, impl_->environmentNames[e]};
+          return true;
+        }
+      }
+    }
+  }
+  return false;
+}
+
+bool CollisionScene::inSelfCollision(const Eigen::VectorXd& q, CollisionReport* report) {
+  place(q);
+  return checkSelf(report);
+}
+
+bool CollisionScene::inCollision(const Eigen::VectorXd& q, CollisionReport* report) {
+  place(q);
+  return checkSelf(report) || checkEnvironment(report);
+}
+
+}  // namespace pats::motion

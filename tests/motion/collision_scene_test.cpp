@@ -1,0 +1,62 @@
+#include "pats/motion/collision_scene.hpp"
+
+#include <gtest/gtest.h>
+
+#include "robot_fixture.hpp"
+
+namespace pats::motion {
+namespace {
+
+TEST(CollisionScene, PandaReadyIsFreeAndAFoldedArmIsNot) {
+  PATS_REQUIRE_ROBOTS();
+  CollisionScene scene(test::panda());
+  CollisionReport report;
+  EXPECT_FALSE(scene.inSelfCollision(test::pandaReady(), &report)) << report.describe();
+  Eigen::VectorXd folded(7);
+  folded << 0.0, 1.5, 0.0, -3.0, 0.0, 0.3, 0.0;  // elbow closed, upper arm tilted forward
+  EXPECT_TRUE(scene.inSelfCollision(folded, &report));
+  std::printf("folded Panda: %s\n", report.describe().c_str());
+}
+
+TEST(CollisionScene, IiwaUprightIsFree) {
+  PATS_REQUIRE_ROBOTS();
+  CollisionScene scene(test::iiwa());
+  CollisionReport report;
+  EXPECT_FALSE(scene.inSelfCollision(Eigen::VectorXd::Zero(7), &report)) << report.describe();
+  EXPECT_GT(scene.enabledSelfPairs(), 10u);
+}
+
+TEST(CollisionScene, BoxAndCloudObstacles) {
+  PATS_REQUIRE_ROBOTS();
+  CollisionScene scene(test::panda());
+  const Eigen::VectorXd q = test::pandaReady();
+  const Eigen::Vector3d tcp = test::panda()->forwardKinematics(q).translation();
+  EXPECT_FALSE(scene.inCollision(q));
+  scene.addBox(Eigen::Vector3d(0.1, 0.1, 0.1), Eigen::Isometry3d(Eigen::Translation3d(tcp)));
+  CollisionReport report;
+  EXPECT_TRUE(scene.inCollision(q, &report));
+  EXPECT_EQ(report.second, "box obstacle");
+  scene.clearEnvironment();
+  EXPECT_FALSE(scene.inCollision(q));
+
+  // A 10 cm cube of points around the TCP (wider than the open hand), as if seen by the camera.
+  EnvironmentCloud cloud;
+  for (int i = -5; i <= 5; ++i)
+    for (int j = -5; j <= 5; ++j)
+      for (int k = -5; k <= 5; ++k) cloud.points.push_back(tcp + 0.01 * Eigen::Vector3d(i, j, k));
+  EXPECT_GT(scene.setEnvironmentCloud(cloud, Eigen::Vector3d::Zero()), 0u);
+  EXPECT_TRUE(scene.inCollision(q, &report));
+  EXPECT_EQ(report.second, "environment");
+  // The same points marked as the target and touched at the TCP are not obstacles there.
+  cloud.target.assign(cloud.points.size(), true);
+  EnvironmentParams params;
+  params.targetContactRadius = 0.1;  // covers the whole cube
+  EXPECT_EQ(scene.setEnvironmentCloud(cloud, tcp, params), 0u);
+  EXPECT_FALSE(scene.inCollision(q));
+  // Untouched target points far away stay obstacles.
+  EXPECT_GT(scene.setEnvironmentCloud(cloud, tcp + Eigen::Vector3d(0.0, 0.0, 1.0), params), 0u);
+  EXPECT_TRUE(scene.inCollision(q));
+}
+
+}  // namespace
+}  // namespace pats::motion

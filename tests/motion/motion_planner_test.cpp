@@ -1,0 +1,165 @@
+#include "pats/motion/motion_planner.hpp"
+
+#include <gtest/gtest.h>
+
+#include "robot_fixture.hpp"
+
+namespace pats::motion {
+namespace {
+
+PlannerParams seeded() {
+  PlannerParams p;
+  p.seed = 42;
+  return p;
+}
+
+Eigen::VectorXd readyWithJoint1(double q1) {
+  Eigen::VectorXd q = test::pandaReady();
+  q[0] = q1;
+  return q;
+}
+
+// A tall box in front of the Panda, in the way of a joint-1 swing from one side to the other.
+void addWall(CollisionScene& scene) {
+  scene.addBox(Eigen::Vector3d(0.1, 0.3, 0.9), Eigen::Isometry3d(Eigen::Translation3d(0.30, 0.0, 0.45)));
+}
+
+TEST(MotionPlanner, PathAroundABoxIsCollisionFreeAtFineResolution) {
+  PATS_REQUIRE_ROBOTS();
+  CollisionScene scene(test::panda());
+  addWall(scene);
+  MotionPlanner planner(scene, seeded());
+  const Eigen::VectorXd start = readyWithJoint1(-1.3), goal = readyWithJoint1(1.3);
+  ASSERT_FALSE(scene.inCollision(start));
+  ASSERT_FALSE(scene.inCollision(goal));
+  // The direct joint-space line hits the box: the planner has to go around.
+  ASSERT_FALSE(planner.checkPathFine(JointPath{{start, goal}}).empty());
+
+  const auto path = planner.planToConfiguration(start, goal);
+  ASSERT_TRUE(path.ok()) << path.rejection().reason;
+  EXPECT_EQ(path->waypoints.front(), start);
+  EXPECT_EQ(path->waypoints.back(), goal);
+  CollisionReport report;
+  EXPECT_EQ(planner.checkPathFine(path.value(), &report), "") << report.describe();
+  for (const auto& q : path->waypoints) EXPECT_TRUE(test::panda()->withinLimits(q, 1e-9));
+  // Every state at 0.005 rad along the path, checked here independently of the planner.
+  for (std::size_t i = 1; i < path->waypoints.size(); ++i) {
+    const Eigen::VectorXd& a = path->waypoints[i - 1];
+    const Eigen::VectorXd& b = path->waypoints[i];
+    const int steps = static_cast<int>(std::ceil((b - a).lpNorm<Eigen::Infinity>() / 0.005)) + 1;
+    for (int k = 0; k <= steps; ++k) ASSERT_FALSE(scene.inCollision(a + (b - a) * (double(k) / steps)));
+  }
+  const Trajectory t = timeParameterize(path.value(), test::panda()->limits());
+  const auto [rv, ra] = limitRatios(t, test::panda()->limits());
+  EXPECT_LE(rv, 1.0 + 1e-9);
+  EXPECT_LE(ra, 1.0 + 1e-9);
+  std::printf("around the box: %zu waypoints, %.2f rad, %.2f s\n", path->waypoints.size(), path->length(), t.duration());
+}
+
+TEST(MotionPlanner, SeededPlanningIsDeterministic) {
+  PATS_REQUIRE_ROBOTS();
+  CollisionScene scene(test::panda());
+  addWall(scene);
+  MotionPlanner planner(scene, seeded());
+  const auto a = planner.planToConfiguration(readyWithJoint1(-1.3), readyWithJoint1(1.3));
+  const auto b = planner.planToConfiguration(readyWithJoint1(-1.3), readyWithJoint1(1.3));
+  ASSERT_TRUE(a.ok() && b.ok());
+  ASSERT_EQ(a->waypoints.size(), b->waypoints.size());
+  for (std::size_t i = 0; i < a->waypoints.size(); ++i) EXPECT_EQ(a->waypoints[i], b->waypoints[i]);
+}
+
+TEST(MotionPlanner, GoalInCollisionAndOutOfLimitsAreRejected) {
+  PATS_REQUIRE_ROBOTS();
+  CollisionScene scene(test::panda());
+  addWall(scene);
+  MotionPlanner planner(scene, seeded());
+  auto r = planner.planToConfiguration(readyWithJoint1(-1.3), readyWithJoint1(0.0));  // hand in the box
+  ASSERT_FALSE(r.ok());
+  EXPECT_EQ(r.rejection().code, RejectionCode::GoalInCollision);
+  Eigen::VectorXd bad = test::pandaReady();
+  bad[3] = 0.0;  // above the official −0.0698 limit
+  r = planner.planToConfiguration(test::pandaReady(), bad);
+  ASSERT_FALSE(r.ok());
+  EXPECT_EQ(r.rejection().code, RejectionCode::OutOfLimits);
+}
+
+// Table top at z = 0 in front of the robot (the base stands on it).
+void addTable(CollisionScene& scene) {
+  scene.addBox(Eigen::Vector3d(0.8, 1.2, 0.05), Eigen::Isometry3d(Eigen::Translation3d(0.6, 0.0, -0.025)));
+}
+
+Eigen::Isometry3d topGrasp(double x, double y, double z) {
+  Eigen::Isometry3d pose = Eigen::Isometry3d::Identity();
+  pose.linear() = Eigen::AngleAxisd(M_PI, Eigen::Vector3d::UnitX()).toRotationMatrix();  // z down
+  pose.translation() << x, y, z;
+  return pose;
+}
+
+TEST(MotionPlanner, TopGraspOnATable) {
+  PATS_REQUIRE_ROBOTS();
+  CollisionScene scene(test::panda());
+  addTable(scene);
+  MotionPlanner planner(scene, seeded());
+  GraspMotionRequest request;
+  request.start = test::pandaReady();
+  request.graspPose = topGrasp(0.5, 0.2, 0.04);
+  const auto plan = planner.planGrasp(request);
+  ASSERT_TRUE(plan.ok()) << plan.rejection().reason;
+  const auto& model = *test::panda();
+  // The approach ends at the grasp pose and starts 12 cm above it, straight.
+  const Eigen::Isometry3d atGrasp = model.forwardKinematics(plan->approach.waypoints.back());
+  EXPECT_LT((atGrasp.translation() - plan->graspPose.translation()).norm(), 1e-3);
+  const Eigen::Isometry3d atPre = model.forwardKinematics(plan->approach.waypoints.front());
+  EXPECT_NEAR((atPre.translation() - atGrasp.translation()).norm(), 0.12, 1e-3);
+  for (const auto& q : plan->approach.waypoints) {
+    const Eigen::Vector3d p = model.forwardKinematics(q).translation();
+    EXPECT_NEAR(p.x(), 0.5, 1e-3);
+    EXPECT_NEAR(p.y(), 0.2, 1e-3);
+  }
+  const Eigen::Isometry3d lifted = model.forwardKinematics(plan->lift.waypoints.back());
+  EXPECT_NEAR(lifted.translation().z(), 0.14, 1e-3);
+  EXPECT_EQ(plan->transit.waypoints.back(), plan->approach.waypoints.front());
+  for (const JointPath* p : {&plan->transit, &plan->approach, &plan->lift}) EXPECT_EQ(planner.checkPathFine(*p), "");
+  for (const Trajectory* t : {&plan->transitTrajectory, &plan->approachTrajectory, &plan->liftTrajectory}) {
+    const auto [rv, ra] = limitRatios(*t, model.limits());
+    EXPECT_LE(rv, 1.0 + 1e-9);
+    EXPECT_LE(ra, 1.0 + 1e-9);
+  }
+  std::printf("top grasp: planned in %.3f s, motion %.2f s, transit %.2f rad\n", plan->planningSeconds,
+              plan->duration(), plan->transit.length());
+}
+
+TEST(MotionPlanner, UnreachableTargetIsRejectedWithTheReason) {
+  PATS_REQUIRE_ROBOTS();
+  CollisionScene scene(test::panda());
+  addTable(scene);
+  MotionPlanner planner(scene, seeded());
+  GraspMotionRequest request;
+  request.start = test::pandaReady();
+  request.graspPose = topGrasp(1.4, 0.0, 0.05);
+  const auto plan = planner.planGrasp(request);
+  ASSERT_FALSE(plan.ok());
+  EXPECT_EQ(plan.rejection().code, RejectionCode::Unreachable);
+  EXPECT_NE(plan.rejection().reason.find("unreachable"), std::string::npos) << plan.rejection().reason;
+  // Under the table: reachable by IK maybe, but never collision-free.
+  request.graspPose = topGrasp(0.5, 0.0, -0.1);
+  const auto below = planner.planGrasp(request);
+  ASSERT_FALSE(below.ok());
+  std::printf("grasp under the table: %s\n", below.rejection().reason.c_str());
+}
+
+TEST(MotionPlanner, IiwaPlansToo) {
+  PATS_REQUIRE_ROBOTS();
+  CollisionScene scene(test::iiwa());
+  scene.addBox(Eigen::Vector3d(0.15, 0.4, 1.2), Eigen::Isometry3d(Eigen::Translation3d(0.55, 0.0, 0.6)));
+  MotionPlanner planner(scene, seeded());
+  Eigen::VectorXd start(7), goal(7);
+  start << -1.2, 0.6, 0.0, -1.2, 0.0, 0.8, 0.0;
+  goal << 1.2, 0.6, 0.0, -1.2, 0.0, 0.8, 0.0;
+  const auto path = planner.planToConfiguration(start, goal);
+  ASSERT_TRUE(path.ok()) << path.rejection().reason;
+  EXPECT_EQ(planner.checkPathFine(path.value()), "");
+}
+
+}  // namespace
+}  // namespace pats::motion
