@@ -16,4 +16,6 @@ target_include_directories(pats_vision PUBLIC
 target_link_libraries(pats_vision PUBLIC opencv_core PRIVATE opencv_imgproc)
 target_include_directories(pats_vision SYSTEM PUBLIC ${OpenCV_INCLUDE_DIRS})
 pats_warnings(pats_vision)
+# sqrt without errno lets the per-pixel loops vectorise; nothing in pats reads errno after maths.
+target_compile_options(pats_vision PRIVATE -fno-math-errno)
 set_target_properties(pats_vision PROPERTIES POSITION_INDEPENDENT_CODE ON)

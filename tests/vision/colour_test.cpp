@@ -2,6 +2,8 @@
 
 #include <numeric>
 
+#include <opencv2/imgproc.hpp>
+
 #include "pats/vision/colour.hpp"
 
 namespace pats::vision {
@@ -87,6 +89,40 @@ TEST(Lab, KnownColours) {
   EXPECT_NEAR(lab(0, 2)[0], 53.24, 0.5);
   EXPECT_NEAR(lab(0, 2)[1], 80.09, 0.5);
   EXPECT_NEAR(lab(0, 2)[2], 67.20, 0.5);
+}
+
+/// CIE-Lab of an 8-bit sRGB colour in double precision, straight from the CIE definitions.
+cv::Vec3d exactLab(cv::Vec3b bgr) {
+  auto lin = [](double c) { return c <= 0.04045 ? c / 12.92 : std::pow((c + 0.055) / 1.055, 2.4); };
+  auto f = [](double t) { return t > 0.008856 ? std::cbrt(t) : 7.787 * t + 16.0 / 116; };
+  const double r = lin(bgr[2] / 255.0), g = lin(bgr[1] / 255.0), b = lin(bgr[0] / 255.0);
+  const double x = (0.412453 * r + 0.357580 * g + 0.180423 * b) / 0.950456;
+  const double y = 0.212671 * r + 0.715160 * g + 0.072169 * b;
+  const double z = (0.019334 * r + 0.119193 * g + 0.950227 * b) / 1.088754;
+  return {y > 0.008856 ? 116 * f(y) - 16 : 903.3 * y, 500 * (f(x) - f(y)), 200 * (f(y) - f(z))};
+}
+
+TEST(Lab, MatchesTheDefinitionAndOpenCv) {
+  cv::Mat bgr(64, 64, CV_8UC3);
+  cv::randu(bgr, cv::Scalar::all(0), cv::Scalar::all(256));
+  for (int i = 0; i < 64; ++i) bgr.at<cv::Vec3b>(0, i) = cv::Vec3b(i, i, i);  // dark greys
+  const cv::Mat3f lab = toLab(bgr);
+  cv::Mat3f scaled, opencv;
+  bgr.convertTo(scaled, CV_32F, 1.0 / 255);
+  cv::cvtColor(scaled, opencv, cv::COLOR_BGR2Lab);
+  double worst = 0, worstOpenCv = 0;
+  for (int y = 0; y < bgr.rows; ++y) {
+    for (int x = 0; x < bgr.cols; ++x) {
+      const cv::Vec3d e = exactLab(bgr.at<cv::Vec3b>(y, x));
+      for (int k = 0; k < 3; ++k) {
+        worst = std::max(worst, std::abs(lab(y, x)[k] - e[k]));
+        worstOpenCv = std::max(worstOpenCv, std::abs(opencv(y, x)[k] - e[k]));
+      }
+    }
+  }
+  EXPECT_LT(worst, 0.01);
+  // OpenCV's float path approximates more coarsely (≈0.34 here); we agree with it within that.
+  EXPECT_LT(worstOpenCv, 0.5);
 }
 
 TEST(Lab, RejectsWrongInput) {

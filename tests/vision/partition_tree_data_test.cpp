@@ -8,6 +8,7 @@
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
+#include "pats/vision/colour.hpp"
 #include "pats/vision/segmenter.hpp"
 
 namespace pats::vision {
@@ -60,12 +61,7 @@ TEST_P(RealImage, TreeInvariants) {
   }
   // Direct checks on a sample of nodes: area and border from the mask, pooled statistics
   // equal the statistics of the node's pixels, leaves of every subtree are contiguous.
-  const cv::Mat3f lab = [&] {
-    cv::Mat3f f, l;
-    img.convertTo(f, CV_32F, 1.0 / 255);
-    cv::cvtColor(f, l, cv::COLOR_BGR2Lab);
-    return l;
-  }();
+  const cv::Mat3f lab = toLab(img);
   std::mt19937 rng(7);
   std::vector<NodeId> probe = {t.root(), static_cast<NodeId>(t.nodeCount() - 2), 0};
   for (int i = 0; i < 12; ++i) probe.push_back(std::uniform_int_distribution<NodeId>(n, t.nodeCount() - 1)(rng));
