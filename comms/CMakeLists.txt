@@ -44,6 +44,7 @@ add_library(pats_comms
     src/pose_conversion.cpp
     src/request_validation.cpp
     src/dds_environment.cpp
+    src/dds_bench.cpp
     ${CMAKE_CURRENT_BINARY_DIR}/loopback_config.cpp)
 add_library(pats::comms ALIAS pats_comms)
 target_include_directories(pats_comms PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include

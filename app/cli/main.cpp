@@ -10,6 +10,9 @@
 #ifdef PATS_HAVE_COMMS
 #include "bench_dds_command.hpp"
 #endif
+#ifdef PATS_HAVE_COMMS
+#include "bench_dds_command.hpp"
+#endif
 #ifdef PATS_HAVE_SESSION
 #include "clicks_command.hpp"
 #endif
@@ -37,6 +40,9 @@ int main(int argc, char** argv) {
   pats::cli::addUcmCommand(app);
   pats::cli::addEvalCommand(app);
   pats::cli::addBenchCommand(app);
+#ifdef PATS_HAVE_COMMS
+  pats::cli::addBenchDdsCommand(app);
+#endif
 #ifdef PATS_HAVE_COMMS
   pats::cli::addBenchDdsCommand(app);
 #endif

@@ -32,7 +32,7 @@
     <Internal>
       <!-- Large best-effort samples arrive as bursts of fragments: a deep socket buffer keeps
            the kernel from dropping them while the receive thread is busy. -->
-      <SocketReceiveBufferSize min="default" max="4MB" />
+      <SocketReceiveBufferSize min="default" max="32MB" />
       <SocketSendBufferSize min="default" max="4MB" />
     </Internal>
   </Domain>

@@ -23,3 +23,20 @@ add_dependencies(pats_comms_integration_tests pats_comms_test_peer)
 target_compile_definitions(pats_comms_integration_tests PRIVATE
     PATS_COMMS_TEST_PEER="$<TARGET_FILE:pats_comms_test_peer>"
     PATS_DDSPERF="${PATS_DDSPERF}")
+
+# bench-dds outside the pats CLI (same source file), and a short end-to-end run of it.
+find_package(CLI11 REQUIRED)
+find_package(nlohmann_json REQUIRED)
+add_executable(pats_bench_dds_driver bench_dds_driver.cpp
+               ${PROJECT_SOURCE_DIR}/app/cli/bench_dds_command.cpp)
+target_include_directories(pats_bench_dds_driver PRIVATE ${PROJECT_SOURCE_DIR}/app/cli)
+target_link_libraries(pats_bench_dds_driver PRIVATE pats::comms CLI11::CLI11
+                                                    nlohmann_json::nlohmann_json)
+pats_warnings(pats_bench_dds_driver)
+set_target_properties(pats_bench_dds_driver PROPERTIES
+                      RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bin)
+pats_add_gtest(pats_comms_bench_tests LABELS bench SOURCES bench_dds_test.cpp
+               LIBS pats::comms nlohmann_json::nlohmann_json)
+add_dependencies(pats_comms_bench_tests pats_bench_dds_driver)
+target_compile_definitions(pats_comms_bench_tests PRIVATE
+    PATS_BENCH_DDS_DRIVER="$<TARGET_FILE:pats_bench_dds_driver>")

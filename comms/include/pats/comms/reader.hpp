@@ -108,6 +108,26 @@ class Reader {
     }
   }
 
+  /// \brief Like take(), but deserialises into `message`, reusing its buffers (no allocation
+  /// per sample once they are large enough: the way to consume big samples at rate).
+  /// Returns false on timeout (then `message` is unchanged).
+  bool takeInto(Message<T>& message, std::chrono::nanoseconds timeout) {
+    const auto deadline = std::chrono::steady_clock::now() + timeout;
+    for (;;) {
+      SampleMeta meta;
+      if (detail::takeInto(handles_.reader.handle(), &message.get(), meta)) {
+        last_meta_ = meta;
+        return true;
+      }
+      const auto left = deadline - std::chrono::steady_clock::now();
+      if (left <= std::chrono::nanoseconds::zero()) return false;
+      if (!detail::waitForData(handles_.waitset.handle(),
+                               std::chrono::duration_cast<std::chrono::nanoseconds>(left))) {
+        return false;
+      }
+    }
+  }
+
   /// \brief Takes every valid sample available now, without waiting.
   std::vector<Message<T>> takeAll() {
     std::vector<Message<T>> out;
