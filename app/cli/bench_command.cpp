@@ -1,6 +1,7 @@
 #include <CLI/CLI.hpp>
 
 #include <sys/resource.h>
+#include <time.h>
 
 #include <algorithm>
 #include <chrono>
@@ -39,12 +40,22 @@ double median(std::vector<double> v) {
   return v.size() % 2 ? v[m] : 0.5 * (v[m - 1] + v[m]);
 }
 
-/// Per-image median over `repeat` runs of every stage.
+/// CPU time of the calling thread (ms): unlike wall-clock time it excludes preemption, so it
+/// stays meaningful on a loaded machine.
+double threadCpuMs() {
+  timespec t{};
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &t);
+  return t.tv_sec * 1e3 + t.tv_nsec * 1e-6;
+}
+
+/// Per-image median over `repeat` runs of every stage (wall clock) and of the CPU time.
 StageTimings timeImage(const cv::Mat& img, const pats::vision::SegmenterOptions& o, int repeat,
-                       int* atoms) {
-  std::vector<double> c, g, w, f, k, s;
+                       int* atoms, double* cpuMs = nullptr) {
+  std::vector<double> c, g, w, f, k, s, cpu;
   for (int i = 0; i < repeat; ++i) {
+    const double cpu0 = threadCpuMs();
     const auto seg = pats::vision::segment(img, o);
+    cpu.push_back(threadCpuMs() - cpu0);
     const StageTimings& t = seg.timings;
     c.push_back(t.colour);
     g.push_back(t.gradient);
@@ -54,19 +65,23 @@ StageTimings timeImage(const cv::Mat& img, const pats::vision::SegmenterOptions&
     s.push_back(t.saliency);
     if (atoms) *atoms = seg.atoms;
   }
+  if (cpuMs) *cpuMs = median(cpu);
   return {median(c), median(g), median(w), median(f), median(k), median(s)};
 }
 
-double timePeer(const cv::Mat& img, int repeat) {
+double timePeer(const cv::Mat& img, int repeat, double* cpuMs) {
   // OpenCV's defaults of Felzenszwalb & Huttenlocher's graph segmentation.
   auto gs = cv::ximgproc::segmentation::createGraphSegmentation();
-  std::vector<double> ms;
+  std::vector<double> ms, cpu;
   cv::Mat out;
   for (int i = 0; i < repeat; ++i) {
+    const double cpu0 = threadCpuMs();
     const auto t0 = std::chrono::steady_clock::now();
     gs->processImage(img, out);
     ms.push_back(std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count());
+    cpu.push_back(threadCpuMs() - cpu0);
   }
+  *cpuMs = median(cpu);
   return median(ms);
 }
 
@@ -96,18 +111,24 @@ int runBench(const BenchArgs& a) {
   }
   pats::vision::segment(images.front(), options);  // warm caches and allocators
 
-  std::vector<double> st[6], total, peer, atoms, pixels;
+  std::vector<double> st[6], total, cpu, peer, peerCpu, atoms, pixels;
   Progress progress("bench", images.size());
   for (const cv::Mat& img : images) {
     progress.step();
     int n = 0;
-    const StageTimings t = timeImage(img, options, a.repeat, &n);
+    double cpuMs = 0;
+    const StageTimings t = timeImage(img, options, a.repeat, &n, &cpuMs);
+    cpu.push_back(cpuMs);
     const double v[6] = {t.colour, t.gradient, t.watershed, t.foundation, t.clustering, t.saliency};
     for (int i = 0; i < 6; ++i) st[i].push_back(v[i]);
     total.push_back(t.total());
     atoms.push_back(n);
     pixels.push_back(static_cast<double>(img.total()));
-    if (!a.noPeer) peer.push_back(timePeer(img, a.repeat));
+    if (!a.noPeer) {
+      double peerCpuMs = 0;
+      peer.push_back(timePeer(img, a.repeat, &peerCpuMs));
+      peerCpu.push_back(peerCpuMs);
+    }
   }
 
   struct Row {
@@ -116,6 +137,7 @@ int runBench(const BenchArgs& a) {
   std::vector<Row> scaling;
   const int k = std::min<int>(a.scalingImages, static_cast<int>(images.size()));
   for (double scale : {0.5, 1.0, 2.0, 4.0}) {
+    if (k == 0) break;
     std::vector<double> ms, px;
     for (int i = 0; i < k; ++i) {
       cv::Mat r;
@@ -136,10 +158,13 @@ int runBench(const BenchArgs& a) {
     j["median_atoms"] = median(atoms);
     for (int i = 0; i < 6; ++i) j["median_ms"][names[i]] = median(st[i]);
     j["median_ms_total"] = mTotal;
+    j["median_cpu_ms_total"] = median(cpu);
     if (!a.noPeer) {
       j["median_ms_peer"] = mPeer;
       j["peer"] = "opencv ximgproc GraphSegmentation (Felzenszwalb)";
       j["speedup_vs_peer"] = mTotal > 0 ? mPeer / mTotal : 0;
+      j["median_cpu_ms_peer"] = median(peerCpu);
+      j["cpu_speedup_vs_peer"] = median(cpu) > 0 ? median(peerCpu) / median(cpu) : 0;
     }
     for (const Row& r : scaling) {
       j["scaling"].push_back({{"scale", r.scale}, {"pixels", r.pixels}, {"median_ms_total", r.ms},
@@ -153,10 +178,12 @@ int runBench(const BenchArgs& a) {
               << " px, " << median(atoms) << " atoms, variant " << a.variant
               << ", one thread, " << a.repeat << " runs each\n";
     for (int i = 0; i < 6; ++i) std::cout << "  " << std::setw(11) << names[i] << "  " << median(st[i]) << " ms\n";
-    std::cout << "  " << std::setw(11) << "total" << "  " << mTotal << " ms (median)\n";
+    std::cout << "  " << std::setw(11) << "total" << "  " << mTotal << " ms (median; thread CPU time "
+              << median(cpu) << " ms)\n";
     if (!a.noPeer) {
-      std::cout << "  peer Felzenszwalb (OpenCV ximgproc)  " << mPeer << " ms  -> pats is "
-                << (mTotal > 0 ? mPeer / mTotal : 0) << "x faster\n";
+      std::cout << "  peer Felzenszwalb (OpenCV ximgproc)  " << mPeer << " ms (CPU " << median(peerCpu)
+                << " ms)  -> pats is " << (mTotal > 0 ? mPeer / mTotal : 0) << "x faster ("
+                << (median(cpu) > 0 ? median(peerCpu) / median(cpu) : 0) << "x in CPU time)\n";
     }
     std::cout << "  scaling (first " << k << " images):\n";
     for (const Row& r : scaling) {
@@ -179,7 +206,7 @@ void addBenchCommand(CLI::App& app) {
   cmd->add_option("--repeat", args->repeat, "Runs per image (the median is kept)")
       ->check(CLI::Range(1, 100));
   cmd->add_option("--scaling-images", args->scalingImages, "Images used for the scaling table")
-      ->check(CLI::Range(1, 1000));
+      ->check(CLI::Range(0, 1000));
   cmd->add_flag("--no-peer", args->noPeer, "Skip the Felzenszwalb peer");
   cmd->add_flag("--json", args->json, "Print the figures as one JSON object");
   cmd->callback([args] {

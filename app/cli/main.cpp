@@ -10,11 +10,11 @@
 #ifdef PATS_HAVE_COMMS
 #include "bench_dds_command.hpp"
 #endif
-#ifdef PATS_HAVE_COMMS
-#include "bench_dds_command.hpp"
-#endif
 #ifdef PATS_HAVE_SESSION
 #include "clicks_command.hpp"
+#endif
+#ifdef PATS_HAVE_GRASP
+#include "grasp_command.hpp"
 #endif
 
 namespace {
@@ -43,11 +43,11 @@ int main(int argc, char** argv) {
 #ifdef PATS_HAVE_COMMS
   pats::cli::addBenchDdsCommand(app);
 #endif
-#ifdef PATS_HAVE_COMMS
-  pats::cli::addBenchDdsCommand(app);
-#endif
 #ifdef PATS_HAVE_SESSION
   pats::cli::addClicksCommand(app);
+#endif
+#ifdef PATS_HAVE_GRASP
+  pats::cli::addGraspCommand(app);
 #endif
   try {
     app.parse(argc, argv);

@@ -9,11 +9,18 @@
 namespace pats::vision {
 namespace {
 
-/// Pooled Gaussian statistics of a current cluster (exact: raw sums).
-struct Cluster {
+/// What the distance needs of a cluster, packed (read for every neighbour of every merge).
+struct Shape {
+  std::array<float, 3> mean{};
+  std::array<float, 3> sigma{};
+  float sigmaSum = 0;     ///< σL + σa + σb
+  float quarterArea = 0;  ///< A^¼, so η's (A_P·A_Q)^¼ is one product
   double area = 0;
+};
+
+/// The rest of a current cluster: raw sums for exact pooling, and its boundaries.
+struct Cluster {
   std::array<double, 3> sum{}, sumSq{};
-  LabStats stats;
   std::vector<int> boundaries;  ///< ids into Edge storage; may hold dead ids (skipped lazily)
   bool alive = true;
 };
@@ -113,15 +120,30 @@ class NodeHeap {
   std::vector<int> pos_;
 };
 
-LabStats statsFromSums(double area, const std::array<double, 3>& sum,
-                       const std::array<double, 3>& sumSq) {
-  LabStats s;
+Shape shapeOf(double area, const std::array<double, 3>& sum, const std::array<double, 3>& sumSq) {
+  Shape s;
+  s.area = area;
+  s.quarterArea = static_cast<float>(std::sqrt(std::sqrt(area)));
   for (int k = 0; k < 3; ++k) {
     const double mean = sum[k] / area;
     s.mean[k] = static_cast<float>(mean);
     s.sigma[k] = static_cast<float>(std::sqrt(std::max(0.0, sumSq[k] / area - mean * mean)));
   }
+  s.sigmaSum = s.sigma[0] + s.sigma[1] + s.sigma[2];
   return s;
+}
+
+/// W1 on the packed form (single precision: it only orders merges and scales contrasts).
+inline float w1Of(const Shape& p, const Shape& q, SigmaTerm sigmaTerm) {
+  float d = std::abs(p.mean[0] - q.mean[0]) + std::abs(p.mean[1] - q.mean[1]) +
+            std::abs(p.mean[2] - q.mean[2]);
+  if (sigmaTerm == SigmaTerm::kSumDifference) {
+    d += std::abs(p.sigmaSum - q.sigmaSum);
+  } else {
+    d += std::abs(p.sigma[0] - q.sigma[0]) + std::abs(p.sigma[1] - q.sigma[1]) +
+         std::abs(p.sigma[2] - q.sigma[2]);
+  }
+  return d;
 }
 
 class Clusterer {
@@ -130,13 +152,13 @@ class Clusterer {
       : options_(o), heap_(2 * g.leaves.size() - 1) {
     const int n = static_cast<int>(g.leaves.size());
     clusters_.resize(static_cast<std::size_t>(2 * n - 1));
+    shapes_.resize(clusters_.size());
     for (int i = 0; i < n; ++i) {
       const LeafInfo& l = g.leaves[i];
       Cluster& c = clusters_[i];
-      c.area = l.area;
       c.sum = l.sum;
       c.sumSq = l.sumSq;
-      c.stats = l.stats;
+      shapes_[i] = shapeOf(l.area, l.sum, l.sumSq);
     }
     // Degree count first so each list is allocated once.
     std::vector<int> degree(n, 0);
@@ -152,11 +174,10 @@ class Clusterer {
       e.a = b.a;
       e.b = b.b;
       e.length = b.length;
-      const double delta0 = std::max(w1Distance(clusters_[b.a].stats, clusters_[b.b].stats,
-                                                options_.sigmaTerm),
-                                     options_.epsilon);
+      const double delta0 =
+          std::max<double>(w1Of(shapes_[b.a], shapes_[b.b], options_.sigmaTerm), options_.epsilon);
       e.inverseSum = b.length / delta0;
-      e.product = product(clusters_[b.a], clusters_[b.b], e);
+      e.product = product(shapes_[b.a], shapes_[b.b], e);
       edges_.push_back(e);
       clusters_[b.a].boundaries.push_back(id);
       clusters_[b.b].boundaries.push_back(id);
@@ -194,12 +215,12 @@ class Clusterer {
   }
 
  private:
-  double product(const Cluster& p, const Cluster& q, const Edge& e) const {
+  double product(const Shape& p, const Shape& q, const Edge& e) const {
     const double eps = options_.epsilon;
-    const double w1 = w1Distance(p.stats, q.stats, options_.sigmaTerm);
+    const double w1 = w1Of(p, q, options_.sigmaTerm);
     const double omega = w1 * w1 * p.area * q.area / (p.area + q.area);  // Ward with W1
     const double delta = e.length / e.inverseSum;
-    const double eta = std::sqrt(std::sqrt(p.area * q.area)) / e.length;
+    const double eta = static_cast<double>(p.quarterArea) * q.quarterArea / e.length;
     return (omega + eps) * (delta + eps) * (eta + eps);
   }
 
@@ -237,12 +258,12 @@ class Clusterer {
     Cluster& cp = clusters_[p];
     Cluster& cq = clusters_[q];
     Cluster& cr = clusters_[r];
-    cr.area = cp.area + cq.area;
     for (int k = 0; k < 3; ++k) {
       cr.sum[k] = cp.sum[k] + cq.sum[k];
       cr.sumSq[k] = cp.sumSq[k] + cq.sumSq[k];
     }
-    cr.stats = statsFromSums(cr.area, cr.sum, cr.sumSq);
+    shapes_[r] = shapeOf(shapes_[p].area + shapes_[q].area, cr.sum, cr.sumSq);
+    const Shape& sr = shapes_[r];
     cp.alive = cq.alive = false;
     heap_.erase(p);
     heap_.erase(q);
@@ -285,7 +306,7 @@ class Clusterer {
       Edge& e = edges_[id];
       const NodeId x = e.other(r);
       slot_[x] = -1;
-      e.product = product(cr, clusters_[x], e);
+      e.product = product(sr, shapes_[x], e);
       if (e.product < bestValue ||
           (e.product == bestValue && best >= 0 && x < edges_[best].other(r))) {
         bestValue = e.product;
@@ -305,6 +326,7 @@ class Clusterer {
 
   RadigOptions options_;
   std::vector<Cluster> clusters_;
+  std::vector<Shape> shapes_;
   std::vector<Edge> edges_;
   std::vector<int> nearest_;
   std::vector<int> slot_;
@@ -326,16 +348,14 @@ SigmaTerm sigmaTermFromString(std::string_view s) {
 }
 
 double w1Distance(const LabStats& p, const LabStats& q, SigmaTerm sigmaTerm) {
-  double d = 0;
-  for (int k = 0; k < 3; ++k) d += std::abs(static_cast<double>(p.mean[k]) - q.mean[k]);
-  if (sigmaTerm == SigmaTerm::kSumDifference) {
-    const double sp = static_cast<double>(p.sigma[0]) + p.sigma[1] + p.sigma[2];
-    const double sq = static_cast<double>(q.sigma[0]) + q.sigma[1] + q.sigma[2];
-    d += std::abs(sp - sq);
-  } else {
-    for (int k = 0; k < 3; ++k) d += std::abs(static_cast<double>(p.sigma[k]) - q.sigma[k]);
-  }
-  return d;
+  auto shape = [](const LabStats& st) {
+    Shape s;
+    s.mean = st.mean;
+    s.sigma = st.sigma;
+    s.sigmaSum = st.sigma[0] + st.sigma[1] + st.sigma[2];
+    return s;
+  };
+  return w1Of(shape(p), shape(q), sigmaTerm);
 }
 
 PartitionTree cluster(cv::Mat1i leafLabels, RegionGraph graph, const RadigOptions& options) {
