@@ -13,3 +13,10 @@ find_package(mujoco 2.2 REQUIRED)
 pats_add_gtest(pats_sim_integration_tests LABELS integration
     SOURCES simulator_test.cpp grasp_test.cpp scene_ik.cpp
     LIBS pats::sim mujoco::mujoco)
+
+# The DDS driver (app/sim) in-process on a private loopback domain, when comms is built.
+if(TARGET pats_sim_driver)
+  pats_add_gtest(pats_sim_driver_tests LABELS integration
+      SOURCES sim_driver_test.cpp
+      LIBS pats_sim_driver)
+endif()

@@ -431,9 +431,12 @@ void Simulator::stop() {
   const auto measured = s.armPositions();
   s.follower.stop(measured);
   s.hold_positions = measured;
-  const double width = s.gripperWidth();
-  s.gripper_target = width;
-  s.gripper_setpoint = width;
+  // A grasp keeps squeezing (a stop must not drop what the hand holds); a move stops.
+  if (!s.gripper_grasp) {
+    const double width = s.gripperWidth();
+    s.gripper_target = width;
+    s.gripper_setpoint = width;
+  }
 }
 
 void Simulator::gripperMove(double width_m, double speed_mps) {
@@ -462,6 +465,15 @@ void Simulator::gripperGrasp(double force_n, double speed_mps) {
   s.gripper_speed = speed_mps;
   s.gripper_grasp = true;
   s.setGripperForce(force_n);
+}
+
+void Simulator::gripperStop() {
+  auto& s = *impl_;
+  std::lock_guard<std::mutex> lock(s.mutex);
+  const double width = s.gripperWidth();
+  s.gripper_target = width;
+  s.gripper_setpoint = width;
+  s.gripper_grasp = false;
 }
 
 GripperState Simulator::gripperState() const {

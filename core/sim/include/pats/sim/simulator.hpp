@@ -108,7 +108,7 @@ class Simulator {
   /// \brief Outcome of the most recent trajectory.
   TrajectoryResult trajectoryResult() const;
   /// \brief Stops at once: the running trajectory ends as kStopped, the arm holds the
-  /// position measured now and the fingers hold their current width (force limit kept).
+  /// position measured now; moving fingers stop where they are, a grasp keeps squeezing.
   void stop();
   /// \brief Moves the fingers to `width_m` (0 … 0.08) at `speed_mps` with the default force
   /// limit, like franka_gripper's move. \throws SimError for out-of-range or non-finite values.
@@ -116,6 +116,8 @@ class Simulator {
   /// \brief Closes the fingers at `speed_mps` squeezing with at most `force_n` (0 < f ≤ 140).
   /// \throws SimError for out-of-range or non-finite values.
   void gripperGrasp(double force_n = kGripperDefaultForce, double speed_mps = kGripperDefaultSpeed);
+  /// \brief Stops the fingers where they are and ends a grasp's squeeze; the arm is not affected.
+  void gripperStop();
   /// \brief Opening, command and whether something is grasped.
   GripperState gripperState() const;
   /// \brief Pose of the tool centre point (0.1034 m beyond the hand flange, between the pads).

@@ -1,0 +1,82 @@
+// pats-sim: the simulated Panda, its scene and RGB-D camera behind the driver's DDS topics.
+#include <CLI/CLI.hpp>
+
+#include <csignal>
+#include <cstdio>
+#include <exception>
+#include <optional>
+#include <thread>
+
+#include "pats/comms/dds_environment.hpp"
+#include "pats/comms/participant.hpp"
+#include "pats/comms/topic_names.hpp"
+#include "pats/sim/resource_locator.hpp"
+#include "pats/sim/simulator.hpp"
+#include "sim_driver.hpp"
+
+namespace {
+
+volatile std::sig_atomic_t g_interrupted = 0;
+void onSignal(int) { g_interrupted = 1; }
+constexpr auto kSignalPoll = std::chrono::milliseconds(50);
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{"pats-sim: simulated Panda + RGB-D camera (MuJoCo) on the pats driver topics"};
+  std::string scene = "cabinet1";
+  std::string scene_file;
+  std::uint64_t seed = 0;
+  std::optional<int> domain;
+  std::string robot_namespace(pats::comms::kDefaultRobotNamespace);
+  bool loopback = false;
+  pats::sim::SimDriverOptions options;
+  app.add_option("--scene", scene, "shipped scene: cabinet1, cabinet2, tabletop")->capture_default_str();
+  app.add_option("--scene-file", scene_file, "an MJCF scene file instead of a shipped scene");
+  app.add_option("--speed", options.speed, "simulated seconds per wall second (0: as fast as possible)")
+      ->capture_default_str();
+  app.add_option("--seed", seed, "seed of every random choice (object pose jitter)")->capture_default_str();
+  app.add_option("--domain", domain, "DDS domain id (default: ROS_DOMAIN_ID or 0)");
+  app.add_option("--namespace", robot_namespace, "robot namespace of pats' own topics")->capture_default_str();
+  app.add_option("--camera-rate", options.camera_rate_hz, "camera frames per simulated second")
+      ->capture_default_str()->check(CLI::PositiveNumber);
+  app.add_option("--duration", options.duration_s, "exit after this many simulated seconds (0: run until Ctrl-C)")
+      ->check(CLI::NonNegativeNumber);
+  app.add_flag("--no-cloud", [&](std::int64_t) { options.publish_cloud = false; }, "do not publish the point cloud");
+  app.add_flag("--loopback", loopback, "use pats' loopback-only DDS configuration unless CYCLONEDDS_URI is set");
+  CLI11_PARSE(app, argc, argv);
+
+  try {
+    if (loopback) pats::comms::useLoopbackConfigUnlessUserSet();
+    pats::sim::SimulatorOptions sim_options;
+    sim_options.seed = seed;
+    auto simulator = scene_file.empty() ? pats::sim::Simulator::loadScene(scene, sim_options)
+                                        : std::make_unique<pats::sim::Simulator>(scene_file, sim_options);
+    const pats::comms::Participant participant(pats::comms::resolveDomainId(domain));
+    const pats::comms::TopicCatalog topics(robot_namespace);
+    pats::sim::SimDriver driver(*simulator, participant, topics, options);
+    const auto camera = simulator->cameraInfo();
+    const auto& t = camera.base_from_camera.translation();
+    const Eigen::Quaterniond q(camera.base_from_camera.linear());
+    std::printf("pats-sim: scene %s, domain %d, speed %g; camera_optical in base: xyz %.4f %.4f %.4f, "
+                "quaternion xyzw %.5f %.5f %.5f %.5f\n",
+                simulator->sceneName().c_str(), participant.domainId(), options.speed, t.x(), t.y(), t.z(),
+                q.x(), q.y(), q.z(), q.w());
+    std::fflush(stdout);
+    std::signal(SIGINT, onSignal);
+    std::signal(SIGTERM, onSignal);
+    std::thread watcher([&] {
+      while (g_interrupted == 0) std::this_thread::sleep_for(kSignalPoll);
+      driver.requestStop();
+    });
+    const auto frames = driver.run();
+    g_interrupted = 1;
+    watcher.join();
+    std::printf("pats-sim: stopped at %.2f s simulated, %llu camera frames\n", simulator->time(),
+                static_cast<unsigned long long>(frames));
+    return 0;
+  } catch (const std::exception& error) {
+    std::fprintf(stderr, "pats-sim: %s\n", error.what());
+    return 1;
+  }
+}

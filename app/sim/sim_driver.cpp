@@ -1,0 +1,270 @@
+#include "sim_driver.hpp"
+
+#include <opencv2/core.hpp>
+
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <mutex>
+#include <thread>
+#include <vector>
+
+#include "pats/comms/image_conversion.hpp"
+#include "pats/comms/message.hpp"
+#include "pats/comms/messages.hpp"
+#include "pats/comms/point_cloud_conversion.hpp"
+#include "pats/comms/qos.hpp"
+#include "pats/comms/reader.hpp"
+#include "pats/comms/time_conversion.hpp"
+#include "pats/comms/writer.hpp"
+#include "pats/sim/real_time_pacer.hpp"
+#include "pats/sim/sim_error.hpp"
+
+namespace pats::sim {
+namespace {
+
+using comms::Clock;
+constexpr const char* kBaseFrameId = "panda_link0";
+constexpr const char* kDistortionModel = "plumb_bob";
+constexpr std::size_t kDistortionCoefficients = 5;
+// A gripper command's result is judged once the fingers are still, but not before this much
+// simulation time has passed (they need a few steps to start).
+constexpr double kGripperSettleS = 0.1;
+constexpr double kMoveWidthTolerance = 0.005;  // m
+constexpr auto kCameraPoll = std::chrono::milliseconds(1);
+constexpr int kChannelBits = 8;
+
+struct GripperTracking {
+  std::string request_id;
+  std::uint8_t mode = 0;
+  double target_width = 0.0;
+  double issued_at = 0.0;
+  bool active = false;
+  std::uint8_t result = pats_msgs_msg_dds__GripperState_Constants_RESULT_NONE_;
+};
+
+JointTrajectory fromMessage(const comms::msg::JointTrajectory& message) {
+  JointTrajectory trajectory;
+  trajectory.joint_names = comms::viewStrings(message.joint_names_);
+  for (const auto& point : comms::viewSequence(message.points_)) {
+    JointTrajectoryPoint out;
+    const auto positions = comms::viewSequence(point.positions_);
+    const auto velocities = comms::viewSequence(point.velocities_);
+    out.positions.assign(positions.begin(), positions.end());
+    out.velocities.assign(velocities.begin(), velocities.end());
+    out.time_from_start = std::chrono::duration<double>(comms::toDuration(point.time_from_start_)).count();
+    trajectory.points.push_back(std::move(out));
+  }
+  return trajectory;
+}
+
+}  // namespace
+
+struct SimDriver::Impl {
+  Simulator& sim;
+  SimDriverOptions options;
+  comms::Writer<comms::msg::JointState> joint_states;
+  comms::Writer<comms::msg::Image> color;
+  comms::Writer<comms::msg::CameraInfo> camera_info;
+  comms::Writer<comms::msg::PointCloud2> points;
+  comms::Writer<comms::msg::GripperState> gripper_state;
+  std::mutex gripper_mutex;
+  GripperTracking gripper;
+  std::atomic<std::uint64_t> frames{0};
+  // Readers last: their callbacks use the members above, and they are destroyed first.
+  std::unique_ptr<comms::Reader<comms::msg::JointTrajectory>> trajectories;
+  std::unique_ptr<comms::Reader<comms::msg::GripperCommand>> gripper_commands;
+
+  Impl(Simulator& simulator, const comms::Participant& participant, const comms::TopicCatalog& topics,
+       const SimDriverOptions& driver_options)
+      : sim(simulator),
+        options(driver_options),
+        joint_states(participant, topics.jointStates(), comms::sensorQos()),
+        color(participant, topics.colorImage(), comms::sensorQos()),
+        camera_info(participant, topics.colorCameraInfo(), comms::latchedQos()),
+        points(participant, topics.depthPoints(), comms::sensorQos()),
+        gripper_state(participant, topics.gripperState(), comms::reliableQos()) {
+    trajectories = std::make_unique<comms::Reader<comms::msg::JointTrajectory>>(
+        participant, topics.armTrajectory(), comms::reliableQos(),
+        [this](const comms::msg::JointTrajectory& message, const comms::SampleMeta&) { onTrajectory(message); });
+    gripper_commands = std::make_unique<comms::Reader<comms::msg::GripperCommand>>(
+        participant, topics.gripperCommand(), comms::commandQos(),
+        [this](const comms::msg::GripperCommand& message, const comms::SampleMeta&) { onGripper(message); });
+  }
+
+  void onTrajectory(const comms::msg::JointTrajectory& message) {
+    if (message.points_._length == 0) {  // the ROS convention for "stop"
+      sim.stop();
+      return;
+    }
+    try {
+      sim.followTrajectory(fromMessage(message));
+    } catch (const SimError& error) {
+      std::fprintf(stderr, "pats-sim: trajectory rejected: %s\n", error.what());
+    }
+  }
+
+  void onGripper(const comms::msg::GripperCommand& message) {
+    GripperTracking next;
+    next.request_id = std::string(comms::viewString(message.request_id_));
+    next.mode = message.mode_;
+    next.issued_at = sim.time();
+    next.active = true;
+    try {
+      if (!comms::isZero(message.expiry_) && comms::toTimePoint(message.expiry_) < Clock::now()) {
+        throw SimError("gripper command expired");
+      }
+      switch (message.mode_) {
+        case pats_msgs_msg_dds__GripperCommand_Constants_MODE_MOVE_:
+          sim.gripperMove(message.width_, message.speed_);
+          next.target_width = message.width_;
+          break;
+        case pats_msgs_msg_dds__GripperCommand_Constants_MODE_GRASP_:
+          sim.gripperGrasp(message.force_, message.speed_);
+          break;
+        case pats_msgs_msg_dds__GripperCommand_Constants_MODE_STOP_:
+          sim.gripperStop();
+          next.active = false;
+          next.result = pats_msgs_msg_dds__GripperState_Constants_RESULT_SUCCEEDED_;
+          break;
+        default: throw SimError("unknown gripper mode " + std::to_string(message.mode_));
+      }
+    } catch (const SimError& error) {
+      std::fprintf(stderr, "pats-sim: gripper command %s rejected: %s\n", next.request_id.c_str(), error.what());
+      next.active = false;
+      next.result = pats_msgs_msg_dds__GripperState_Constants_RESULT_REJECTED_;
+    }
+    std::lock_guard<std::mutex> lock(gripper_mutex);
+    gripper = next;
+  }
+
+  void publishJointState() {
+    const auto state = sim.jointState();
+    comms::Message<comms::msg::JointState> message;
+    comms::setHeader(message->header_, Clock::now(), kBaseFrameId);
+    comms::assignStrings(message->name_, state.names);
+    comms::assignSequence(message->position_, std::span<const double>(state.positions));
+    comms::assignSequence(message->velocity_, std::span<const double>(state.velocities));
+    comms::assignSequence(message->effort_, std::span<const double>(state.efforts));
+    joint_states.write(*message);
+  }
+
+  void publishGripperState() {
+    const auto state = sim.gripperState();
+    const double now = sim.time();
+    comms::Message<comms::msg::GripperState> message;
+    {
+      std::lock_guard<std::mutex> lock(gripper_mutex);
+      if (gripper.active && !state.moving && now - gripper.issued_at >= kGripperSettleS) {
+        const bool ok = gripper.mode == pats_msgs_msg_dds__GripperCommand_Constants_MODE_GRASP_
+                            ? state.grasping
+                            : std::abs(state.width_m - gripper.target_width) <= kMoveWidthTolerance;
+        gripper.result = ok ? pats_msgs_msg_dds__GripperState_Constants_RESULT_SUCCEEDED_
+                            : pats_msgs_msg_dds__GripperState_Constants_RESULT_FAILED_;
+        gripper.active = false;
+      }
+      comms::assignString(message->last_request_id_, gripper.request_id);
+      message->last_result_ = gripper.result;
+    }
+    comms::setHeader(message->header_, Clock::now(), kBaseFrameId);
+    message->width_ = state.width_m;
+    message->moving_ = state.moving;
+    message->grasped_ = state.grasping;
+    gripper_state.write(*message);
+  }
+
+  void publishCameraInfo(const CameraInfo& info, Clock::time_point stamp) {
+    comms::Message<comms::msg::CameraInfo> message;
+    comms::setHeader(message->header_, stamp, info.frame_id);
+    message->width_ = static_cast<std::uint32_t>(info.intrinsics.width);
+    message->height_ = static_cast<std::uint32_t>(info.intrinsics.height);
+    comms::assignString(message->distortion_model_, kDistortionModel);
+    const std::vector<double> no_distortion(kDistortionCoefficients, 0.0);
+    comms::assignSequence(message->d_, std::span<const double>(no_distortion));
+    const auto& k = info.intrinsics;
+    const double camera_matrix[9] = {k.fx, 0.0, k.cx, 0.0, k.fy, k.cy, 0.0, 0.0, 1.0};
+    const double identity[9] = {1.0, 0.0, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0, 1.0};
+    const double projection[12] = {k.fx, 0.0, k.cx, 0.0, 0.0, k.fy, k.cy, 0.0, 0.0, 0.0, 1.0, 0.0};
+    std::copy(std::begin(camera_matrix), std::end(camera_matrix), std::begin(message->k_));
+    std::copy(std::begin(identity), std::end(identity), std::begin(message->r_));
+    std::copy(std::begin(projection), std::end(projection), std::begin(message->p_));
+    camera_info.write(*message);
+  }
+
+  void publishFrame() {
+    auto frame = sim.renderRgbd();
+    const auto stamp = Clock::now();
+    publishCameraInfo(frame.info, stamp);
+    const cv::Mat rgb(frame.color.height, frame.color.width, CV_8UC3, frame.color.rgb.data());
+    color.write(*comms::toImageMsg(rgb, comms::encoding::kRgb8, stamp, frame.info.frame_id));
+    if (options.publish_cloud) {
+      std::vector<float> xyz;
+      std::vector<std::uint32_t> packed;
+      xyz.reserve(3 * frame.cloud.size());
+      packed.reserve(frame.cloud.size());
+      for (const auto& p : frame.cloud) {
+        xyz.insert(xyz.end(), {p.x, p.y, p.z});
+        packed.push_back((std::uint32_t{p.r} << (2 * kChannelBits)) | (std::uint32_t{p.g} << kChannelBits) | p.b);
+      }
+      const comms::CloudView view{static_cast<std::uint32_t>(frame.color.width),
+                                  static_cast<std::uint32_t>(frame.color.height), xyz, packed};
+      points.write(*comms::toPointCloud2(view, stamp, frame.info.frame_id));
+    }
+    frames.fetch_add(1);
+  }
+};
+
+SimDriver::SimDriver(Simulator& simulator, const comms::Participant& participant,
+                     const comms::TopicCatalog& topics, const SimDriverOptions& options)
+    : impl_(std::make_unique<Impl>(simulator, participant, topics, options)) {}
+
+SimDriver::~SimDriver() = default;
+
+std::uint64_t SimDriver::run() {
+  auto& s = *impl_;
+  const double slice = 1.0 / s.options.joint_state_rate_hz;
+  const double gripper_period = 1.0 / s.options.gripper_state_rate_hz;
+  const double camera_period = 1.0 / s.options.camera_rate_hz;
+  const double start = s.sim.time();
+  std::atomic<bool> running{true};
+  std::thread camera([&] {
+    double next = s.sim.time();
+    while (running.load()) {
+      const double now = s.sim.time();
+      if (now < next) {
+        std::this_thread::sleep_for(kCameraPoll);
+        continue;
+      }
+      try {
+        s.publishFrame();
+      } catch (const std::exception& error) {
+        std::fprintf(stderr, "pats-sim: camera frame dropped: %s\n", error.what());
+      }
+      next = std::max(next + camera_period, now);
+    }
+  });
+  RealTimePacer pacer(s.options.speed, start);
+  double next_gripper = start;
+  try {
+    while (!stop_requested_.load()) {
+      s.sim.advance(slice);
+      const double now = s.sim.time();
+      s.publishJointState();
+      if (now >= next_gripper) {
+        s.publishGripperState();
+        next_gripper += gripper_period;
+      }
+      if (s.options.duration_s > 0.0 && now - start >= s.options.duration_s) break;
+      pacer.waitFor(now);
+    }
+  } catch (...) {
+    running.store(false);
+    camera.join();
+    throw;
+  }
+  running.store(false);
+  camera.join();
+  return s.frames.load();
+}
+
+}  // namespace pats::sim

@@ -1,0 +1,56 @@
+#pragma once
+
+#include <atomic>
+#include <cstdint>
+#include <memory>
+#include <string>
+
+#include "pats/comms/participant.hpp"
+#include "pats/comms/topic_names.hpp"
+#include "pats/sim/simulator.hpp"
+
+namespace pats::sim {
+
+/// \brief Rates and pacing of the simulated driver.
+struct SimDriverOptions {
+  double speed = 1.0;              ///< simulated seconds per wall second; ≤ 0 = as fast as possible
+  double joint_state_rate_hz = 100.0;  ///< joint states and physics slices, in simulation time
+  double gripper_state_rate_hz = 20.0;
+  double camera_rate_hz = 10.0;    ///< colour + cloud, in simulation time (best effort)
+  bool publish_cloud = true;
+  double duration_s = 0.0;         ///< stop after this much simulation time; 0 = until stopped
+};
+
+/// \brief The simulator behind the driver topics of INTERFACES.md, as a real robot offers them:
+/// publishes /joint_states, /camera/color/image_raw, /camera/color/camera_info (latched),
+/// /camera/depth/points and /gripper/state; follows /arm/joint_trajectory (an empty trajectory
+/// stops the arm) and /gripper/command (move, grasp with a force limit, stop; expired or
+/// malformed commands are rejected in /gripper/state).
+///
+/// Threads: run() steps the physics and publishes joint and gripper states on the calling
+/// thread; a second thread renders and publishes camera frames; commands arrive on Cyclone's
+/// listener threads and go straight to the thread-safe Simulator. requestStop() may be called
+/// from any thread (e.g. a signal handler's flag watcher).
+class SimDriver {
+ public:
+  /// \throws comms::DdsError if the DDS entities cannot be created.
+  SimDriver(Simulator& simulator, const comms::Participant& participant,
+            const comms::TopicCatalog& topics, const SimDriverOptions& options);
+  ~SimDriver();
+  SimDriver(const SimDriver&) = delete;
+  SimDriver& operator=(const SimDriver&) = delete;
+  SimDriver(SimDriver&&) = delete;
+  SimDriver& operator=(SimDriver&&) = delete;
+
+  /// \brief Runs until requestStop() or the configured duration; returns frames published.
+  std::uint64_t run();
+  /// \brief Makes run() return soon.
+  void requestStop() { stop_requested_.store(true); }
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+  std::atomic<bool> stop_requested_{false};
+};
+
+}  // namespace pats::sim
