@@ -2,6 +2,10 @@
 // arrive complete and in order, a best-effort reader does not match a reliable-only request.
 #include <gtest/gtest.h>
 
+#include <cstdio>
+#include <cstdlib>
+#include <fstream>
+#include <iterator>
 #include <string>
 #include <thread>
 
@@ -81,6 +85,29 @@ TEST(QosTest, ReliableReaderDoesNotMatchBestEffortWriter) {
   EXPECT_EQ(writer.matchedReaders(), 1u);  // only the best-effort reader
   EXPECT_EQ(reliable_reader.matchedWriters(), 0u);
   EXPECT_EQ(sensor_reader.matchedWriters(), 1u);
+}
+
+// The compiled-in loopback configuration is what Cyclone actually runs with: it selects only
+// `lo` and no multicast (read back from Cyclone's own configuration trace).
+TEST(LoopbackConfigTest, CycloneSelectsLoopbackOnlyWithoutMulticast) {
+  ASSERT_EQ(unsetenv("CYCLONEDDS_URI"), 0);
+  ASSERT_EQ(useLoopbackConfigUnlessUserSet(), DdsConfigSource::kLoopback);
+  const std::string trace = ::testing::TempDir() + "pats_comms_cyclone_config.log";
+  std::remove(trace.c_str());
+  const std::string uri = std::string(std::getenv("CYCLONEDDS_URI")) +
+                          ",<Tracing><Verbosity>config</Verbosity><OutputFile>" + trace +
+                          "</OutputFile></Tracing>";
+  ASSERT_EQ(setenv("CYCLONEDDS_URI", uri.c_str(), 1), 0);
+  {
+    Participant p(50);
+  }
+  std::ifstream in(trace);
+  ASSERT_TRUE(in.good()) << "Cyclone wrote no trace to " << trace;
+  const std::string log((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  EXPECT_NE(log.find("selected interfaces: lo "), std::string::npos) << log;
+  EXPECT_NE(log.find("AllowMulticast/#text: false {1}"), std::string::npos);
+  EXPECT_NE(log.find("Peer[@Address]: 127.0.0.1 {1}"), std::string::npos);
+  EXPECT_NE(log.find("FragmentSize/#text: 62000 B {1}"), std::string::npos);
 }
 
 }  // namespace
