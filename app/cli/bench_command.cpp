@@ -31,6 +31,7 @@ struct BenchArgs {
   int scalingImages = 8;
   bool json = false;
   bool noPeer = false;
+  float quantum = pats::vision::SegmenterOptions{}.gradientQuantum;
 };
 
 double median(std::vector<double> v) {
@@ -93,7 +94,8 @@ double peakRssMb() {
 
 int runBench(const BenchArgs& a) {
   cv::setNumThreads(0);  // one core: no OpenCV worker threads
-  const auto& options = pats::vision::variantByName(a.variant).options;
+  pats::vision::SegmenterOptions options = pats::vision::variantByName(a.variant).options;
+  options.gradientQuantum = a.quantum;
   std::vector<std::string> errors;
   const auto files = collectImages(a.inputs, errors);
   std::vector<cv::Mat> images;
@@ -208,6 +210,9 @@ void addBenchCommand(CLI::App& app) {
   cmd->add_option("--scaling-images", args->scalingImages, "Images used for the scaling table")
       ->check(CLI::Range(0, 1000));
   cmd->add_flag("--no-peer", args->noPeer, "Skip the Felzenszwalb peer");
+  cmd->add_option("--gradient-quantum", args->quantum,
+                  "Gradient step (Lab units) before the watershed; 0 = exact")
+      ->check(CLI::Range(0.0f, 100.0f));
   cmd->add_flag("--json", args->json, "Print the figures as one JSON object");
   cmd->callback([args] {
     const int rc = runBench(*args);

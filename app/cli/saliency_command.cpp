@@ -17,10 +17,14 @@ void addMapCommand(CLI::App& app, const char* name, const char* help, bool salie
   auto job = std::make_shared<MapJob>();
   auto variant = std::make_shared<std::string>(pats::vision::variants().front().name);
   auto sheet = std::make_shared<std::string>();
+  auto quantum = std::make_shared<float>(pats::vision::SegmenterOptions{}.gradientQuantum);
   CLI::App* cmd = app.add_subcommand(name, help);
   cmd->add_option("--out", job->outDir, "Output folder (created if missing)")->required();
   cmd->add_option("--variant", *variant, variantHelp());
   cmd->add_option("--sheet", *sheet, "Also write a contact sheet (image beside map) to this PNG");
+  cmd->add_option("--gradient-quantum", *quantum,
+                  "Gradient step (Lab units) before the watershed; 0 = exact")
+      ->check(CLI::Range(0.0f, 100.0f));
   cmd->add_option("inputs", job->inputs, "Image files or folders of images")->required();
   job->label = name;
   if (saliency) {
@@ -30,8 +34,9 @@ void addMapCommand(CLI::App& app, const char* name, const char* help, bool salie
   } else {
     job->render = [](const pats::vision::Segmentation& s) { return pats::vision::renderUcm(s.tree); };
   }
-  cmd->callback([job, variant, sheet] {
+  cmd->callback([job, variant, sheet, quantum] {
     job->options = pats::vision::variantByName(*variant).options;
+    job->options.gradientQuantum = *quantum;
     job->sheet = *sheet;
     const int rc = runMapJob(*job);
     if (rc != 0) throw CLI::RuntimeError(rc);

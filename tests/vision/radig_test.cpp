@@ -81,7 +81,9 @@ TEST(Radig, VariantsAreNamedAndDefaultFirst) {
   ASSERT_FALSE(variants().empty());
   EXPECT_EQ(variants().front().name, "exp-gamma");
   EXPECT_EQ(variantByName("shifted").options.saliency.contrast, Contrast::kShifted);
-  EXPECT_EQ(variantByName("exp:per-channel").options.radig.sigmaTerm, SigmaTerm::kPerChannel);
+  EXPECT_EQ(variantByName("exp-gamma").options.radig.sigmaTerm, SigmaTerm::kPerChannel);
+  EXPECT_EQ(variantByName("exp:sum").options.radig.sigmaTerm, SigmaTerm::kSumDifference);
+  EXPECT_EQ(variants().size(), 8u);
   EXPECT_THROW(variantByName("nope"), std::invalid_argument);
 }
 

@@ -23,11 +23,11 @@ double msSince(Clock::time_point& t) {
 
 std::vector<Variant> makeVariants() {
   std::vector<Variant> out;
-  for (SigmaTerm sigma : {SigmaTerm::kSumDifference, SigmaTerm::kPerChannel}) {
+  for (SigmaTerm sigma : {SigmaTerm::kPerChannel, SigmaTerm::kSumDifference}) {
     for (Contrast c : {Contrast::kExpGamma, Contrast::kExp, Contrast::kShifted, Contrast::kAltitude}) {
       Variant v;
       v.name = std::string(toString(c));
-      if (sigma != SigmaTerm::kSumDifference) {
+      if (sigma != SigmaTerm::kPerChannel) {
         v.name += ':';
         v.name += toString(sigma);
       }

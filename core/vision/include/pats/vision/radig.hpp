@@ -11,8 +11,8 @@ namespace pats::vision {
 
 /// The σ part of the W1 surrogate of the Wasserstein distance; the paper's formula is ambiguous.
 enum class SigmaTerm {
+  kPerChannel,     ///< Σ_c |σP,c − σQ,c| (the L1 form of the per-channel Wasserstein term; default)
   kSumDifference,  ///< |(σP,L+σP,a+σP,b) − (σQ,L+σQ,a+σQ,b)| (ALGORITHMS.md's literal formula)
-  kPerChannel,     ///< Σ_c |σP,c − σQ,c|
 };
 
 std::string_view toString(SigmaTerm s);
@@ -20,7 +20,7 @@ std::string_view toString(SigmaTerm s);
 SigmaTerm sigmaTermFromString(std::string_view s);
 
 struct RadigOptions {
-  SigmaTerm sigmaTerm = SigmaTerm::kSumDifference;
+  SigmaTerm sigmaTerm = SigmaTerm::kPerChannel;
   /// Guard of every log in D = log(ω+ε) + log(δ+ε) + log(η+ε), and the floor of an initial
   /// boundary contrast (two identical atoms).
   double epsilon = 1e-4;
