@@ -25,6 +25,8 @@ struct BenchDdsArgs {
   bool reliable_sensors = false;
   double seconds = 20.0;
   double ramp_seconds = 3.0;
+  double image_hz = 30.0;
+  double cloud_hz = 10.0;
   std::optional<int> domain;
 };
 
@@ -111,6 +113,9 @@ void run(const BenchDdsArgs& args) {
   }
   options.seconds = args.seconds;
   options.reliable_sensors = args.reliable_sensors;
+  if (args.image_hz < 0 || args.cloud_hz < 0) throw std::invalid_argument("rates must be >= 0");
+  options.image_hz = args.image_hz;
+  options.cloud_hz = args.cloud_hz;
   options.ramp_step_seconds = args.ramp_seconds;
   if (args.peer) {
     const int rc = comms::runDdsBenchPeer(options, std::cin, std::cout);
@@ -140,6 +145,10 @@ void addBenchDdsCommand(CLI::App& app) {
   cmd->add_option("--seconds", args->seconds, "Duration of the main phase (s)")
       ->capture_default_str();
   cmd->add_option("--ramp-seconds", args->ramp_seconds, "Duration of each cloud-ramp step (s)")
+      ->capture_default_str();
+  cmd->add_option("--image-hz", args->image_hz, "Image rate in the main phase and the ramp (Hz)")
+      ->capture_default_str();
+  cmd->add_option("--cloud-hz", args->cloud_hz, "Cloud rate in the main phase (Hz)")
       ->capture_default_str();
   cmd->add_flag("--reliable-sensors", args->reliable_sensors,
                 "Send image and cloud reliable (keep last 1) instead of best effort");
