@@ -82,5 +82,58 @@ TEST(CdrTest, SmallImageMatchesHandComputedBuffer) {
   EXPECT_EQ(bytes, expected);
 }
 
+// An odd payload length (50 bytes): Cyclone 0.10 pads the serialized payload to a multiple of
+// 4 and records the pad count in the low bits of the encapsulation options (00 01 00 02), as
+// DDSI-RTPS 2.3 allows; the 50 payload bytes are still exactly the classic CDR ones. A reader
+// that deserialises field by field never looks at the padding (not yet checked against a real
+// ROS 2 node: rmw_cyclonedds writes options 0 and no padding).
+TEST(CdrTest, OddLengthImageIsPaddedToFourWithPadCountInOptions) {
+  useLoopbackConfigUnlessUserSet();
+  Participant participant(kDomain);
+  Reader<msg::Image> reader(participant, "rt/test/odd_image", reliableQos());
+  Writer<msg::Image> writer(participant, "rt/test/odd_image", reliableQos());
+  ASSERT_TRUE(writer.waitForReaders(1, std::chrono::seconds(10)));
+  Message<msg::Image> image;
+  image->header_.stamp_ = msg::Time{1, 2};
+  assignString(image->header_.frame_id_, "cam");
+  image->height_ = 2;
+  image->width_ = 3;
+  assignString(image->encoding_, "mono8");
+  image->step_ = 3;
+  const std::vector<std::uint8_t> pixels{1, 2, 3, 4, 5, 6};
+  assignSequence(image->data_, std::span<const std::uint8_t>(pixels));
+  writer.write(*image);
+  struct ddsi_serdata* serdata = nullptr;
+  dds_sample_info_t info{};
+  dds_return_t n = 0;
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(10);
+  while ((n = dds_takecdr(reader.handle(), &serdata, 1, &info, DDS_ANY_STATE)) == 0 &&
+         std::chrono::steady_clock::now() < deadline) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(5));
+  }
+  ASSERT_EQ(n, 1);
+  const std::uint32_t size = ddsi_serdata_size(serdata);
+  std::vector<std::uint8_t> bytes(size);
+  ddsi_serdata_to_ser(serdata, 0, size, bytes.data());
+  ddsi_serdata_unref(serdata);
+  std::vector<std::uint8_t> expected{0x00, 0x01, 0x00, 0x02};  // CDR_LE, 2 bytes of padding
+  putU32(expected, 1);
+  putU32(expected, 2);
+  putString(expected, "cam");
+  padTo4(expected);
+  putU32(expected, 2);
+  putU32(expected, 3);
+  putString(expected, "mono8");
+  expected.push_back(0);
+  padTo4(expected);
+  putU32(expected, 3);
+  putU32(expected, 6);
+  expected.insert(expected.end(), pixels.begin(), pixels.end());
+  ASSERT_EQ(expected.size(), 4u + 50u);
+  expected.push_back(0);
+  expected.push_back(0);
+  EXPECT_EQ(bytes, expected);
+}
+
 }  // namespace
 }  // namespace pats::comms
