@@ -3,6 +3,9 @@
 //   grasp-executor <domain>   answer each GraspRequest with a Plan: a rejection when
 //                             checkGraspRequest refuses it, else an (empty) proposal; exits
 //                             after <count> requests
+//   echo <domain> <count>     take <count> Images from rt/test/echo/image_in and PointCloud2s
+//                             from rt/test/echo/cloud_in (reliable) and write each back
+//                             unchanged on .../image_out and .../cloud_out
 // Prints "ready" once its endpoints exist, then one line per event.
 #include <chrono>
 #include <cstdio>
@@ -75,6 +78,28 @@ int graspExecutor(dds_domainid_t domain, int count) {
   return 0;
 }
 
+int echo(dds_domainid_t domain, int count) {
+  pc::Participant participant(domain);
+  pc::Reader<pc::msg::Image> images(participant, "rt/test/echo/image_in", pc::reliableQos());
+  pc::Writer<pc::msg::Image> images_out(participant, "rt/test/echo/image_out", pc::reliableQos());
+  pc::Reader<pc::msg::PointCloud2> clouds(participant, "rt/test/echo/cloud_in", pc::reliableQos());
+  pc::Writer<pc::msg::PointCloud2> clouds_out(participant, "rt/test/echo/cloud_out",
+                                              pc::reliableQos());
+  say("ready");
+  for (int i = 0; i < count; ++i) {
+    auto image = images.take(std::chrono::seconds(60));
+    if (!image) return 2;
+    images_out.write(**image);
+    auto cloud = clouds.take(std::chrono::seconds(60));
+    if (!cloud) return 3;
+    clouds_out.write(**cloud);
+    say("echoed " + std::to_string(i));
+  }
+  // Reliable samples still in flight must reach the test before this writer goes away.
+  std::this_thread::sleep_for(std::chrono::seconds(3));
+  return 0;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -87,6 +112,7 @@ int main(int argc, char** argv) {
     const std::string role = argv[1];
     const dds_domainid_t domain = pc::parseDomainId(argv[2]);
     if (role == "status-writer") return statusWriter(domain);
+    if (role == "echo") return echo(domain, argc > 3 ? std::atoi(argv[3]) : 1);
     if (role == "grasp-executor") return graspExecutor(domain, argc > 3 ? std::atoi(argv[3]) : 1);
     std::fprintf(stderr, "unknown role %s\n", role.c_str());
     return 64;

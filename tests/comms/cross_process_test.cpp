@@ -6,7 +6,11 @@
 #include <thread>
 
 #include "child_process.hpp"
+#include <opencv2/core.hpp>
+
 #include "pats/comms/dds_environment.hpp"
+#include "pats/comms/image_conversion.hpp"
+#include "pats/comms/point_cloud_conversion.hpp"
 #include "pats/comms/participant.hpp"
 #include "pats/comms/reader.hpp"
 #include "pats/comms/request_validation.hpp"
@@ -94,6 +98,60 @@ TEST(CrossProcessTest, ExpiredRequestIsRejectedValidOneAccepted) {
   EXPECT_EQ(viewString((*p2)->request_id_), "fresh");
   EXPECT_TRUE((*p2)->accepted_);
   EXPECT_EQ(executor.wait(20s), 0);
+}
+
+// Full-size sensor samples (921.6 kB image, 9.8 MB organized cloud) cross to another process
+// and back bit for bit, through the conversions on both ends.
+TEST(CrossProcessTest, FullSizeImageAndCloudRoundTripThroughAnotherProcess) {
+  useLoopbackConfigUnlessUserSet();
+  constexpr dds_domainid_t kDomain = 51;
+  Participant participant(kDomain);
+  Writer<msg::Image> image_out(participant, "rt/test/echo/image_in", reliableQos());
+  Reader<msg::Image> image_back(participant, "rt/test/echo/image_out", reliableQos());
+  Writer<msg::PointCloud2> cloud_out(participant, "rt/test/echo/cloud_in", reliableQos());
+  Reader<msg::PointCloud2> cloud_back(participant, "rt/test/echo/cloud_out", reliableQos());
+  ChildProcess peer({PATS_COMMS_TEST_PEER, "echo", std::to_string(kDomain), "1"});
+  ASSERT_TRUE(peer.waitForLine("ready", 20s));
+  ASSERT_TRUE(image_out.waitForReaders(1, 20s));
+  ASSERT_TRUE(cloud_out.waitForReaders(1, 20s));
+  ASSERT_TRUE(image_back.waitForWriters(1, 20s));
+  ASSERT_TRUE(cloud_back.waitForWriters(1, 20s));
+
+  cv::Mat rgb(480, 640, CV_8UC3);
+  cv::randu(rgb, cv::Scalar::all(0), cv::Scalar::all(255));
+  const auto stamp = Clock::now();
+  image_out.write(*toImageMsg(rgb, "rgb8", stamp, "camera_color_optical_frame"));
+
+  OrganizedCloud cloud;
+  cloud.width = 640;
+  cloud.height = 480;
+  for (std::uint32_t i = 0; i < cloud.width * cloud.height; ++i) {
+    cloud.xyz.push_back(0.001f * static_cast<float>(i % 640));
+    cloud.xyz.push_back(0.001f * static_cast<float>(i / 640));
+    cloud.xyz.push_back(0.5f + 1e-6f * static_cast<float>(i));
+    cloud.rgb.push_back(i & 0x00ffffffu);
+  }
+  auto cloud_msg = toPointCloud2(cloud.view(), stamp, "camera_depth_optical_frame");
+  ASSERT_EQ(cloud_msg->data_._length, 640u * 480u * 32u);
+  cloud_out.write(*cloud_msg);
+
+  auto image_echo = image_back.take(60s);
+  ASSERT_TRUE(image_echo.has_value()) << "image did not come back";
+  const cv::Mat rgb_back = toMat(**image_echo);
+  ASSERT_EQ(rgb_back.size(), rgb.size());
+  EXPECT_EQ(cv::norm(rgb_back, rgb, cv::NORM_INF), 0.0);
+  EXPECT_EQ(toTimePoint((*image_echo)->header_.stamp_),
+            std::chrono::time_point_cast<Clock::duration>(stamp));
+
+  auto cloud_echo = cloud_back.take(60s);
+  ASSERT_TRUE(cloud_echo.has_value()) << "cloud did not come back";
+  const OrganizedCloud back = fromPointCloud2(**cloud_echo);
+  EXPECT_EQ(back.width, 640u);
+  EXPECT_EQ(back.height, 480u);
+  EXPECT_EQ(back.xyz, cloud.xyz);
+  EXPECT_EQ(back.rgb, cloud.rgb);
+  EXPECT_EQ(viewString((*cloud_echo)->header_.frame_id_), "camera_depth_optical_frame");
+  EXPECT_TRUE(peer.waitForLine("echoed 0", 20s));
 }
 
 }  // namespace
