@@ -152,6 +152,7 @@ TEST(CrossProcessTest, FullSizeImageAndCloudRoundTripThroughAnotherProcess) {
   EXPECT_EQ(back.rgb, cloud.rgb);
   EXPECT_EQ(viewString((*cloud_echo)->header_.frame_id_), "camera_depth_optical_frame");
   EXPECT_TRUE(peer.waitForLine("echoed 0", 20s));
+  EXPECT_EQ(peer.wait(30s), 0);
 }
 
 }  // namespace
