@@ -31,11 +31,18 @@ int main(int argc, char** argv) {
   std::string robot_namespace(pats::comms::kDefaultRobotNamespace);
   bool loopback = false;
   pats::sim::SimDriverOptions options;
+  // Small default variation, so that different seeds give different (reproducible) trials.
+  double jitter_m = 0.005;
+  double jitter_yaw = 0.1;
   app.add_option("--scene", scene, "shipped scene: cabinet1, cabinet2, tabletop")->capture_default_str();
   app.add_option("--scene-file", scene_file, "an MJCF scene file instead of a shipped scene");
   app.add_option("--speed", options.speed, "simulated seconds per wall second (0: as fast as possible)")
       ->capture_default_str();
   app.add_option("--seed", seed, "seed of every random choice (object pose jitter)")->capture_default_str();
+  app.add_option("--jitter", jitter_m, "objects start within ± this (m) of their scene position")
+      ->capture_default_str()->check(CLI::Range(0.0, 0.03));
+  app.add_option("--jitter-yaw", jitter_yaw, "objects start turned within ± this (rad)")
+      ->capture_default_str()->check(CLI::Range(0.0, 3.2));
   app.add_option("--domain", domain, "DDS domain id (default: ROS_DOMAIN_ID or 0)");
   app.add_option("--namespace", robot_namespace, "robot namespace of pats' own topics")->capture_default_str();
   app.add_option("--camera-rate", options.camera_rate_hz, "camera frames per simulated second")
@@ -50,6 +57,8 @@ int main(int argc, char** argv) {
     if (loopback) pats::comms::useLoopbackConfigUnlessUserSet();
     pats::sim::SimulatorOptions sim_options;
     sim_options.seed = seed;
+    sim_options.object_position_jitter_m = jitter_m;
+    sim_options.object_yaw_jitter_rad = jitter_yaw;
     auto simulator = scene_file.empty() ? pats::sim::Simulator::loadScene(scene, sim_options)
                                         : std::make_unique<pats::sim::Simulator>(scene_file, sim_options);
     const pats::comms::Participant participant(pats::comms::resolveDomainId(domain));
