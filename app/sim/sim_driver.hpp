@@ -25,7 +25,8 @@ struct SimDriverOptions {
 /// publishes /joint_states, /camera/color/image_raw, /camera/color/camera_info (latched),
 /// /camera/depth/points and /gripper/state; follows /arm/joint_trajectory (an empty trajectory
 /// stops the arm) and /gripper/command (move, grasp with a force limit, stop; expired or
-/// malformed commands are rejected in /gripper/state).
+/// malformed commands are rejected in /gripper/state). A trajectory starts when it arrives
+/// (its header stamp is not used) and replaces the running one; stamps are wall-clock time.
 ///
 /// Threads: run() steps the physics and publishes joint and gripper states on the calling
 /// thread; a second thread renders and publishes camera frames; commands arrive on Cyclone's
