@@ -29,6 +29,7 @@ struct GraspRun {
   GripperState closed;
   std::optional<std::string> held_after_close;
   std::optional<std::string> held_after_lift;
+  std::optional<std::string> held_after_stop;
   double object_rise_m = 0.0;
   TrajectoryResult lift;
 };
@@ -70,6 +71,9 @@ GraspRun graspAndLift(const Eigen::Vector2d& grasp_xy) {
   run.lift = sim->trajectoryResult();
   run.held_after_lift = sim->heldObject();
   run.object_rise_m = sim->object(kObject).base_from_object.translation().z() - start_z;
+  sim->stop();  // a stop must not drop what the hand holds
+  sim->advance(kSettle);
+  run.held_after_stop = sim->heldObject();
   return run;
 }
 
@@ -82,6 +86,7 @@ TEST(Grasp, AClosedHandOnAnObjectLiftsIt) {
   EXPECT_EQ(run.lift.status, TrajectoryStatus::kSucceeded) << run.lift.message;
   EXPECT_EQ(run.held_after_lift, std::optional<std::string>(kObject));
   EXPECT_GT(run.object_rise_m, kLift - 0.01);
+  EXPECT_EQ(run.held_after_stop, std::optional<std::string>(kObject));
 }
 
 TEST(Grasp, AnEmptyCloseDoesNotLift) {
