@@ -28,7 +28,7 @@ struct BenchArgs {
   std::vector<std::string> inputs;
   std::string variant = pats::vision::variants().front().name;
   int repeat = 3;
-  int scalingImages = 8;
+  int scalingImages = 4;
   bool json = false;
   bool noPeer = false;
   float quantum = pats::vision::SegmenterOptions{}.gradientQuantum;
@@ -79,7 +79,8 @@ double timePeer(const cv::Mat& img, int repeat, double* cpuMs) {
     const double cpu0 = threadCpuMs();
     const auto t0 = std::chrono::steady_clock::now();
     gs->processImage(img, out);
-    ms.push_back(std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count());
+    ms.push_back(
+        std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count());
     cpu.push_back(threadCpuMs() - cpu0);
   }
   *cpuMs = median(cpu);
@@ -143,14 +144,16 @@ int runBench(const BenchArgs& a) {
     std::vector<double> ms, px;
     for (int i = 0; i < k; ++i) {
       cv::Mat r;
-      cv::resize(images[i], r, cv::Size(), scale, scale, scale < 1 ? cv::INTER_AREA : cv::INTER_LINEAR);
+      cv::resize(images[i], r, cv::Size(), scale, scale,
+                 scale < 1 ? cv::INTER_AREA : cv::INTER_LINEAR);
       ms.push_back(timeImage(r, options, 1, nullptr).total());
       px.push_back(static_cast<double>(r.total()));
     }
     scaling.push_back({scale, median(px), median(ms)});
   }
 
-  const char* names[6] = {"colour", "gradient", "watershed", "foundation", "clustering", "saliency"};
+  const char* names[6] = {"colour",     "gradient",   "watershed",
+                          "foundation", "clustering", "saliency"};
   const double mTotal = median(total), mPeer = median(peer);
   if (a.json) {
     nlohmann::json j;
@@ -169,23 +172,27 @@ int runBench(const BenchArgs& a) {
       j["cpu_speedup_vs_peer"] = median(cpu) > 0 ? median(peerCpu) / median(cpu) : 0;
     }
     for (const Row& r : scaling) {
-      j["scaling"].push_back({{"scale", r.scale}, {"pixels", r.pixels}, {"median_ms_total", r.ms},
+      j["scaling"].push_back({{"scale", r.scale},
+                              {"pixels", r.pixels},
+                              {"median_ms_total", r.ms},
                               {"ns_per_pixel", r.ms * 1e6 / r.pixels}});
     }
     j["peak_rss_mb"] = peakRssMb();
     std::cout << j.dump() << "\n";
   } else {
     std::cout << std::fixed << std::setprecision(2);
-    std::cout << "pats bench: " << images.size() << " images, median " << median(pixels)
-              << " px, " << median(atoms) << " atoms, variant " << a.variant
-              << ", one thread, " << a.repeat << " runs each\n";
-    for (int i = 0; i < 6; ++i) std::cout << "  " << std::setw(11) << names[i] << "  " << median(st[i]) << " ms\n";
-    std::cout << "  " << std::setw(11) << "total" << "  " << mTotal << " ms (median; thread CPU time "
-              << median(cpu) << " ms)\n";
+    std::cout << "pats bench: " << images.size() << " images, median " << median(pixels) << " px, "
+              << median(atoms) << " atoms, variant " << a.variant << ", one thread, " << a.repeat
+              << " runs each\n";
+    for (int i = 0; i < 6; ++i)
+      std::cout << "  " << std::setw(11) << names[i] << "  " << median(st[i]) << " ms\n";
+    std::cout << "  " << std::setw(11) << "total"
+              << "  " << mTotal << " ms (median; thread CPU time " << median(cpu) << " ms)\n";
     if (!a.noPeer) {
-      std::cout << "  peer Felzenszwalb (OpenCV ximgproc)  " << mPeer << " ms (CPU " << median(peerCpu)
-                << " ms)  -> pats is " << (mTotal > 0 ? mPeer / mTotal : 0) << "x faster ("
-                << (median(cpu) > 0 ? median(peerCpu) / median(cpu) : 0) << "x in CPU time)\n";
+      std::cout << "  peer Felzenszwalb (OpenCV ximgproc)  " << mPeer << " ms (CPU "
+                << median(peerCpu) << " ms)  -> pats is " << (mTotal > 0 ? mPeer / mTotal : 0)
+                << "x faster (" << (median(cpu) > 0 ? median(peerCpu) / median(cpu) : 0)
+                << "x in CPU time)\n";
     }
     std::cout << "  scaling (first " << k << " images):\n";
     for (const Row& r : scaling) {
@@ -202,7 +209,8 @@ int runBench(const BenchArgs& a) {
 void addBenchCommand(CLI::App& app) {
   auto args = std::make_shared<BenchArgs>();
   CLI::App* cmd = app.add_subcommand(
-      "bench", "Time the segmentation stages on one core against OpenCV's Felzenszwalb segmentation");
+      "bench",
+      "Time the segmentation stages on one core against OpenCV's Felzenszwalb segmentation");
   cmd->add_option("inputs", args->inputs, "Image files or folders of images")->required();
   cmd->add_option("--variant", args->variant, "PaTS variant to time");
   cmd->add_option("--repeat", args->repeat, "Runs per image (the median is kept)")

@@ -48,7 +48,8 @@ cv::Mat plotPr(const std::array<double, kThresholds>& p, const std::array<double
   char title[64];
   std::snprintf(title, sizeof title, "PR curve (mean over images), max-F %.3f", fbeta);
   cv::putText(img, title, {kMargin, 30}, cv::FONT_HERSHEY_SIMPLEX, 0.55, {0, 0, 0}, 1, cv::LINE_AA);
-  cv::putText(img, "recall", pt(0.45, 0) + cv::Point(0, 40), cv::FONT_HERSHEY_SIMPLEX, 0.5, {0, 0, 0});
+  cv::putText(img, "recall", pt(0.45, 0) + cv::Point(0, 40), cv::FONT_HERSHEY_SIMPLEX, 0.5,
+              {0, 0, 0});
   cv::putText(img, "precision", {5, kMargin - 8}, cv::FONT_HERSHEY_SIMPLEX, 0.5, {0, 0, 0});
   return img;
 }

@@ -26,8 +26,8 @@ cv::Mat contactSheet(const std::vector<std::pair<cv::Mat, cv::Mat>>& pairs) {
     if (m.channels() == 1) cv::cvtColor(m, bgr, cv::COLOR_GRAY2BGR);
     cv::Mat out;
     const double s = static_cast<double>(kSheetTileHeight) / bgr.rows;
-    cv::resize(bgr, out, cv::Size(std::max(1, static_cast<int>(bgr.cols * s)), kSheetTileHeight),
-               0, 0, cv::INTER_AREA);
+    cv::resize(bgr, out, cv::Size(std::max(1, static_cast<int>(bgr.cols * s)), kSheetTileHeight), 0,
+               0, cv::INTER_AREA);
     return out;
   };
   const cv::Mat gap(kSheetTileHeight, kSheetGap, CV_8UC3, cv::Scalar(255, 255, 255));

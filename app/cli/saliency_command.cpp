@@ -32,7 +32,9 @@ void addMapCommand(CLI::App& app, const char* name, const char* help, bool salie
       return pats::vision::renderSaliency(s.tree, s.saliency);
     };
   } else {
-    job->render = [](const pats::vision::Segmentation& s) { return pats::vision::renderUcm(s.tree); };
+    job->render = [](const pats::vision::Segmentation& s) {
+      return pats::vision::renderUcm(s.tree);
+    };
   }
   cmd->callback([job, variant, sheet, quantum] {
     job->options = pats::vision::variantByName(*variant).options;

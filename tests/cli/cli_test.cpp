@@ -77,10 +77,12 @@ class PatsCli : public ::testing::Test {
 };
 
 TEST_F(PatsCli, SaliencyWritesOneMapPerImageAtInputSize) {
-  const CliResult r = pats({"saliency", "--out", path("maps"), path("img"), "--sheet", path("sheet.png")});
+  const CliResult r =
+      pats({"saliency", "--out", path("maps"), path("img"), "--sheet", path("sheet.png")});
   ASSERT_EQ(r.code, 0) << r.err;
   for (const char* stem : {"s0", "s1"}) {
-    const cv::Mat m = cv::imread((dir_ / "maps" / (std::string(stem) + ".png")).string(), cv::IMREAD_UNCHANGED);
+    const cv::Mat m =
+        cv::imread((dir_ / "maps" / (std::string(stem) + ".png")).string(), cv::IMREAD_UNCHANGED);
     ASSERT_FALSE(m.empty()) << stem;
     EXPECT_EQ(m.type(), CV_8UC1);
     EXPECT_EQ(m.size(), cv::Size(120, 90));
@@ -117,9 +119,11 @@ TEST_F(PatsCli, UnknownVariantIsRejected) {
 
 TEST_F(PatsCli, UcmAndEvalJson) {
   ASSERT_EQ(pats({"ucm", "--out", path("u"), path("img")}).code, 0);
-  EXPECT_EQ(cv::imread((dir_ / "u" / "s0.png").string(), cv::IMREAD_GRAYSCALE).size(), cv::Size(120, 90));
+  EXPECT_EQ(cv::imread((dir_ / "u" / "s0.png").string(), cv::IMREAD_GRAYSCALE).size(),
+            cv::Size(120, 90));
   ASSERT_EQ(pats({"saliency", "--out", path("maps"), path("img")}).code, 0);
-  const CliResult r = pats({"eval", "--json", "--gt", path("gt"), "--maps", path("maps"), "--plot", path("pr.png")});
+  const CliResult r = pats(
+      {"eval", "--json", "--gt", path("gt"), "--maps", path("maps"), "--plot", path("pr.png")});
   ASSERT_EQ(r.code, 0) << r.err;
   const auto j = nlohmann::json::parse(r.out);
   EXPECT_EQ(j.at("n"), 2);
@@ -140,10 +144,12 @@ TEST_F(PatsCli, EvalReportsMissingMaps) {
 }
 
 TEST_F(PatsCli, BenchJsonHasStagesPeerAndScaling) {
-  const CliResult r = pats({"bench", "--json", "--repeat", "1", "--scaling-images", "1", path("img")});
+  const CliResult r =
+      pats({"bench", "--json", "--repeat", "1", "--scaling-images", "1", path("img")});
   ASSERT_EQ(r.code, 0) << r.err;
   const auto j = nlohmann::json::parse(r.out);
-  for (const char* k : {"colour", "gradient", "watershed", "foundation", "clustering", "saliency"}) {
+  for (const char* k :
+       {"colour", "gradient", "watershed", "foundation", "clustering", "saliency"}) {
     EXPECT_GE(j.at("median_ms").at(k).get<double>(), 0.0) << k;
   }
   EXPECT_GT(j.at("median_ms_total").get<double>(), 0.0);

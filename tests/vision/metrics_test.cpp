@@ -23,7 +23,11 @@ TEST(Metrics, EvaluateMapFindsTheBestThreshold) {
   // background pixel next, then the fourth foreground pixel.
   cv::Mat1b gt(1, 10, uchar(0)), map(1, 10, uchar(0));
   for (int i = 0; i < 4; ++i) gt(0, i) = 255;
-  map(0, 0) = 250; map(0, 1) = 240; map(0, 2) = 230; map(0, 4) = 200; map(0, 3) = 100;
+  map(0, 0) = 250;
+  map(0, 1) = 240;
+  map(0, 2) = 230;
+  map(0, 4) = 200;
+  map(0, 3) = 100;
   const ImageScores s = evaluateMap(map, gt);
   // t in (200, 230]: tp 3, fp 0, fn 1, tn 6 → Fβ = 3.9 / 4.2 (best), MCC = 18 / √(3·4·6·7)
   // t in (100, 200]: tp 3, fp 1, fn 1, tn 5 → Fβ = 3.9 / 5.2, MCC = 14 / 24
@@ -39,8 +43,10 @@ TEST(Metrics, EvaluateMapFindsTheBestThreshold) {
 }
 
 TEST(Metrics, RejectsMismatchAndEmptyGroundTruth) {
-  EXPECT_THROW(evaluateMap(cv::Mat1b(2, 2, uchar(0)), cv::Mat1b(3, 2, uchar(255))), std::invalid_argument);
-  EXPECT_THROW(evaluateMap(cv::Mat1b(2, 2, uchar(0)), cv::Mat1b(2, 2, uchar(0))), std::invalid_argument);
+  EXPECT_THROW(evaluateMap(cv::Mat1b(2, 2, uchar(0)), cv::Mat1b(3, 2, uchar(255))),
+               std::invalid_argument);
+  EXPECT_THROW(evaluateMap(cv::Mat1b(2, 2, uchar(0)), cv::Mat1b(2, 2, uchar(0))),
+               std::invalid_argument);
   EXPECT_THROW(evaluateMap(cv::Mat1b(), cv::Mat1b()), std::invalid_argument);
 }
 

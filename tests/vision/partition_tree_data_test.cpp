@@ -25,7 +25,8 @@ std::vector<fs::path> sampleImages() {
     std::vector<fs::path> files;
     for (const auto& e : fs::directory_iterator(dir)) files.push_back(e.path());
     std::sort(files.begin(), files.end());
-    for (std::size_t i = 0; i < files.size() && i < 3; ++i) out.push_back(files[i * 7 % files.size()]);
+    for (std::size_t i = 0; i < files.size() && i < 3; ++i)
+      out.push_back(files[i * 7 % files.size()]);
   }
   return out;
 }
@@ -64,7 +65,8 @@ TEST_P(RealImage, TreeInvariants) {
   const cv::Mat3f lab = toLab(img);
   std::mt19937 rng(7);
   std::vector<NodeId> probe = {t.root(), static_cast<NodeId>(t.nodeCount() - 2), 0};
-  for (int i = 0; i < 12; ++i) probe.push_back(std::uniform_int_distribution<NodeId>(n, t.nodeCount() - 1)(rng));
+  for (int i = 0; i < 12; ++i)
+    probe.push_back(std::uniform_int_distribution<NodeId>(n, t.nodeCount() - 1)(rng));
   for (NodeId node : probe) {
     const cv::Mat1b m = t.mask(node);
     ASSERT_EQ(cv::countNonZero(m), t.area(node)) << "node " << node;
@@ -130,7 +132,8 @@ INSTANTIATE_TEST_SUITE_P(Sod, RealImage, ::testing::ValuesIn(paramsOrPlaceholder
                            if (p.param.empty()) return std::string("missing_data");
                            std::string s = p.param.parent_path().parent_path().filename().string() +
                                            "_" + p.param.stem().string();
-                           for (char& c : s) if (!std::isalnum(static_cast<unsigned char>(c))) c = '_';
+                           for (char& c : s)
+                             if (!std::isalnum(static_cast<unsigned char>(c))) c = '_';
                            return s;
                          });
 

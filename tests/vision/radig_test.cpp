@@ -44,7 +44,8 @@ TEST(Radig, MergesMostSimilarRegionsFirst) {
   // D = log ω + log δ + log η of that merge, by hand: W1 = 2, A = 16 each, l = 4.
   const double omega = 4.0 * 16 * 16 / 32, delta = 2.0, eta = std::sqrt(std::sqrt(256.0)) / 4;
   const double eps = RadigOptions{}.epsilon;
-  EXPECT_NEAR(t.mergeDistance(4), std::log(omega + eps) + std::log(delta + eps) + std::log(eta + eps), 1e-9);
+  EXPECT_NEAR(t.mergeDistance(4),
+              std::log(omega + eps) + std::log(delta + eps) + std::log(eta + eps), 1e-9);
 }
 
 /// Boundary concatenation: δ is the length-weighted harmonic mean of the atomic contrasts.
@@ -57,7 +58,8 @@ TEST(Radig, ConcatenatedBoundaryUsesHarmonicMeanOfAtomicContrasts) {
     for (int x = 0; x < 8; ++x) {
       const int l = x < 4 ? 0 : (y < 4 ? 1 : 2);
       labels(y, x) = l;
-      lab(y, x) = l == 0 ? cv::Vec3f(10, 0, 0) : (l == 1 ? cv::Vec3f(40, 0, 0) : cv::Vec3f(41, 0, 0));
+      lab(y, x) =
+          l == 0 ? cv::Vec3f(10, 0, 0) : (l == 1 ? cv::Vec3f(40, 0, 0) : cv::Vec3f(41, 0, 0));
     }
   const PartitionTree t = cluster(labels, buildRegionGraph(labels, 3, lab));
   ASSERT_EQ(t.nodeCount(), 5);
@@ -67,14 +69,17 @@ TEST(Radig, ConcatenatedBoundaryUsesHarmonicMeanOfAtomicContrasts) {
   const double w1 = 31.0, delta = 8.0 / (4.0 / 30 + 4.0 / 31);
   const double omega = w1 * w1 * 32 * 32 / 64, eta = std::sqrt(32.0) / 8;
   const double eps = RadigOptions{}.epsilon;
-  EXPECT_NEAR(t.mergeDistance(4), std::log(omega + eps) + std::log(delta + eps) + std::log(eta + eps), 1e-6);
+  EXPECT_NEAR(t.mergeDistance(4),
+              std::log(omega + eps) + std::log(delta + eps) + std::log(eta + eps), 1e-6);
 }
 
 TEST(Radig, IdenticalAtomsStayFinite) {
   cv::Mat1i labels(2, 4);
   for (int x = 0; x < 4; ++x) labels(0, x) = labels(1, x) = x;
-  const PartitionTree t = cluster(labels, buildRegionGraph(labels, 4, cv::Mat3f(2, 4, cv::Vec3f(5, 5, 5))));
-  for (NodeId n = t.leafCount(); n < t.nodeCount(); ++n) EXPECT_TRUE(std::isfinite(t.mergeDistance(n)));
+  const PartitionTree t =
+      cluster(labels, buildRegionGraph(labels, 4, cv::Mat3f(2, 4, cv::Vec3f(5, 5, 5))));
+  for (NodeId n = t.leafCount(); n < t.nodeCount(); ++n)
+    EXPECT_TRUE(std::isfinite(t.mergeDistance(n)));
 }
 
 TEST(Radig, VariantsAreNamedAndDefaultFirst) {

@@ -9,7 +9,8 @@ TEST(Watershed, TwoValleysGiveTwoBasins) {
   // |x − 2| and |x − 7| valleys along a row, a ridge at x = 4/5.
   cv::Mat1f g(3, 10);
   for (int y = 0; y < 3; ++y)
-    for (int x = 0; x < 10; ++x) g(y, x) = static_cast<float>(std::min(std::abs(x - 2), std::abs(x - 7)) * 10 + y);
+    for (int x = 0; x < 10; ++x)
+      g(y, x) = static_cast<float>(std::min(std::abs(x - 2), std::abs(x - 7)) * 10 + y);
   const AtomicPartition a = watershed(g);
   ASSERT_EQ(a.count, 2);
   EXPECT_EQ(a.labels(0, 0), 0);

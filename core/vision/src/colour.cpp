@@ -15,13 +15,14 @@ namespace {
 /// from a fine table with linear interpolation (error < 1e-3 in L, a, b).
 class LabTables {
  public:
-  static constexpr int kCbrtSteps = 4096;  ///< table resolution over t in [0, kCbrtRange]
+  static constexpr int kCbrtSteps = 4096;     ///< table resolution over t in [0, kCbrtRange]
   static constexpr float kCbrtRange = 1.25f;  ///< X/Xn, Y/Yn, Z/Zn stay below 1.1 for sRGB
 
   LabTables() {
     for (int i = 0; i < 256; ++i) {
       const double c = i / 255.0;
-      linear_[i] = static_cast<float>(c <= 0.04045 ? c / 12.92 : std::pow((c + 0.055) / 1.055, 2.4));
+      linear_[i] =
+          static_cast<float>(c <= 0.04045 ? c / 12.92 : std::pow((c + 0.055) / 1.055, 2.4));
     }
     for (int i = 0; i <= kCbrtSteps + 1; ++i) {
       const double t = static_cast<double>(i) * kCbrtRange / kCbrtSteps;

@@ -20,7 +20,8 @@ double mcc(const Confusion& c) {
 }
 
 ImageScores evaluateMap(const cv::Mat1b& map, const cv::Mat1b& gt) {
-  if (map.empty() || gt.empty()) throw std::invalid_argument("evaluateMap: empty map or ground truth");
+  if (map.empty() || gt.empty())
+    throw std::invalid_argument("evaluateMap: empty map or ground truth");
   if (map.size() != gt.size()) {
     throw std::invalid_argument("evaluateMap: map " + std::to_string(map.cols) + "x" +
                                 std::to_string(map.rows) + " differs from ground truth " +
@@ -43,7 +44,8 @@ ImageScores evaluateMap(const cv::Mat1b& map, const cv::Mat1b& gt) {
     fgTotal += fgHist[t];
     bgTotal += bgHist[t];
   }
-  if (fgTotal == 0) throw std::invalid_argument("evaluateMap: ground truth has no foreground pixel");
+  if (fgTotal == 0)
+    throw std::invalid_argument("evaluateMap: ground truth has no foreground pixel");
 
   ImageScores s;
   s.mae = absErr / (static_cast<double>(map.rows) * map.cols);

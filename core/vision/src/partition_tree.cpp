@@ -90,7 +90,8 @@ void PartitionTree::computeLeafOrder() {
   leafOrder_.reserve(leafCount_);
   // Leaf counts bottom-up (children have smaller ids), then ranges top-down.
   std::vector<int> count(nodes, 1);
-  for (NodeId n = leafCount_; n < nodes; ++n) count[n] = count[children_[n][0]] + count[children_[n][1]];
+  for (NodeId n = leafCount_; n < nodes; ++n)
+    count[n] = count[children_[n][0]] + count[children_[n][1]];
   leafBegin_[root()] = 0;
   for (NodeId n = nodes - 1; n >= leafCount_; --n) {
     const auto [a, b] = children_[n];
@@ -108,14 +109,16 @@ void PartitionTree::computeLeafOrder() {
 std::vector<LeafInfo> PartitionTree::leafInfoFromLabels(const cv::Mat1i& labels, int leafCount,
                                                         const cv::Mat& lab) {
   if (!lab.empty() && (lab.size() != labels.size() || lab.type() != CV_32FC3)) {
-    throw std::invalid_argument("leafInfoFromLabels: Lab image must be CV_32FC3 of the labels' size");
+    throw std::invalid_argument(
+        "leafInfoFromLabels: Lab image must be CV_32FC3 of the labels' size");
   }
   std::vector<LeafInfo> out(leafCount);
   std::vector<cv::Point> lo(leafCount, {labels.cols, labels.rows}), hi(leafCount, {-1, -1});
   for (int y = 0; y < labels.rows; ++y) {
     for (int x = 0; x < labels.cols; ++x) {
       const int l = labels(y, x);
-      if (l < 0 || l >= leafCount) throw std::invalid_argument("leafInfoFromLabels: label out of range");
+      if (l < 0 || l >= leafCount)
+        throw std::invalid_argument("leafInfoFromLabels: label out of range");
       LeafInfo& s = out[l];
       s.area += 1;
       s.border += (x == 0) + (x == labels.cols - 1) + (y == 0) + (y == labels.rows - 1);

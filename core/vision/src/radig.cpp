@@ -148,8 +148,7 @@ inline float w1Of(const Shape& p, const Shape& q, SigmaTerm sigmaTerm) {
 
 class Clusterer {
  public:
-  Clusterer(RegionGraph& g, const RadigOptions& o)
-      : options_(o), heap_(2 * g.leaves.size() - 1) {
+  Clusterer(RegionGraph& g, const RadigOptions& o) : options_(o), heap_(2 * g.leaves.size() - 1) {
     const int n = static_cast<int>(g.leaves.size());
     clusters_.resize(static_cast<std::size_t>(2 * n - 1));
     shapes_.resize(clusters_.size());

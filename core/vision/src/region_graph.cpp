@@ -106,7 +106,8 @@ RegionGraph buildRegionGraph(const cv::Mat1i& labels, int count, const cv::Mat3f
     for (int k = 0; k < 3; ++k) {
       const double mean = s.sum[k] / s.area;
       s.stats.mean[k] = static_cast<float>(mean);
-      s.stats.sigma[k] = static_cast<float>(std::sqrt(std::max(0.0, s.sumSq[k] / s.area - mean * mean)));
+      s.stats.sigma[k] =
+          static_cast<float>(std::sqrt(std::max(0.0, s.sumSq[k] / s.area - mean * mean)));
     }
   }
   return g;

@@ -10,16 +10,21 @@ namespace pats::vision {
 
 std::string_view toString(Contrast c) {
   switch (c) {
-    case Contrast::kExpGamma: return "exp-gamma";
-    case Contrast::kExp: return "exp";
-    case Contrast::kShifted: return "shifted";
-    case Contrast::kAltitude: return "altitude";
+    case Contrast::kExpGamma:
+      return "exp-gamma";
+    case Contrast::kExp:
+      return "exp";
+    case Contrast::kShifted:
+      return "shifted";
+    case Contrast::kAltitude:
+      return "altitude";
   }
   return "?";
 }
 
 Contrast contrastFromString(std::string_view s) {
-  for (Contrast c : {Contrast::kExpGamma, Contrast::kExp, Contrast::kShifted, Contrast::kAltitude}) {
+  for (Contrast c :
+       {Contrast::kExpGamma, Contrast::kExp, Contrast::kShifted, Contrast::kAltitude}) {
     if (toString(c) == s) return c;
   }
   throw std::invalid_argument("unknown contrast '" + std::string(s) +
@@ -42,10 +47,14 @@ Saliency computeSaliency(const PartitionTree& tree, const SaliencyOptions& optio
   }
   auto contrastOf = [&](NodeId parent) {
     switch (options.contrast) {
-      case Contrast::kExpGamma: return std::exp(options.gamma * tree.mergeDistance(parent));
-      case Contrast::kExp: return std::exp(tree.mergeDistance(parent));
-      case Contrast::kShifted: return tree.mergeDistance(parent) - minD;
-      case Contrast::kAltitude: return tree.altitude(parent) - minAlt;
+      case Contrast::kExpGamma:
+        return std::exp(options.gamma * tree.mergeDistance(parent));
+      case Contrast::kExp:
+        return std::exp(tree.mergeDistance(parent));
+      case Contrast::kShifted:
+        return tree.mergeDistance(parent) - minD;
+      case Contrast::kAltitude:
+        return tree.altitude(parent) - minAlt;
     }
     return 0.0;
   };

@@ -24,7 +24,8 @@ double msSince(Clock::time_point& t) {
 std::vector<Variant> makeVariants() {
   std::vector<Variant> out;
   for (SigmaTerm sigma : {SigmaTerm::kPerChannel, SigmaTerm::kSumDifference}) {
-    for (Contrast c : {Contrast::kExpGamma, Contrast::kExp, Contrast::kShifted, Contrast::kAltitude}) {
+    for (Contrast c :
+         {Contrast::kExpGamma, Contrast::kExp, Contrast::kShifted, Contrast::kAltitude}) {
       Variant v;
       v.name = std::string(toString(c));
       if (sigma != SigmaTerm::kPerChannel) {
@@ -65,10 +66,17 @@ cv::Mat toBgr8(const cv::Mat& image) {
   }
   cv::Mat bgr;
   switch (img.channels()) {
-    case 1: cv::cvtColor(img, bgr, cv::COLOR_GRAY2BGR); break;
-    case 3: bgr = img; break;
-    case 4: cv::cvtColor(img, bgr, cv::COLOR_BGRA2BGR); break;
-    default: throw std::invalid_argument("unsupported channel count " + std::to_string(img.channels()));
+    case 1:
+      cv::cvtColor(img, bgr, cv::COLOR_GRAY2BGR);
+      break;
+    case 3:
+      bgr = img;
+      break;
+    case 4:
+      cv::cvtColor(img, bgr, cv::COLOR_BGRA2BGR);
+      break;
+    default:
+      throw std::invalid_argument("unsupported channel count " + std::to_string(img.channels()));
   }
   return bgr;
 }

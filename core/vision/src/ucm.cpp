@@ -37,7 +37,8 @@ cv::Mat1b renderUcm(const PartitionTree& tree) {
     uchar* o = out.ptr<uchar>(y);
     for (int x = 0; x < labels.cols; ++x) {
       uchar v = 0;
-      if (x + 1 < labels.cols && row[x + 1] != row[x]) v = std::max(v, strength(row[x], row[x + 1]));
+      if (x + 1 < labels.cols && row[x + 1] != row[x])
+        v = std::max(v, strength(row[x], row[x + 1]));
       if (down && down[x] != row[x]) v = std::max(v, strength(row[x], down[x]));
       o[x] = v;
     }

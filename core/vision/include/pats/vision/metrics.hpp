@@ -21,9 +21,9 @@ double mcc(const Confusion& c);  ///< 0 when a marginal is empty
 
 /// Scores of one map against its ground truth (gt >= 128 is foreground).
 struct ImageScores {
-  double bestFBeta = 0;  ///< maximum over the 256 thresholds
-  double bestMcc = 0;    ///< maximum over the 256 thresholds (separately)
-  double mae = 0;        ///< mean |map/255 − gt/255|
+  double bestFBeta = 0;                         ///< maximum over the 256 thresholds
+  double bestMcc = 0;                           ///< maximum over the 256 thresholds (separately)
+  double mae = 0;                               ///< mean |map/255 − gt/255|
   std::array<double, kThresholds> precision{};  ///< per threshold (1 when nothing is predicted)
   std::array<double, kThresholds> recall{};
 };

@@ -26,9 +26,9 @@ struct LabStats {
 
 /// What the tree needs to know about each leaf; computed by the tree foundation scan.
 struct LeafInfo {
-  double area = 0;         ///< pixels
-  double border = 0;       ///< pixel edges on the image border (B of the PaTS paper)
-  cv::Rect box;            ///< bounding box in pixels
+  double area = 0;    ///< pixels
+  double border = 0;  ///< pixel edges on the image border (B of the PaTS paper)
+  cv::Rect box;       ///< bounding box in pixels
   LabStats stats;
   /// Raw sums (Σx, Σx² per channel) so inner nodes pool exactly; zero when not known.
   std::array<double, 3> sum{};
@@ -70,10 +70,10 @@ class PartitionTree {
   /// Leaf containing pixel column u, row v; kNoNode outside the image.
   NodeId leafAt(int u, int v) const;
 
-  NodeId parent(NodeId n) const { return parent_[n]; }  ///< kNoNode for the root
+  NodeId parent(NodeId n) const { return parent_[n]; }                     ///< kNoNode for the root
   std::array<NodeId, 2> children(NodeId n) const { return children_[n]; }  ///< kNoNode for leaves
-  NodeId sibling(NodeId n) const;                    ///< kNoNode for the root
-  double area(NodeId n) const { return area_[n]; }  ///< pixels
+  NodeId sibling(NodeId n) const;                                          ///< kNoNode for the root
+  double area(NodeId n) const { return area_[n]; }                         ///< pixels
   double borderLength(NodeId n) const { return border_[n]; }  ///< pixel edges on the image border
   /// D at which the node's children merged; 0 for leaves (use isLeaf()).
   double mergeDistance(NodeId n) const { return distance_[n]; }

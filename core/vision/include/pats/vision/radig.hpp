@@ -1,6 +1,7 @@
 #pragma once
 /// \file
-/// \brief RaDiG agglomerative clustering (Klein, Schulz, Cremers, ACCV 2016; ALGORITHMS.md §1.5–1.7).
+/// \brief RaDiG agglomerative clustering (Klein, Schulz, Cremers, ACCV 2016; ALGORITHMS.md
+/// §1.5–1.7).
 
 #include <string_view>
 
@@ -11,7 +12,7 @@ namespace pats::vision {
 
 /// The σ part of the W1 surrogate of the Wasserstein distance; the paper's formula is ambiguous.
 enum class SigmaTerm {
-  kPerChannel,     ///< Σ_c |σP,c − σQ,c| (the L1 form of the per-channel Wasserstein term; default)
+  kPerChannel,  ///< Σ_c |σP,c − σQ,c| (the L1 form of the per-channel Wasserstein term; default)
   kSumDifference,  ///< |(σP,L+σP,a+σP,b) − (σQ,L+σQ,a+σQ,b)| (ALGORITHMS.md's literal formula)
 };
 

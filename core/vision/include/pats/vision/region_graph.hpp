@@ -27,7 +27,7 @@ struct Boundary {
 
 /// The region adjacency graph of an atomic partition. Planar; mean degree < 6.
 struct RegionGraph {
-  std::vector<LeafInfo> leaves;     ///< per atomic segment
+  std::vector<LeafInfo> leaves;      ///< per atomic segment
   std::vector<Boundary> boundaries;  ///< each adjacent pair once, a < b, in scan order
 };
 

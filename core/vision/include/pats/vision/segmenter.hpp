@@ -25,7 +25,9 @@ struct SegmenterOptions {
 /// Wall-clock milliseconds per stage of one segment() call.
 struct StageTimings {
   double colour = 0, gradient = 0, watershed = 0, foundation = 0, clustering = 0, saliency = 0;
-  double total() const { return colour + gradient + watershed + foundation + clustering + saliency; }
+  double total() const {
+    return colour + gradient + watershed + foundation + clustering + saliency;
+  }
 };
 
 struct Segmentation {
