@@ -77,7 +77,8 @@ TEST(GraspPlanner, SideGraspOnAFrontFace) {
   EXPECT_NEAR(g.graspPoint.z(), 0.7, 0.003);
   EXPECT_NEAR(g.heightAboveBottom, 0.05, 0.004);
   EXPECT_NEAR(g.normal.z(), -1.0, 1e-3);
-  EXPECT_NEAR(g.preGraspPoint.z(), 0.7 - 0.12, 0.004);
+  EXPECT_NEAR(g.tcpPose.translation().z(), 0.7 + GraspParams{}.graspDepth, 0.004);  // jaws around it
+  EXPECT_NEAR(g.preGraspPoint.z(), 0.7 + GraspParams{}.graspDepth - 0.12, 0.004);
 }
 
 TEST(GraspPlanner, TooWideObjectIsRejectedWithTheReason) {

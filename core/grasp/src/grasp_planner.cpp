@@ -243,7 +243,9 @@ Outcome<GraspProposal> GraspPlanner::planGrasp(const OrganizedCloud& cloud, cons
     tcp -= depth * plane.normal;
     proposal.tcpHeightAboveBottom = proposal.heightAboveBottom - depth * plane.normal.dot(up);
   } else {
-    proposal.tcpHeightAboveBottom = proposal.heightAboveBottom;
+    // The jaws reach around the object: the TCP goes graspDepth past the surface, horizontally.
+    tcp -= p.graspDepth * plane.normal;
+    proposal.tcpHeightAboveBottom = proposal.heightAboveBottom - p.graspDepth * plane.normal.dot(up);
   }
   const Eigen::Vector3d z = -plane.normal;
   const Eigen::Vector3d y = (proposal.closingAxis - proposal.closingAxis.dot(z) * z).normalized();

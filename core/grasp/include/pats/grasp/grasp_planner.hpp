@@ -35,7 +35,7 @@ struct GraspParams {
   double minGraspWidth = 0.005;            ///< m, thinner objects cannot be held
   double sideSlabHalfHeight = 0.01;        ///< m, side grasp: points within ± this of the grasp height
   double fingerDepth = 0.04;               ///< m, side grasp: jaws reach this far behind the surface
-  double graspDepth = 0.02;                ///< m, top grasp: TCP this far below the top surface
+  double graspDepth = 0.02;                ///< m, TCP this far past the grasp surface (into the jaws)
   double floorClearance = 0.01;            ///< m, the TCP stays this far above the object's bottom
   double approachDistance = 0.12;          ///< m, straight approach along the normal
   int refinementPasses = 1;                ///< re-fits at the centred grasp point
@@ -58,7 +58,7 @@ struct GraspProposal {
   double heightAboveBottom = 0.0;
   double tcpHeightAboveBottom = 0.0;  ///< m, TCP target above the object's lowest point
   /// TCP target pose: z = approach direction (−normal), y = closing axis, origin at the TCP target
-  /// (graspPoint, or graspDepth below it for a top grasp).
+  /// (graspDepth past graspPoint along z; less for a top grasp on a flat object).
   Eigen::Isometry3d tcpPose = Eigen::Isometry3d::Identity();
   Eigen::Vector3d preGraspPoint = Eigen::Vector3d::Zero();  ///< TCP target + approachDistance·normal
   double normalToUpAngle = 0.0;    ///< rad, angle between normal and −gravity
