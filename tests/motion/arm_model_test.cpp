@@ -30,6 +30,11 @@ TEST(ArmModel, PandaHasTheOfficialLimits) {
   // link0..link7, hand, two fingers carry collision meshes.
   EXPECT_EQ(model->collisionLinks().size(), 11u);
   EXPECT_GE(model->disabledPairs().size(), 30u);
+  // The SRDF's named arm states (the hand's "open"/"close" do not set the arm's joints).
+  ASSERT_EQ(model->namedStates().count("ready"), 1u);
+  EXPECT_TRUE(model->namedStates().at("ready").isApprox(test::pandaReady()));
+  EXPECT_EQ(model->namedStates().count("open"), 0u);
+  EXPECT_EQ(model->namedStates().size(), 3u);  // ready, extended, transport
 }
 
 TEST(ArmModel, PandaForwardKinematicsAtReady) {

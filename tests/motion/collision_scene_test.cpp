@@ -55,7 +55,11 @@ TEST(CollisionScene, BoxAndCloudObstacles) {
   EXPECT_FALSE(scene.inCollision(q));
   // Untouched target points far away stay obstacles.
   EXPECT_GT(scene.setEnvironmentCloud(cloud, tcp + Eigen::Vector3d(0.0, 0.0, 1.0), params), 0u);
-  EXPECT_TRUE(scene.inCollision(q));
+  EXPECT_TRUE(scene.inCollision(q, &report));
+  EXPECT_EQ(report.second, "target object");
+  // Once held, the target is carried along and no longer an obstacle.
+  scene.setTargetIgnored(true);
+  EXPECT_FALSE(scene.inCollision(q));
 }
 
 }  // namespace

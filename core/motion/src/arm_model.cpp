@@ -103,6 +103,36 @@ std::vector<std::pair<std::string, std::string>> srdfDisabledPairs(const std::st
   return pairs;
 }
 
+// SRDF group states as joint name → value maps, by state name.
+std::map<std::string, std::map<std::string, double>> srdfGroupStates(const std::string& path) {
+  std::string text = readFile(path, "SRDF");
+  text = std::regex_replace(text, std::regex("<!--[\\s\\S]*?-->"), "");
+  std::map<std::string, std::map<std::string, double>> states;
+  const std::regex state("<group_state([^>]*)>([\\s\\S]*?)</group_state>");
+  const std::regex name("name\\s*=\\s*\"([^\"]*)\"");
+  const std::regex joint("<joint([^>]*)/>");
+  const std::regex value("value\\s*=\\s*\"([^\"]*)\"");
+  for (auto it = std::sregex_iterator(text.begin(), text.end(), state); it != std::sregex_iterator(); ++it) {
+    const std::string attributes = (*it)[1];
+    const std::string body = (*it)[2];
+    std::smatch n;
+    if (!std::regex_search(attributes, n, name)) continue;
+    auto& joints = states[n[1]];
+    for (auto j = std::sregex_iterator(body.begin(), body.end(), joint); j != std::sregex_iterator(); ++j) {
+      const std::string ja = (*j)[1];
+      std::smatch jn, jv;
+      if (std::regex_search(ja, jn, name) && std::regex_search(ja, jv, value)) {
+        try {
+          joints[jn[1]] = std::stod(jv[1]);
+        } catch (const std::exception&) {
+          throw MotionError("SRDF '" + path + "': group state '" + std::string(n[1]) + "' has a bad value");
+        }
+      }
+    }
+  }
+  return states;
+}
+
 Eigen::Isometry3d toEigen(const urdf::Pose& pose) {
   double x, y, z, w;
   pose.rotation.getQuaternion(x, y, z, w);
@@ -288,8 +318,19 @@ std::shared_ptr<const ArmModel> ArmModel::load(const ArmModelConfig& config) {
   };
   for (const auto& l : model->links_)
     if (!l.parentWithGeometry.empty()) addPair(l.name, l.parentWithGeometry);
-  if (!config.srdfPath.empty())
+  if (!config.srdfPath.empty()) {
     for (const auto& [a, b] : srdfDisabledPairs(config.srdfPath)) addPair(a, b);
+    for (const auto& [stateName, joints] : srdfGroupStates(config.srdfPath)) {
+      Eigen::VectorXd q(model->dof());
+      bool complete = true;
+      for (int i = 0; i < model->dof() && complete; ++i) {
+        const auto it = joints.find(model->limits_[static_cast<std::size_t>(i)].name);
+        complete = it != joints.end();
+        if (complete) q[i] = it->second;
+      }
+      if (complete) model->named_[stateName] = q;
+    }
+  }
   model->disabled_.assign(disabled.begin(), disabled.end());
   return model;
 }

@@ -90,40 +90,47 @@ CollisionScene::~CollisionScene() = default;
 
 std::size_t CollisionScene::enabledSelfPairs() const { return impl_->selfPairs.size(); }
 
+namespace {
+constexpr const char* kEnvironmentName = "environment";
+constexpr const char* kTargetName = "target object";
+}  // namespace
+
 std::size_t CollisionScene::setEnvironmentCloud(const EnvironmentCloud& cloud,
                                                 const Eigen::Vector3d& graspPoint,
                                                 const EnvironmentParams& params) {
-  // Drop the previous octree (boxes stay).
+  // Drop the previous octrees (boxes stay).
   for (std::size_t i = 0; i < impl_->environment.size();) {
-    if (impl_->environmentNames[i] == "environment") {
+    if (impl_->environmentNames[i] == kEnvironmentName || impl_->environmentNames[i] == kTargetName) {
       impl_->environment.erase(impl_->environment.begin() + static_cast<std::ptrdiff_t>(i));
       impl_->environmentNames.erase(impl_->environmentNames.begin() + static_cast<std::ptrdiff_t>(i));
     } else {
       ++i;
     }
   }
-  auto tree = std::make_shared<octomap::OcTree>(params.resolution);
-  octomap::KeySet keys;
+  auto scenery = std::make_shared<octomap::OcTree>(params.resolution);
+  auto target = std::make_shared<octomap::OcTree>(params.resolution);
+  octomap::KeySet sceneryKeys, targetKeys;
   for (std::size_t i = 0; i < cloud.points.size(); ++i) {
     const Eigen::Vector3d& p = cloud.points[i];
     if (!p.allFinite() || p.norm() > params.maxRange || p.norm() < params.baseClearanceRadius) continue;
     const bool isTarget = i < cloud.target.size() && cloud.target[i];
     if (isTarget && (p - graspPoint).norm() < params.targetContactRadius) continue;
     octomap::OcTreeKey key;
-    if (tree->coordToKeyChecked(octomap::point3d(static_cast<float>(p.x()), static_cast<float>(p.y()),
-                                                 static_cast<float>(p.z())),
-                                key))
-      keys.insert(key);
+    const octomap::point3d point(static_cast<float>(p.x()), static_cast<float>(p.y()), static_cast<float>(p.z()));
+    if (scenery->coordToKeyChecked(point, key)) (isTarget ? targetKeys : sceneryKeys).insert(key);
   }
-  for (const auto& key : keys) tree->updateNode(key, true, true);
-  tree->updateInnerOccupancy();
-  if (keys.empty()) return 0;
-  auto geometry = std::make_shared<fcl::OcTreed>(tree);
-  auto object = std::make_unique<fcl::CollisionObjectd>(geometry);
-  object->computeAABB();
-  impl_->environment.push_back(std::move(object));
-  impl_->environmentNames.emplace_back("environment");
-  return keys.size();
+  auto add = [&](const std::shared_ptr<octomap::OcTree>& tree, const octomap::KeySet& keys, const char* name) {
+    if (keys.empty()) return;
+    for (const auto& key : keys) tree->updateNode(key, true, true);
+    tree->updateInnerOccupancy();
+    auto object = std::make_unique<fcl::CollisionObjectd>(std::make_shared<fcl::OcTreed>(tree));
+    object->computeAABB();
+    impl_->environment.push_back(std::move(object));
+    impl_->environmentNames.emplace_back(name);
+  };
+  add(scenery, sceneryKeys, kEnvironmentName);
+  add(target, targetKeys, kTargetName);
+  return sceneryKeys.size() + targetKeys.size();
 }
 
 void CollisionScene::addBox(const Eigen::Vector3d& size, const Eigen::Isometry3d& pose) {
@@ -171,6 +178,7 @@ bool CollisionScene::checkEnvironment(CollisionReport* report) {
     if (!impl_->links[i].movable) continue;
     for (const auto& a : impl_->links[i].objects) {
       for (std::size_t e = 0; e < impl_->environment.size(); ++e) {
+        if (targetIgnored_ && impl_->environmentNames[e] == kTargetName) continue;
         if (collide(*a, *impl_->environment[e])) {
           if (report) *report = {true, names[i].name, impl_->environmentNames[e]};
           return true;

@@ -202,7 +202,14 @@ Outcome<GraspMotionPlan> MotionPlanner::planGrasp(const GraspMotionRequest& requ
       }
       Eigen::Isometry3d lifted = grasp;
       lifted.translation() += request.liftDistance * request.liftDirection.normalized();
+      // The lift carries the object: its own points are no obstacle then.
+      const bool wasIgnored = scene_.targetIgnored();
+      scene_.setTargetIgnored(true);
       auto lift = planCartesianLine(approach->waypoints.back(), lifted, "the lift");
+      const std::string liftCheck = lift ? checkPathFine(lift.value(), &report) : std::string();
+      scene_.setTargetIgnored(wasIgnored);
+      if (lift && !liftCheck.empty())
+        lift = reject(RejectionCode::PathInvalid, "fine re-check of the lift failed at state " + liftCheck + " (" + report.describe() + ")");
       if (!lift) {
         last = lift.rejection();
         continue;
@@ -213,7 +220,7 @@ Outcome<GraspMotionPlan> MotionPlanner::planGrasp(const GraspMotionRequest& requ
         continue;
       }
       bool fine = true;
-      for (const JointPath* p : {&transit.value(), &approach.value(), &lift.value()}) {
+      for (const JointPath* p : {&transit.value(), &approach.value()}) {
         const std::string bad = checkPathFine(*p, &report);
         if (!bad.empty()) {
           last = reject(RejectionCode::PathInvalid, "fine re-check failed at state " + bad + " (" + report.describe() + ")");

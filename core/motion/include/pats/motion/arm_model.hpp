@@ -83,6 +83,9 @@ class ArmModel {
     return disabled_;
   }
 
+  /// \brief SRDF `group_state`s that set every chain joint (e.g. the Panda's "ready"), by name.
+  [[nodiscard]] const std::map<std::string, Eigen::VectorXd>& namedStates() const { return named_; }
+
   /// \brief True when q has dof() finite entries inside [lower − tol, upper + tol].
   [[nodiscard]] bool withinLimits(const Eigen::VectorXd& q, double tolerance = 1e-9) const;
   /// \brief q clamped into the limits.
@@ -110,6 +113,7 @@ class ArmModel {
   std::vector<JointLimit> limits_;
   std::vector<CollisionLink> links_;
   std::vector<std::pair<std::string, std::string>> disabled_;
+  std::map<std::string, Eigen::VectorXd> named_;
   std::unique_ptr<KDL::Chain> chain_;
 };
 

@@ -45,15 +45,20 @@ class CollisionScene {
   CollisionScene(const CollisionScene&) = delete;
   CollisionScene& operator=(const CollisionScene&) = delete;
 
-  /// \brief Replaces the environment octree: occupied voxels from `cloud` (base frame), minus the
+  /// \brief Replaces the environment octrees: occupied voxels from `cloud` (base frame), minus the
   /// target points within params.targetContactRadius of `graspPoint` (where the fingers touch it).
-  /// Returns the number of occupied voxels.
+  /// The target's remaining points form a second octree ("target object") that
+  /// setTargetIgnored(true) switches off once the object is held (the lift carries it).
+  /// Returns the number of occupied voxels (both octrees).
   std::size_t setEnvironmentCloud(const EnvironmentCloud& cloud, const Eigen::Vector3d& graspPoint,
                                   const EnvironmentParams& params = {});
   /// \brief Adds a box obstacle (edges in m) at `pose` (base frame, box centre).
   void addBox(const Eigen::Vector3d& size, const Eigen::Isometry3d& pose);
   /// \brief Removes every environment object.
   void clearEnvironment();
+  /// \brief While true, the "target object" octree is not an obstacle (the hand holds it).
+  void setTargetIgnored(bool ignored) { targetIgnored_ = ignored; }
+  [[nodiscard]] bool targetIgnored() const { return targetIgnored_; }
 
   /// \brief True when q is in collision (self or environment); `report` names the first pair.
   bool inCollision(const Eigen::VectorXd& q, CollisionReport* report = nullptr);
@@ -72,6 +77,7 @@ class CollisionScene {
 
   std::shared_ptr<const ArmModel> model_;
   std::unique_ptr<Impl> impl_;
+  bool targetIgnored_ = false;
 };
 
 }  // namespace pats::motion
