@@ -29,10 +29,13 @@ namespace {
 
 // Offline robot placement (no robot base frame in a stored cloud): the base stands on the
 // dominant support plane, its z axis against gravity, its x axis along the camera's viewing
-// direction projected onto the table, at `baseForward` metres ahead of the point below the camera
-// (and `baseLateral` to its left): a camera above and behind the arm, looking at the table.
-constexpr double kDefaultBaseForward = 0.25;  // m
-constexpr double kDefaultBaseLateral = 0.0;   // m
+// direction projected onto the table, `baseForward` metres ahead of the point below the camera
+// and `baseLateral` to its left: a camera above and behind the arm, looking over its right
+// shoulder at the table. The lateral offset lets side grasps (which approach from the camera's
+// side) come in across the arm's workspace instead of from right next to its base; on the mOSD
+// scenes the objects then lie 0.3–0.6 m from the base.
+constexpr double kDefaultBaseForward = 0.20;  // m
+constexpr double kDefaultBaseLateral = 0.35;  // m
 constexpr double kLiftDistance = 0.10;        // m, straight lift after closing the hand
 constexpr int kExitRejected = 1;
 constexpr double kCentimetres = 100.0;
