@@ -441,6 +441,7 @@ DdsBenchReport runDdsBench(const DdsBenchOptions& options,
     if (s == kImage) report.image_p99_ms = t.p99_ms;
     report.topics.push_back(t);
   }
+  bool ramp_unbroken = true;
   for (std::size_t i = 0; i < options.ramp_hz.size(); ++i) {
     const auto phase = static_cast<std::uint32_t>(i + 1);
     DdsRampStep step;
@@ -457,7 +458,13 @@ DdsBenchReport runDdsBench(const DdsBenchOptions& options,
                      static_cast<double>(step.received) >=
                          options.sustained_fraction * static_cast<double>(step.sent) &&
                      step.sent_hz >= kWriterKeptPace * step.target_hz && step.p99_ms < period_ms;
-    if (step.sustained) report.cloud_max_hz = std::max(report.cloud_max_hz, step.target_hz);
+    // Conservative: a rate counts only if every lower ramp rate was sustained too, so one
+    // lucky quiet moment on a busy machine does not report a rate the link cannot hold.
+    if (step.sustained && ramp_unbroken) {
+      report.cloud_max_hz = std::max(report.cloud_max_hz, step.target_hz);
+    } else {
+      ramp_unbroken = false;
+    }
     report.ramp.push_back(step);
   }
   return report;

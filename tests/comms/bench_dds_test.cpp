@@ -37,6 +37,12 @@ TEST(BenchDdsTest, ShortRunReportsEveryStream) {
   EXPECT_EQ(j["topics"][0]["sample_bytes"], 640 * 480 * 3);
   EXPECT_EQ(j["topics"][1]["sample_bytes"], 640 * 480 * 32);
   EXPECT_EQ(j["cloud_ramp"].size(), 6u);
+  double expected_max = 0;
+  for (const auto& step : j["cloud_ramp"]) {
+    if (!step["sustained"].get<bool>()) break;
+    expected_max = step["target_hz"].get<double>();
+  }
+  EXPECT_EQ(j["cloud_max_hz"].get<double>(), expected_max);
   EXPECT_EQ(j["config"], "loopback");
 }
 

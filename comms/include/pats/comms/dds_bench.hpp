@@ -72,7 +72,8 @@ struct DdsRampStep {
 struct DdsBenchReport {
   std::vector<DdsTopicReport> topics;  ///< image, cloud, grasp_request, command
   std::vector<DdsRampStep> ramp;
-  double cloud_max_hz = 0;             ///< highest sustained ramp rate (0 if none)
+  /// Highest ramp rate sustained with every lower ramp rate sustained too (0 if none).
+  double cloud_max_hz = 0;
   /// Samples lost on the reliable keep-all streams (requests, commands), where every sample must
   /// arrive; includes writes refused after the QoS max blocking time. Keep-last-1 streams lose
   /// superseded samples by design and are reported per topic only.
