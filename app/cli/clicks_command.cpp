@@ -35,7 +35,9 @@ struct ClicksArgs {
   std::string images, gt, csv, variant;
   std::vector<std::string> pcds;
   bool json = false;
+  bool noGrabCut = false;
   int maxClicks = session::kDefaultMaxClicks;
+  int planClicks = session::kDefaultMaxPlanClicks;
   int limit = 0;
 };
 
@@ -148,6 +150,7 @@ int runClicks(const ClicksArgs& a) {
       a.variant.empty() ? vision::SegmenterOptions{} : vision::variantByName(a.variant).options;
   session::ClickOptions clickOptions;
   clickOptions.maxClicks = a.maxClicks;
+  clickOptions.maxPlanClicks = a.planClicks;
   const session::SimulatedOperator op(clickOptions);
 
   std::vector<std::string> errors;
@@ -173,9 +176,10 @@ int runClicks(const ClicksArgs& a) {
       const auto snapshot =
           session::makeSnapshot(0, scene->image, std::move(seg.tree), std::move(seg.saliency));
       for (const auto& [name, truth] : scene->objects) {
-        Row row{name, op.onPats(snapshot, truth), op.onGrabCut(scene->image, truth)};
+        Row row{name, op.onPats(snapshot, truth),
+                a.noGrabCut ? ClickTrace{} : op.onGrabCut(scene->image, truth)};
         patsTraces.push_back(row.pats);
-        grabcutTraces.push_back(row.grabcut);
+        if (!a.noGrabCut) grabcutTraces.push_back(row.grabcut);
         rows.push_back(std::move(row));
       }
     } catch (const std::exception& e) {
@@ -186,7 +190,9 @@ int runClicks(const ClicksArgs& a) {
   const ClickSummary p = session::summarize(patsTraces, a.maxClicks);
   const ClickSummary g = session::summarize(grabcutTraces, a.maxClicks);
   if (a.json) {
-    const nlohmann::ordered_json j{{"n", p.n}, {"pats", toJson(p)}, {"grabcut", toJson(g)}};
+    const nlohmann::ordered_json j{{"n", p.n},
+                                   {"pats", toJson(p)},
+                                   {"grabcut", a.noGrabCut ? nlohmann::ordered_json() : toJson(g)}};
     std::cout << j.dump() << "\n";
   } else {
     printTable(p, g, a.maxClicks);
@@ -221,8 +227,13 @@ void addClicksCommand(CLI::App& app) {
       ->check(CLI::ExistingFile);
   cmd->add_flag("--json", args->json,
                 "Print {\"n\", \"pats\": {iou1, share1_85, noc85, noc90}, \"grabcut\": {...}}");
+  cmd->add_flag("--no-grabcut", args->noGrabCut,
+                "Skip the GrabCut peer (quick runs; its column and JSON entry are empty)");
   cmd->add_option("--max-clicks", args->maxClicks, "Click cap of NoC (the protocol's is 20)")
       ->check(CLI::Range(1, 1000));
+  cmd->add_option("--plan-clicks", args->planClicks,
+                  "Longest PaTS refinement plan (a tap plus presses of down) the operator tries")
+      ->check(CLI::Range(1, 100));
   cmd->add_option("--limit", args->limit, "Use only the first N inputs (images, then clouds)")
       ->check(CLI::NonNegativeNumber);
   cmd->add_option("--variant", args->variant, "Segmenter variant (default: the measured best)");

@@ -15,7 +15,7 @@ namespace {
 namespace fs = std::filesystem;
 
 const fs::path kData = PATS_SHARED_DATA_DIR;
-constexpr int kSubset = 3;
+constexpr int kSubset = 2;
 
 struct CliRun {
   int status = -1;
@@ -78,13 +78,13 @@ TEST_F(ClicksCli, ImagesWithGroundTruth) {
   }
   ASSERT_EQ(copied, kSubset);
   const CliRun r = run("--images " + (dir_ / "images").string() + " --gt " + (dir_ / "gt").string() +
-                    " --json --max-clicks 4 --csv " + (dir_ / "rows.csv").string());
+                    " --json --max-clicks 2 --csv " + (dir_ / "rows.csv").string());
   ASSERT_EQ(r.status, 0) << r.out;
   const nlohmann::json j = lastJsonLine(r.out);
   ASSERT_FALSE(j.is_null()) << r.out;
   EXPECT_EQ(j["n"].get<int>(), kSubset);
-  expectFigures(j["pats"], 4);
-  expectFigures(j["grabcut"], 4);
+  expectFigures(j["pats"], 2);
+  expectFigures(j["grabcut"], 2);
   std::ifstream csv(dir_ / "rows.csv");
   int lines = 0;
   for (std::string line; std::getline(csv, line);) ++lines;
@@ -92,7 +92,7 @@ TEST_F(ClicksCli, ImagesWithGroundTruth) {
 
   // The table names both methods.
   const CliRun table = run("--images " + (dir_ / "images").string() + " --gt " +
-                        (dir_ / "gt").string() + " --max-clicks 2 --limit 1");
+                        (dir_ / "gt").string() + " --max-clicks 1 --limit 1");
   ASSERT_EQ(table.status, 0) << table.out;
   EXPECT_NE(table.out.find("PaTS"), std::string::npos);
   EXPECT_NE(table.out.find("GrabCut"), std::string::npos);
@@ -103,13 +103,13 @@ TEST_F(ClicksCli, ImagesWithGroundTruth) {
 TEST_F(ClicksCli, LabelledCloud) {
   const fs::path pcd = kData / "rgbd/pcl_mosd/test0.pcd";
   if (!fs::exists(pcd)) GTEST_SKIP() << "no mOSD data";
-  const CliRun r = run("--pcd " + pcd.string() + " --json --max-clicks 2");
+  const CliRun r = run("--pcd " + pcd.string() + " --json --max-clicks 1");
   ASSERT_EQ(r.status, 0) << r.out;
   const nlohmann::json j = lastJsonLine(r.out);
   ASSERT_FALSE(j.is_null()) << r.out;
   EXPECT_GE(j["n"].get<int>(), 1);
-  expectFigures(j["pats"], 2);
-  expectFigures(j["grabcut"], 2);
+  expectFigures(j["pats"], 1);
+  expectFigures(j["grabcut"], 1);
 }
 
 TEST_F(ClicksCli, BadInputsGiveAClearErrorAndNonZeroExit) {

@@ -116,6 +116,35 @@ TEST(SimulatedOperatorOnPats, SecondTapSubtractsTheExtraPart) {
   EXPECT_DOUBLE_EQ(t.iou[1], 1.0);
 }
 
+TEST(SimulatedOperatorOnPats, NarrowsATooCoarseSegmentWithDown) {
+  // leaf 0: columns 0–3; leaf 1: columns 4–5 of rows 0–1; leaf 2: the rest. Node 3 = 1 + 2 is
+  // the most salient segment over leaves 1 and 2. Object = leaves 0 and 1.
+  cv::Mat1i labels(4, 8, 2);
+  labels(cv::Rect(0, 0, 4, 4)).setTo(0);
+  labels(cv::Rect(4, 0, 2, 2)).setTo(1);
+  const std::vector<vision::Merge> merges = {{1, 2, 1.0}, {0, 3, 2.0}};
+  vision::PartitionTree tree(labels, vision::PartitionTree::leafInfoFromLabels(labels, 3), merges);
+  vision::Saliency saliency = testing::saliencyFromValues(tree, {5, 0.1, 0.1, 2, 0});
+  auto snap = makeSnapshot(1, cv::Mat(), std::move(tree), std::move(saliency));
+  const ClickTrace t = SimulatedOperator().onPats(
+      snap, rectMask({8, 4}, {cv::Rect(0, 0, 4, 4), cv::Rect(4, 0, 2, 2)}));
+  // Tap 1 gets leaf 0 (0.8). Tapping leaf 1 in add mode picks node 3 (IoU drops to 20/32), and
+  // down narrows it to leaf 1: no single click improves, the two-click plan reaches 1.0.
+  ASSERT_EQ(t.iou.size(), 3u);
+  EXPECT_DOUBLE_EQ(t.iou[0], 0.8);
+  EXPECT_EQ(t.actions, (std::vector<std::string>{"select", "add", "down"}));
+  EXPECT_EQ(t.taps[1], cv::Point(4, 0));
+  EXPECT_DOUBLE_EQ(t.iou[1], 20.0 / 32.0);
+  EXPECT_DOUBLE_EQ(t.iou[2], 1.0);
+  EXPECT_EQ(t.clicksToReach(kIou85, kDefaultMaxClicks), 3);
+  // Without plans the operator is stuck after the first tap.
+  ClickOptions single;
+  single.maxPlanClicks = 1;
+  const ClickTrace stuck = SimulatedOperator(single).onPats(
+      snap, rectMask({8, 4}, {cv::Rect(0, 0, 4, 4), cv::Rect(4, 0, 2, 2)}));
+  EXPECT_EQ(stuck.iou.size(), 1u);
+}
+
 TEST(SimulatedOperatorOnPats, StopsWhenNoRefinementHelps) {
   // Object = the right half of leaf 2 only: no node fits, and after the first tap nothing helps.
   const ClickTrace t = SimulatedOperator().onPats(testing::smallSnapshot(),

@@ -156,46 +156,82 @@ ClickTrace SimulatedOperator::onPats(std::shared_ptr<const Snapshot> snapshot,
 
   ClickTrace trace;
   Selection selection(std::move(snapshot));
-  const cv::Point first = farthestInteriorPoint(truth);
-  selection.select(first.x, first.y);
-  trace.taps.push_back(first);
+  const cv::Point start = farthestInteriorPoint(truth);
+  selection.select(start.x, start.y);
+  trace.taps.push_back(start);
   trace.actions.emplace_back("select");
   trace.iou.push_back(score(selection));
 
-  struct Refinement {
+  // A refinement is a first edit at the tap followed by `downs` presses of down (each one click):
+  // a tap that picks too coarse a segment is narrowed to the child holding the tap.
+  struct Step {
     const char* name;
     std::function<EditResult(Selection&, cv::Point)> apply;
   };
-  const Refinement refinements[] = {
+  const Step firsts[] = {
       {"add", [](Selection& s, cv::Point p) { return s.add(p.x, p.y); }},
       {"subtract", [](Selection& s, cv::Point p) { return s.subtract(p.x, p.y); }},
       {"up", [](Selection& s, cv::Point) { return s.up(); }},
       {"down", [](Selection& s, cv::Point) { return s.down(); }},
   };
+  const auto isUp = [&](const Step& f) { return &f == &firsts[2]; };
+  // Applies `first` and `downs` downs; fills the IoU after each click; undoes everything.
+  // False when an edit is refused.
+  const auto tryPlan = [&](const Step& first, int downs, cv::Point p, std::vector<double>& ious) {
+    ious.clear();
+    int applied = 0;
+    bool ok = static_cast<bool>(first.apply(selection, p));
+    if (ok) {
+      ++applied;
+      ious.push_back(score(selection));
+    }
+    for (int d = 0; ok && d < downs; ++d) {
+      ok = static_cast<bool>(selection.down());
+      if (ok) {
+        ++applied;
+        ious.push_back(score(selection));
+      }
+    }
+    for (int k = 0; k < applied; ++k) selection.undo();
+    return ok;
+  };
 
   cv::Mat1b predicted;
+  std::vector<double> ious, bestIous;
   while (static_cast<int>(trace.iou.size()) < options_.maxClicks &&
          trace.iou.back() < options_.stopIou) {
     selection.maskInto(predicted);
     const CorrectiveTap tap = nextCorrectiveTap(truth, predicted);
     if (!tap.found) break;
-    double bestScore = trace.iou.back();
-    const Refinement* best = nullptr;
-    for (const Refinement& r : refinements) {
-      if (!r.apply(selection, tap.pixel)) continue;
-      const double s = score(selection);
-      selection.undo();
-      if (s > bestScore) {
-        bestScore = s;
-        best = &r;
+    // The shortest plan that improves the IoU, and among those the best one.
+    const Step* best = nullptr;
+    int bestDowns = 0;
+    const int clicksLeft = options_.maxClicks - static_cast<int>(trace.iou.size());
+    for (int length = 1; length <= std::min(options_.maxPlanClicks, clicksLeft) && !best;
+         ++length) {
+      double bestScore = trace.iou.back();
+      for (const Step& first : firsts) {
+        if (length > 1 && isUp(first)) continue;  // up then down is where we were
+        if (!tryPlan(first, length - 1, tap.pixel, ious)) continue;
+        if (ious.back() > bestScore) {
+          bestScore = ious.back();
+          best = &first;
+          bestDowns = length - 1;
+          bestIous = ious;
+        }
       }
     }
-    // No refinement helps: the greedy operator is stuck and further taps would repeat this one.
+    // No plan helps: the greedy operator is stuck and further taps would repeat this one.
     if (!best) break;
     best->apply(selection, tap.pixel);
     trace.taps.push_back(tap.pixel);
     trace.actions.emplace_back(best->name);
-    trace.iou.push_back(bestScore);
+    for (int d = 0; d < bestDowns; ++d) {
+      selection.down();
+      trace.taps.push_back(tap.pixel);
+      trace.actions.emplace_back("down");
+    }
+    trace.iou.insert(trace.iou.end(), bestIous.begin(), bestIous.end());
   }
   return trace;
 }

@@ -9,7 +9,10 @@
 /// the border of the largest error region — the largest 8-connected component among the missed
 /// pixels (false negatives) and the wrongly selected ones (false positives). On PaTS that tap
 /// applies whichever refinement gives the highest IoU: add or subtract the most salient segment
-/// at the tap, or the active part's up / down. On GrabCut it paints a foreground disc (false
+/// at the tap, or the active part's up / down. When no single click improves the IoU, the
+/// operator tries the shortest plan that does — add / subtract / down followed by presses of
+/// down (narrowing a too-coarse segment to its child that holds the tap), up to `maxPlanClicks`
+/// clicks, each click counted; when none helps the operator stops (NoC = cap). On GrabCut it paints a foreground disc (false
 /// negative) or background disc (false positive) of `grabCutRadius` into the running GrabCut
 /// mask and reruns `grabCutIterations` iterations from that mask (GC_INIT_WITH_MASK); pixels
 /// never seeded start as "probably background". Every tap or refinement counts as one click.
@@ -29,10 +32,12 @@ inline constexpr double kIou85 = 0.85;
 inline constexpr double kIou90 = 0.90;
 inline constexpr int kDefaultGrabCutRadius = 5;      ///< px, seed disc radius
 inline constexpr int kDefaultGrabCutIterations = 5;
+inline constexpr int kDefaultMaxPlanClicks = 6;  ///< a tap and up to five presses of down
 
 struct ClickOptions {
   int maxClicks = kDefaultMaxClicks;  ///< cap of NoC
   double stopIou = kIou90;            ///< stop tapping once the IoU reaches this
+  int maxPlanClicks = kDefaultMaxPlanClicks;  ///< longest refinement plan tried (PaTS)
   int grabCutRadius = kDefaultGrabCutRadius;
   int grabCutIterations = kDefaultGrabCutIterations;
 };
