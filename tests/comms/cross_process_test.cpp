@@ -2,6 +2,9 @@
 // liveliness lease; an expired grasp request is rejected by the executor side.
 #include <gtest/gtest.h>
 
+#include <condition_variable>
+#include <mutex>
+#include <optional>
 #include <string>
 #include <thread>
 
@@ -52,6 +55,31 @@ TEST(CrossProcessTest, KilledWriterLosesLivelinessWithinLease) {
   EXPECT_LT(noticed, limit) << "liveliness lost only after "
                             << std::chrono::duration_cast<std::chrono::milliseconds>(noticed).count()
                             << " ms";
+}
+
+TEST(CrossProcessTest, RemoteSamplesReachTheCallbackOnACycloneThread) {
+  useLoopbackConfigUnlessUserSet();
+  constexpr dds_domainid_t kDomain = 52;
+  Participant participant(kDomain);
+  const TopicCatalog topics;
+  std::mutex mutex;
+  std::condition_variable cv;
+  std::optional<std::thread::id> callback_thread;
+  std::string text;
+  Reader<msg::ExecutorStatus> reader(
+      participant, topics.status(), statusQos(),
+      [&](const msg::ExecutorStatus& s, const SampleMeta&) {
+        std::lock_guard lock(mutex);
+        callback_thread = std::this_thread::get_id();
+        text = std::string(viewString(s.message_));
+        cv.notify_all();
+      });
+  ChildProcess child({PATS_COMMS_TEST_PEER, "status-writer", std::to_string(kDomain)});
+  ASSERT_TRUE(child.waitForLine("ready", 20s));
+  std::unique_lock lock(mutex);
+  ASSERT_TRUE(cv.wait_for(lock, 20s, [&] { return callback_thread.has_value(); }));
+  EXPECT_NE(*callback_thread, std::this_thread::get_id());
+  EXPECT_EQ(text.substr(0, 5), "alive");
 }
 
 Message<msg::GraspRequest> request(const std::string& id, Clock::time_point expiry) {

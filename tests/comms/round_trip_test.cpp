@@ -2,7 +2,9 @@
 // type name and an rt/ topic name.
 #include <gtest/gtest.h>
 
+#include <atomic>
 #include <cmath>
+#include <stdexcept>
 #include <condition_variable>
 #include <mutex>
 #include <thread>
@@ -427,7 +429,31 @@ TEST_F(RoundTripTest, CallbackReaderReceivesOnCyclonesThread) {
   std::unique_lock lock(mutex);
   ASSERT_TRUE(cv.wait_for(lock, std::chrono::seconds(10), [&] { return got.size() == kCount; }));
   for (int i = 0; i < kCount; ++i) EXPECT_EQ(got[static_cast<std::size_t>(i)], std::to_string(i));
+  // Cyclone delivers a local writer's samples synchronously: in one process the callback runs
+  // on the writing thread (reader.hpp documents this; remote samples use the receive thread).
+  EXPECT_EQ(callback_thread, std::this_thread::get_id());
   EXPECT_EQ(reader.callbackErrors(), 0u);
+}
+
+TEST_F(RoundTripTest, ThrowingCallbackIsCountedNotPropagated) {
+  const std::string topic = ddsTopicName("/test/throwing_callback");
+  std::atomic<int> calls{0};
+  Reader<msg::Command> reader(participant_, topic, commandQos(),
+                              [&](const msg::Command&, const SampleMeta&) {
+                                ++calls;
+                                throw std::runtime_error("consumer failed");
+                              });
+  Writer<msg::Command> writer(participant_, topic, commandQos());
+  ASSERT_TRUE(writer.waitForReaders(1, std::chrono::seconds(10)));
+  Message<msg::Command> c;
+  writer.write(*c);
+  writer.write(*c);
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(10);
+  while (reader.callbackErrors() < 2 && std::chrono::steady_clock::now() < deadline) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(5));
+  }
+  EXPECT_EQ(calls.load(), 2);
+  EXPECT_EQ(reader.callbackErrors(), 2u);
 }
 
 TEST_F(RoundTripTest, TakeTimesOutWithoutData) {

@@ -47,8 +47,9 @@ dds_liveliness_changed_status_t livelinessStatus(dds_entity_t reader);
 /// \brief Receives samples of T on one topic with one QoS.
 ///
 /// Two ways to consume:
-/// - the callback constructor: `on_sample` runs on a Cyclone receive/listener thread for every
-///   valid sample; the reference is valid only during the call (copy what you keep, hand heavy
+/// - the callback constructor: `on_sample` runs on a Cyclone thread for every valid sample
+///   (the receive thread for remote writers; for a writer in the same process, synchronously on
+///   the thread calling `write`); the reference is valid only during the call (copy what you keep, hand heavy
 ///   work to another thread, never touch GUI objects). It must not throw; an exception is
 ///   caught and counted in callbackErrors().
 /// - `take(timeout)`: blocks the calling thread on a wait set until a sample arrives.
