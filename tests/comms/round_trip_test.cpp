@@ -404,7 +404,7 @@ TEST_F(RoundTripTest, PatsTypes) {
   EXPECT_EQ(gs2->last_result_, 1);
 }
 
-TEST_F(RoundTripTest, CallbackReaderReceivesOnCyclonesThread) {
+TEST_F(RoundTripTest, CallbackReaderReceivesEverySampleInOrder) {
   const std::string topic = ddsTopicName("/test/callback");
   std::mutex mutex;
   std::condition_variable cv;
