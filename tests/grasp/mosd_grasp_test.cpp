@@ -4,6 +4,7 @@
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
+#include <fstream>
 
 #include <Eigen/Eigenvalues>
 #include <gtest/gtest.h>
@@ -126,8 +127,11 @@ TEST(MosdGrasp, SupportPlaneOfThePclTestScenes) {
   }
 }
 
-TEST(CloudIo, MissingFileIsATypedError) {
+TEST(CloudIo, MissingOrForeignFilesAreTypedErrors) {
   EXPECT_THROW(loadOrganizedPcd("/nonexistent/cloud.pcd"), CloudIoError);
+  const auto text = std::filesystem::temp_directory_path() / "pats_grasp_not_a_cloud.pcd";
+  { std::ofstream(text) << "hello\n"; }
+  EXPECT_THROW(loadOrganizedPcd(text.string()), CloudIoError);  // PCL's reader alone would crash
 }
 
 }  // namespace

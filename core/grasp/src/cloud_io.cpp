@@ -39,6 +39,17 @@ T readAt(const std::uint8_t* base, std::uint32_t offset) {
 OrganizedCloud loadOrganizedPcd(const std::string& path) {
   pcl::PCLPointCloud2 blob;
   pcl::PCDReader reader;
+  // Check the header first: PCDReader::read crashes on files that are not PCD at all.
+  {
+    pcl::PCLPointCloud2 header;
+    Eigen::Vector4f origin;
+    Eigen::Quaternionf orientation;
+    int version = 0, dataType = 0;
+    unsigned int dataIndex = 0;
+    if (reader.readHeader(path, header, origin, orientation, version, dataType, dataIndex) != 0 ||
+        header.width == 0 || header.height == 0 || header.fields.empty())
+      throw CloudIoError("cannot read point cloud '" + path + "': not a PCD file with points");
+  }
   if (reader.read(path, blob) != 0) throw CloudIoError("cannot read point cloud '" + path + "'");
   if (blob.height <= 1) {
     throw CloudIoError("point cloud '" + path + "' is not organized (height " +
