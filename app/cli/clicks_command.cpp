@@ -36,6 +36,7 @@ struct ClicksArgs {
   std::vector<std::string> pcds;
   bool json = false;
   bool noGrabCut = false;
+  bool ladder = false;
   int maxClicks = session::kDefaultMaxClicks;
   int planClicks = session::kDefaultMaxPlanClicks;
   int limit = 0;
@@ -58,18 +59,29 @@ nlohmann::ordered_json toJson(const ClickSummary& s) {
 }
 
 void printTable(const ClickSummary& p, const ClickSummary& g, int cap) {
+  // A peer that did not run (--no-grabcut) shows "-".
+  const auto cell = [&](double pv, double gv, bool percent, int precision) {
+    std::ostringstream os;
+    os << std::fixed << std::setprecision(precision) << std::setw(10)
+       << (percent ? 100 * pv : pv);
+    if (g.n == 0) {
+      os << std::setw(10) << "-";
+    } else {
+      os << std::setw(10) << (percent ? 100 * gv : gv);
+    }
+    return os.str();
+  };
+  const auto label = [](const char* text) {
+    std::ostringstream os;
+    os << std::left << std::setw(22) << text;
+    return os.str();
+  };
   std::cout << "pats clicks: " << p.n << " objects, NoC capped at " << cap << " clicks\n"
-            << std::fixed << std::setprecision(3) << std::setw(22) << "" << std::setw(10)
-            << "PaTS" << std::setw(10) << "GrabCut" << "\n"
-            << std::setw(22) << std::left << "  mean IoU, 1 tap" << std::right << std::setw(10)
-            << p.iou1 << std::setw(10) << g.iou1 << "\n"
-            << std::setw(22) << std::left << "  IoU >= 0.85, 1 tap" << std::right << std::setw(9)
-            << std::setprecision(1) << 100 * p.share1_85 << "%" << std::setw(9)
-            << 100 * g.share1_85 << "%\n"
-            << std::setprecision(2) << std::setw(22) << std::left << "  NoC@85" << std::right
-            << std::setw(10) << p.noc85 << std::setw(10) << g.noc85 << "\n"
-            << std::setw(22) << std::left << "  NoC@90" << std::right << std::setw(10) << p.noc90
-            << std::setw(10) << g.noc90 << "\n";
+            << label("") << std::setw(10) << "PaTS" << std::setw(10) << "GrabCut" << "\n"
+            << label("  mean IoU, 1 tap") << cell(p.iou1, g.iou1, false, 3) << "\n"
+            << label("  IoU >= 0.85, 1 tap %") << cell(p.share1_85, g.share1_85, true, 1) << "\n"
+            << label("  NoC@85") << cell(p.noc85, g.noc85, false, 2) << "\n"
+            << label("  NoC@90") << cell(p.noc90, g.noc90, false, 2) << "\n";
 }
 
 void writeCsv(const std::string& path, const std::vector<Row>& rows, int cap) {
@@ -151,6 +163,7 @@ int runClicks(const ClicksArgs& a) {
   session::ClickOptions clickOptions;
   clickOptions.maxClicks = a.maxClicks;
   clickOptions.maxPlanClicks = a.planClicks;
+  clickOptions.useScaleLadder = a.ladder;
   const session::SimulatedOperator op(clickOptions);
 
   std::vector<std::string> errors;
@@ -234,6 +247,8 @@ void addClicksCommand(CLI::App& app) {
   cmd->add_option("--plan-clicks", args->planClicks,
                   "Longest PaTS refinement plan (a tap plus presses of down) the operator tries")
       ->check(CLI::Range(1, 100));
+  cmd->add_flag("--ladder", args->ladder,
+                "Let the PaTS operator also use the tree browser (one tap jumps to any scale)");
   cmd->add_option("--limit", args->limit, "Use only the first N inputs (images, then clouds)")
       ->check(CLI::NonNegativeNumber);
   cmd->add_option("--variant", args->variant, "Segmenter variant (default: the measured best)");

@@ -145,6 +145,34 @@ TEST(SimulatedOperatorOnPats, NarrowsATooCoarseSegmentWithDown) {
   EXPECT_EQ(stuck.iou.size(), 1u);
 }
 
+TEST(SimulatedOperatorOnPats, TreeBrowserJumpsWhenAllowed) {
+  // 8×1 chain: 8 = 0+1, 9 = 8+2, …, 14 = 13+7 (root); node 13 (pixels 0–6) is the most salient.
+  cv::Mat1i labels(1, 8);
+  for (int x = 0; x < 8; ++x) labels(0, x) = x;
+  std::vector<vision::Merge> merges = {{0, 1, 1.0}};
+  for (vision::NodeId n = 8, leaf = 2; leaf < 8; ++n, ++leaf) merges.push_back({n, leaf, 1.0});
+  vision::PartitionTree tree(labels, vision::PartitionTree::leafInfoFromLabels(labels, 8), merges);
+  std::vector<double> hier(15, 0.1);
+  hier[13] = 10;
+  hier[14] = 0;
+  vision::Saliency saliency = testing::saliencyFromValues(tree, std::move(hier));
+  auto snap = makeSnapshot(1, cv::Mat(), std::move(tree), std::move(saliency));
+  const cv::Mat1b truth = rectMask({8, 1}, {cv::Rect(0, 0, 2, 1)});
+  // add / subtract / up / down: five downs from node 13 to node 8.
+  const ClickTrace plain = SimulatedOperator().onPats(snap, truth);
+  EXPECT_EQ(plain.actions,
+            (std::vector<std::string>{"select", "down", "down", "down", "down", "down"}));
+  EXPECT_DOUBLE_EQ(plain.iou[0], 2.0 / 7.0);
+  EXPECT_DOUBLE_EQ(plain.iou[1], 2.0 / 6.0);
+  EXPECT_DOUBLE_EQ(plain.iou.back(), 1.0);
+  // With the tree browser one tap on the ladder gets there.
+  ClickOptions ladder;
+  ladder.useScaleLadder = true;
+  const ClickTrace jump = SimulatedOperator(ladder).onPats(snap, truth);
+  EXPECT_EQ(jump.actions, (std::vector<std::string>{"select", "scale"}));
+  EXPECT_DOUBLE_EQ(jump.iou.back(), 1.0);
+}
+
 TEST(SimulatedOperatorOnPats, StopsWhenNoRefinementHelps) {
   // Object = the right half of leaf 2 only: no node fits, and after the first tap nothing helps.
   const ClickTrace t = SimulatedOperator().onPats(testing::smallSnapshot(),

@@ -206,30 +206,59 @@ ClickTrace SimulatedOperator::onPats(std::shared_ptr<const Snapshot> snapshot,
     // The shortest plan that improves the IoU, and among those the best one.
     const Step* best = nullptr;
     int bestDowns = 0;
+    vision::NodeId bestJump = vision::kNoNode;  // a tree-browser jump ends the plan
+    bool found = false;
     const int clicksLeft = options_.maxClicks - static_cast<int>(trace.iou.size());
-    for (int length = 1; length <= std::min(options_.maxPlanClicks, clicksLeft) && !best;
+    for (int length = 1; length <= std::min(options_.maxPlanClicks, clicksLeft) && !found;
          ++length) {
       double bestScore = trace.iou.back();
+      const auto consider = [&](const Step* first, int downs, vision::NodeId jump) {
+        if (ious.back() <= bestScore) return;
+        bestScore = ious.back();
+        best = first;
+        bestDowns = downs;
+        bestJump = jump;
+        bestIous = ious;
+        found = true;
+      };
       for (const Step& first : firsts) {
         if (length > 1 && isUp(first)) continue;  // up then down is where we were
-        if (!tryPlan(first, length - 1, tap.pixel, ious)) continue;
-        if (ious.back() > bestScore) {
-          bestScore = ious.back();
-          best = &first;
-          bestDowns = length - 1;
-          bestIous = ious;
+        if (tryPlan(first, length - 1, tap.pixel, ious)) consider(&first, length - 1, vision::kNoNode);
+      }
+      if (!options_.useScaleLadder || length > 2) continue;
+      // Tree browser: one tap jumps the active part to any scale of its ladder; after an add /
+      // subtract at the tap that is the ladder of the new part.
+      for (const Step* first : {static_cast<const Step*>(nullptr), &firsts[0], &firsts[1]}) {
+        if ((first == nullptr) != (length == 1)) continue;
+        const double before = first ? 0.0 : trace.iou.back();
+        if (first && !first->apply(selection, tap.pixel)) continue;
+        const double afterFirst = first ? score(selection) : before;
+        for (vision::NodeId node : selection.scaleLadder()) {
+          if (node == selection.activeNode() || !selection.jumpToScale(node)) continue;
+          ious.assign(first ? 1 : 0, afterFirst);
+          ious.push_back(score(selection));
+          selection.undo();
+          consider(first, 0, node);
         }
+        if (first) selection.undo();
       }
     }
     // No plan helps: the greedy operator is stuck and further taps would repeat this one.
-    if (!best) break;
-    best->apply(selection, tap.pixel);
-    trace.taps.push_back(tap.pixel);
-    trace.actions.emplace_back(best->name);
+    if (!found) break;
+    if (best) {
+      best->apply(selection, tap.pixel);
+      trace.taps.push_back(tap.pixel);
+      trace.actions.emplace_back(best->name);
+    }
     for (int d = 0; d < bestDowns; ++d) {
       selection.down();
       trace.taps.push_back(tap.pixel);
       trace.actions.emplace_back("down");
+    }
+    if (bestJump != vision::kNoNode) {
+      selection.jumpToScale(bestJump);
+      trace.taps.push_back(tap.pixel);
+      trace.actions.emplace_back("scale");
     }
     trace.iou.insert(trace.iou.end(), bestIous.begin(), bestIous.end());
   }

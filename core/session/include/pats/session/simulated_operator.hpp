@@ -12,7 +12,8 @@
 /// at the tap, or the active part's up / down. When no single click improves the IoU, the
 /// operator tries the shortest plan that does — add / subtract / down followed by presses of
 /// down (narrowing a too-coarse segment to its child that holds the tap), up to `maxPlanClicks`
-/// clicks, each click counted; when none helps the operator stops (NoC = cap). On GrabCut it paints a foreground disc (false
+/// clicks, each click counted; when none helps the operator stops (NoC = cap). Optionally the
+/// tree browser's scale jumps are allowed too (`useScaleLadder`). On GrabCut it paints a foreground disc (false
 /// negative) or background disc (false positive) of `grabCutRadius` into the running GrabCut
 /// mask and reruns `grabCutIterations` iterations from that mask (GC_INIT_WITH_MASK); pixels
 /// never seeded start as "probably background". Every tap or refinement counts as one click.
@@ -38,6 +39,10 @@ struct ClickOptions {
   int maxClicks = kDefaultMaxClicks;  ///< cap of NoC
   double stopIou = kIou90;            ///< stop tapping once the IoU reaches this
   int maxPlanClicks = kDefaultMaxPlanClicks;  ///< longest refinement plan tried (PaTS)
+  /// Also let the operator use the tree browser (OPERATOR_UI.md): one tap jumps the active part
+  /// to any scale of its ladder, alone or right after an add / subtract at the tap. Off by
+  /// default: the protocol of ALGORITHMS.md §4 names add / subtract / up / down only.
+  bool useScaleLadder = false;
   int grabCutRadius = kDefaultGrabCutRadius;
   int grabCutIterations = kDefaultGrabCutIterations;
 };
@@ -46,7 +51,8 @@ struct ClickOptions {
 struct ClickTrace {
   std::vector<double> iou;          ///< IoU after each click (iou[0]: after the first tap)
   std::vector<cv::Point> taps;      ///< pixel of each click (u = column, v = row)
-  std::vector<std::string> actions; ///< "select", "add", "subtract", "up", "down", "fg", "bg"
+  /// "select", "add", "subtract", "up", "down", "scale" (tree-browser jump), "fg", "bg"
+  std::vector<std::string> actions;
 
   /// Clicks until IoU >= threshold; `cap` when it is never reached within `cap` clicks.
   int clicksToReach(double threshold, int cap) const;
