@@ -1,6 +1,7 @@
 #include "pats/vision/region_graph.hpp"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <stdexcept>
 
@@ -63,40 +64,54 @@ RegionGraph buildRegionGraph(const cv::Mat1i& labels, int count, const cv::Mat3f
   g.boundaries.reserve(static_cast<std::size_t>(count) * 3);
   BoundaryIndex index(count, g.boundaries);
 
+  // The scan walks each row in runs of one label: the statistics accumulate in registers and
+  // are added to the segment once per run, and the right neighbour differs only at a run's end.
   for (int y = 0; y < h; ++y) {
     const int* row = labels.ptr<int>(y);
     const int* up = y > 0 ? labels.ptr<int>(y - 1) : nullptr;
     const int* down = y + 1 < h ? labels.ptr<int>(y + 1) : nullptr;
     const float* c = lab.ptr<float>(y);
-    const double yBorder = (y == 0) + (y == h - 1);
-    for (int x = 0; x < w; ++x) {
-      const int l = row[x];
+    const bool rowOnBorder = y == 0 || y == h - 1;
+    for (int start = 0; start < w;) {
+      const int l = row[start];
       if (l < 0 || l >= count) throw std::invalid_argument("buildRegionGraph: label out of range");
-      LeafInfo& s = g.leaves[l];
-      s.area += 1;
-      for (int k = 0; k < 3; ++k) {
-        const double v = c[3 * x + k];
-        s.sum[k] += v;
-        s.sumSq[k] += v * v;
+      int end = start + 1;
+      while (end < w && row[end] == l) ++end;
+
+      std::array<double, 3> sum{}, sumSq{};
+      for (int x = start; x < end; ++x) {
+        for (int k = 0; k < 3; ++k) {
+          const double v = c[3 * x + k];
+          sum[k] += v;
+          sumSq[k] += v * v;
+        }
+        if (down && down[x] != l) {  // horizontal edge to the lower neighbour
+          const int d = down[x];
+          const bool diag = x > 0 && x + 1 < w && diagonalBlock(l, d, row[x - 1], down[x - 1]) &&
+                            diagonalBlock(l, d, row[x + 1], down[x + 1]);
+          index.add(l, d, diag ? kDiagonalEdgeLength : 1.0);
+        }
       }
-      s.border += yBorder + (x == 0) + (x == w - 1);
-      x0[l] = std::min(x0[l], x);
-      x1[l] = std::max(x1[l], x);
+      const int len = end - start;
+      LeafInfo& s = g.leaves[l];
+      s.area += len;
+      for (int k = 0; k < 3; ++k) {
+        s.sum[k] += sum[k];
+        s.sumSq[k] += sumSq[k];
+      }
+      s.border += (rowOnBorder ? len * ((y == 0) + (y == h - 1)) : 0) + (start == 0) + (end == w);
+      x0[l] = std::min(x0[l], start);
+      x1[l] = std::max(x1[l], end - 1);
       y0[l] = std::min(y0[l], y);
       y1[l] = std::max(y1[l], y);
 
-      if (x + 1 < w && row[x + 1] != l) {  // vertical edge to the right neighbour
-        const int r = row[x + 1];
+      if (end < w) {  // vertical edge between the run's last pixel and the next run
+        const int x = end - 1, r = row[end];
         const bool diag = up && down && diagonalBlock(l, r, up[x], up[x + 1]) &&
                           diagonalBlock(l, r, down[x], down[x + 1]);
         index.add(l, r, diag ? kDiagonalEdgeLength : 1.0);
       }
-      if (down && down[x] != l) {  // horizontal edge to the lower neighbour
-        const int d = down[x];
-        const bool diag = x > 0 && x + 1 < w && diagonalBlock(l, d, row[x - 1], down[x - 1]) &&
-                          diagonalBlock(l, d, row[x + 1], down[x + 1]);
-        index.add(l, d, diag ? kDiagonalEdgeLength : 1.0);
-      }
+      start = end;
     }
   }
   for (int l = 0; l < count; ++l) {

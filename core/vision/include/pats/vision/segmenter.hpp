@@ -15,9 +15,10 @@ namespace pats::vision {
 
 struct SegmenterOptions {
   /// Step (Lab units) the gradient is floored to before the watershed; 0 keeps it exact.
-  /// Half a unit is below a just-noticeable colour difference, halves the atoms (≈5,500 instead
-  /// of ≈9,000 per 400×300 image) and leaves the ECSSD scores unchanged (docs/vision.md).
-  float gradientQuantum = 0.5f;
+  /// One unit is about a just-noticeable colour difference: it turns nearly flat areas into
+  /// plateaus, cuts the atoms by a third (≈6,200 instead of ≈9,000 per 400×300 image) and leaves
+  /// the ECSSD scores unchanged within ±0.005 (docs/vision.md).
+  float gradientQuantum = 1.0f;
   RadigOptions radig;
   SaliencyOptions saliency;
 };
