@@ -28,6 +28,7 @@ set(PATS_SHARED_DATA_DIR "${CMAKE_CURRENT_SOURCE_DIR}/../shared/data" CACHE PATH
 
 # Layers, lowest first (ARCHITECTURE.md). A layer that has not landed yet is skipped.
 set(PATS_LAYERS
+    core/common
     core/vision
     core/session
     core/grasp

@@ -19,7 +19,7 @@ target_include_directories(pats_grasp SYSTEM PRIVATE ${PCL_INCLUDE_DIRS})
 # The component libraries themselves, not PCL_LIBRARIES nor the pcl_* targets: those carry every
 # VTK module PCL was built with, GUISupportQt (Qt5) among them. libpcl_io.so pulls in only the VTK
 # IO modules it needs through its own DT_NEEDED entries.
-target_link_libraries(pats_grasp PUBLIC Eigen3::Eigen
+target_link_libraries(pats_grasp PUBLIC pats::common Eigen3::Eigen
                       PRIVATE ${PCL_COMMON_LIBRARY} ${PCL_IO_LIBRARY})
 set_target_properties(pats_grasp PROPERTIES POSITION_INDEPENDENT_CODE ON)
 pats_warnings(pats_grasp)

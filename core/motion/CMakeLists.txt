@@ -19,7 +19,7 @@ target_include_directories(pats_motion PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/includ
 target_include_directories(pats_motion SYSTEM PRIVATE ${OMPL_INCLUDE_DIRS} ${orocos_kdl_INCLUDE_DIRS}
                            ${urdfdom_INCLUDE_DIRS} ${OCTOMAP_INCLUDE_DIRS})
 target_link_libraries(pats_motion
-    PUBLIC Eigen3::Eigen
+    PUBLIC pats::common Eigen3::Eigen
     PRIVATE ${OMPL_LIBRARIES} fcl ${OCTOMAP_LIBRARIES} ${orocos_kdl_LIBRARIES} urdfdom::urdfdom_model)
 set_target_properties(pats_motion PROPERTIES POSITION_INDEPENDENT_CODE ON)
 pats_warnings(pats_motion)

@@ -4,7 +4,8 @@
 #include <stdexcept>
 #include <string>
 #include <utility>
-#include <variant>
+
+#include "pats/common/outcome.hpp"
 
 namespace pats::motion {
 
@@ -26,41 +27,12 @@ enum class RejectionCode {
   PathInvalid,      ///< fine-resolution re-check failed
 };
 
-/// \brief A refusal with one sentence for the operator.
-struct Rejection {
-  RejectionCode code = RejectionCode::InvalidInput;
-  std::string reason;
-};
+/// \brief A refusal of the motion layer.
+using Rejection = BasicRejection<RejectionCode>;
 
-/// \brief Either a T or a Rejection (std::expected is C++23).
+/// \brief Either a T or a Rejection.
 template <class T>
-class Outcome {
- public:
-  Outcome(T value) : state_(std::move(value)) {}                  // NOLINT: implicit by design
-  Outcome(Rejection rejection) : state_(std::move(rejection)) {}  // NOLINT: implicit by design
-
-  [[nodiscard]] bool ok() const { return std::holds_alternative<T>(state_); }
-  explicit operator bool() const { return ok(); }
-  /// \brief The value; throws std::logic_error on a rejection.
-  [[nodiscard]] const T& value() const {
-    if (!ok()) throw std::logic_error("Outcome::value() on a rejection: " + rejection().reason);
-    return std::get<T>(state_);
-  }
-  [[nodiscard]] T& value() {
-    if (!ok()) throw std::logic_error("Outcome::value() on a rejection: " + rejection().reason);
-    return std::get<T>(state_);
-  }
-  /// \brief The rejection; throws std::logic_error when a value is held.
-  [[nodiscard]] const Rejection& rejection() const {
-    if (ok()) throw std::logic_error("Outcome::rejection() on a value");
-    return std::get<Rejection>(state_);
-  }
-  const T* operator->() const { return &value(); }
-  const T& operator*() const { return value(); }
-
- private:
-  std::variant<T, Rejection> state_;
-};
+using Outcome = BasicOutcome<T, Rejection>;
 
 inline Rejection reject(RejectionCode code, std::string reason) {
   return Rejection{code, std::move(reason)};
