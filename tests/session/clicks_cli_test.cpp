@@ -37,7 +37,10 @@ CliRun run(const std::string& args) {
 class ClicksCli : public ::testing::Test {
  protected:
   void SetUp() override {
-    dir_ = fs::path(PATS_BINARY_DIR) / "tests" / "clicks_cli_tmp";
+    // One folder per test: CTest runs the cases of this file in parallel processes.
+    std::string name = "clicks_cli_";
+    name += ::testing::UnitTest::GetInstance()->current_test_info()->name();
+    dir_ = fs::path(PATS_BINARY_DIR) / "tests" / name;
     fs::remove_all(dir_);
     fs::create_directories(dir_ / "images");
     fs::create_directories(dir_ / "gt");
