@@ -60,6 +60,15 @@ class NodeHeap {
       down(i);
     }
   }
+  /// Gives node `from`'s entry (and key) to node `to`, which must not be in the heap; the
+  /// caller sets `to`'s real key next. Saves an erase and an insert per merge.
+  void rename(NodeId from, NodeId to) {
+    const int i = pos_[from];
+    if (i < 0) return;
+    pos_[from] = -1;
+    pos_[to] = i;
+    heap_[i].node = to;
+  }
   void erase(NodeId n) {
     const int i = pos_[n];
     if (i < 0) return;
@@ -265,38 +274,43 @@ class Clusterer {
     const Shape& sr = shapes_[r];
     cp.alive = cq.alive = false;
     heap_.erase(p);
-    heap_.erase(q);
+    heap_.rename(q, r);  // r's key is set (or r erased) once its nearest neighbour is known
 
-    // The parent's boundary list: the longer child's list, extended by the other's. A
-    // neighbour that touched both children keeps one boundary: the two concatenate.
+    // The parent's boundary list: the longer child's list, compacted in place, then the other
+    // child's survivors appended (usually into the room the compaction freed, so no
+    // reallocation). A neighbour that touched both children keeps one boundary: the two
+    // concatenate.
     const bool pLonger = cp.boundaries.size() >= cq.boundaries.size();
     std::vector<int> list = std::move(pLonger ? cp.boundaries : cq.boundaries);
-    const std::vector<int>& other = pLonger ? cq.boundaries : cp.boundaries;
-    list.insert(list.end(), other.begin(), other.end());
-    std::vector<int>().swap(cp.boundaries);
-    std::vector<int>().swap(cq.boundaries);
-    std::size_t out = 0;
-    for (int id : list) {
+    std::vector<int> other = std::move(pLonger ? cq.boundaries : cp.boundaries);
+    auto keep = [&](int id) {
       Edge& e = edges_[id];
-      if (!e.alive) continue;
+      if (!e.alive) return false;
       const NodeId child = (e.a == p || e.a == q) ? e.a : e.b;
       const NodeId x = e.other(child);
       if (x == p || x == q) {  // the boundary between the two children disappears
         e.alive = false;
-        continue;
+        return false;
       }
       if (slot_[x] < 0) {
         slot_[x] = id;
         (e.a == child ? e.a : e.b) = r;
-        list[out++] = id;
-      } else {
-        Edge& keep = edges_[slot_[x]];
-        keep.length += e.length;
-        keep.inverseSum += e.inverseSum;
-        e.alive = false;
+        return true;
       }
+      Edge& kept = edges_[slot_[x]];
+      kept.length += e.length;
+      kept.inverseSum += e.inverseSum;
+      e.alive = false;
+      return false;
+    };
+    std::size_t out = 0;
+    for (int id : list) {
+      if (keep(id)) list[out++] = id;
     }
     list.resize(out);
+    for (int id : other) {
+      if (keep(id)) list.push_back(id);
+    }
     cr.boundaries = std::move(list);
 
     int best = -1;

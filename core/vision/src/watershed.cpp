@@ -26,30 +26,33 @@ AtomicPartition watershed(const cv::Mat1f& gradient) {
     std::copy(src, src + w, g.data() + (y + 1) * W + 1);
   }
   const float* gv = g.data();
+  const int offsets[4] = {-W, -1, 1, W};
 
   // 1. Steepest descent: each pixel points to its lowest strictly lower 4-neighbour (ties:
   // up, left, right, down). Pixels without a lower one are listed for the plateau passes.
   std::vector<int> next(n, kUnassigned);
-  // Appended without a branch (the test is unpredictable): sized for the worst case.
-  std::vector<int> minima(static_cast<std::size_t>(w) * h);
-  std::size_t mins = 0;
-  const int offsets[4] = {-W, -1, 1, W};
   for (int y = 1; y <= h; ++y) {
     const int row = y * W;
-    for (int p = row + 1; p <= row + w; ++p) {
-      const float c = gv[p], up = gv[p - W], left = gv[p - 1], right = gv[p + 1], down = gv[p + W];
+    const float* c = gv + row;
+    int* nx = next.data() + row;
+    // Branch-free so the compiler vectorises it.
+    for (int x = 1; x <= w; ++x) {
+      const float v = c[x], up = c[x - W], left = c[x - 1], right = c[x + 1], down = c[x + W];
       const float m = std::min(std::min(up, left), std::min(right, down));
       int offset = W;
       offset = right == m ? 1 : offset;
       offset = left == m ? -1 : offset;
       offset = up == m ? -W : offset;
-      const bool lower = m < c;
-      next[p] = lower ? p + offset : kUnassigned;
-      minima[mins] = p;
-      mins += !lower;
+      nx[x] = m < v ? row + x + offset : kUnassigned;
     }
   }
-  minima.resize(mins);
+  std::vector<int> minima;
+  minima.reserve(static_cast<std::size_t>(w) * h / 8);
+  for (int y = 1; y <= h; ++y) {
+    for (int p = y * W + 1; p <= y * W + w; ++p) {
+      if (next[p] == kUnassigned) minima.push_back(p);
+    }
+  }
 
   // 2. Plateaus: a pixel without a lower neighbour flows to the nearest exit of its plateau
   // (breadth-first; the first layer are the plateau pixels beside an exit, in raster order;
