@@ -15,10 +15,10 @@ namespace pats::vision {
 
 struct SegmenterOptions {
   /// Step (Lab units) the gradient is floored to before the watershed; 0 keeps it exact.
-  /// One unit is about a just-noticeable colour difference: it turns nearly flat areas into
-  /// plateaus, cuts the atoms by a third (≈6,200 instead of ≈9,000 per 400×300 image) and leaves
-  /// the ECSSD scores unchanged within ±0.005 (docs/vision.md).
-  float gradientQuantum = 1.0f;
+  /// About a just-noticeable colour difference: it turns nearly flat areas into plateaus, so a
+  /// 400×300 image has ≈5,200 atoms instead of ≈12,000, and the ECSSD scores stay within ±0.006
+  /// of the exact gradient's for every q from 0 to 2 (docs/vision.md).
+  float gradientQuantum = 1.5f;
   RadigOptions radig;
   SaliencyOptions saliency;
 };
