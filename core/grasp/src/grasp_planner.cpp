@@ -7,6 +7,8 @@
 
 #include "pats/grasp/convex_hull_2d.hpp"
 
+#include "request_checks.hpp"
+
 namespace pats::grasp {
 
 namespace {
@@ -14,7 +16,7 @@ namespace {
 constexpr double kCentimetresPerMetre = 100.0;
 constexpr double kDegreesPerRadian = 180.0 / M_PI;
 // Below this |n × g| the normal is parallel to gravity and gives no horizontal axis.
-constexpr double kParallelEpsilon = 1e-6;
+using detail::kParallelEpsilon;
 
 double angleBetween(const Eigen::Vector3d& a, const Eigen::Vector3d& b) {
   return std::atan2(a.cross(b).norm(), a.dot(b));
@@ -87,16 +89,7 @@ std::string formatCentimetres(double metres) {
 Outcome<GraspProposal> GraspPlanner::planGrasp(const OrganizedCloud& cloud, const MaskView& mask,
                                                Pixel pixel, const Eigen::Vector3d& gravity) const {
   const GraspParams& p = params_;
-  if (!cloud.isConsistent())
-    return reject(RejectionCode::InvalidInput, "the cloud is empty or its size does not match width × height");
-  if (!gravity.allFinite() || gravity.norm() < kParallelEpsilon)
-    return reject(RejectionCode::InvalidInput, "the gravity direction is not a finite non-zero vector");
-  if (!cloud.contains(pixel.u, pixel.v)) {
-    return reject(RejectionCode::InvalidInput,
-                  "grasp pixel (" + std::to_string(pixel.u) + ", " + std::to_string(pixel.v) +
-                      ") is outside the " + std::to_string(cloud.width) + "×" +
-                      std::to_string(cloud.height) + " image");
-  }
+  if (auto bad = detail::checkRequest(cloud, pixel, gravity, "grasp")) return *bad;
   if (cloud.validCount() == 0)
     return reject(RejectionCode::EmptyCloud, "the cloud has no valid depth (every point is NaN)");
   const Eigen::Vector3d down = gravity.normalized();

@@ -4,11 +4,13 @@
 #include <limits>
 #include <string>
 
+#include "request_checks.hpp"
+
 namespace pats::grasp {
 
 namespace {
 constexpr double kDegreesPerRadian = 180.0 / M_PI;
-constexpr double kParallelEpsilon = 1e-6;
+using detail::kParallelEpsilon;
 }  // namespace
 
 HeldObject HeldObject::fromProposal(const GraspProposal& proposal) {
@@ -41,16 +43,7 @@ Outcome<PlaceProposal> PlacePlanner::planPlace(const OrganizedCloud& cloud, Pixe
                                                const Eigen::Vector3d& gravity,
                                                const HeldObject& held) const {
   const PlaceParams& p = params_;
-  if (!cloud.isConsistent())
-    return reject(RejectionCode::InvalidInput, "the cloud is empty or its size does not match width × height");
-  if (!gravity.allFinite() || gravity.norm() < kParallelEpsilon)
-    return reject(RejectionCode::InvalidInput, "the gravity direction is not a finite non-zero vector");
-  if (!cloud.contains(pixel.u, pixel.v)) {
-    return reject(RejectionCode::InvalidInput,
-                  "place pixel (" + std::to_string(pixel.u) + ", " + std::to_string(pixel.v) +
-                      ") is outside the " + std::to_string(cloud.width) + "×" +
-                      std::to_string(cloud.height) + " image");
-  }
+  if (auto bad = detail::checkRequest(cloud, pixel, gravity, "place")) return *bad;
   const Eigen::Vector3d down = gravity.normalized();
   const Eigen::Vector3d up = -down;
   const Pixel hit = nearestValidPixel(cloud, pixel, p.depthSearchRadius);
