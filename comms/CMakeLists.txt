@@ -14,6 +14,7 @@ set(PATS_COMMS_IDL
     idl/sensor_msgs.idl
     idl/geometry_msgs.idl
     idl/trajectory_msgs.idl
+    idl/tf2_msgs.idl
     idl/pats_msgs.idl)
 idlc_generate(TARGET pats_comms_idl_gen FILES ${PATS_COMMS_IDL}
               INCLUDES ${CMAKE_CURRENT_SOURCE_DIR}/idl DEFAULT_EXTENSIBILITY final)

@@ -45,4 +45,20 @@ Eigen::Isometry3d toIsometry(const msg::Pose& pose) {
   return out;
 }
 
+msg::Transform toTransformMsg(const Eigen::Isometry3d& transform) {
+  msg::Transform out{};
+  out.translation_ = toVector3Msg(transform.translation());
+  out.rotation_ = toQuaternionMsg(Eigen::Quaterniond(transform.rotation()).normalized());
+  return out;
+}
+
+Eigen::Isometry3d toIsometry(const msg::Transform& transform) {
+  const Eigen::Vector3d t = toEigen(transform.translation_);
+  if (!t.allFinite()) throw MessageError("transform translation has non-finite components");
+  Eigen::Isometry3d out = Eigen::Isometry3d::Identity();
+  out.linear() = toEigen(transform.rotation_).toRotationMatrix();
+  out.translation() = t;
+  return out;
+}
+
 }  // namespace pats::comms

@@ -82,6 +82,7 @@ std::string TopicCatalog::gripperCommand() const {
   return ddsTopicName("gripper/command", driver_ns_);
 }
 std::string TopicCatalog::gripperState() const { return ddsTopicName("gripper/state", driver_ns_); }
+std::string TopicCatalog::tfStatic() const { return ddsTopicName("tf_static", driver_ns_); }
 std::string TopicCatalog::cloudPreview() const { return ddsTopicName("cloud_preview", robot_ns_); }
 std::string TopicCatalog::graspRequest() const { return ddsTopicName("grasp_request", robot_ns_); }
 std::string TopicCatalog::placeRequest() const { return ddsTopicName("place_request", robot_ns_); }

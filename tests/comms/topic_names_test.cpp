@@ -2,6 +2,9 @@
 
 #include <stdexcept>
 
+#include <cstdint>
+
+#include "pats/comms/executor_protocol.hpp"
 #include "pats/comms/topic_names.hpp"
 
 namespace pats::comms {
@@ -36,6 +39,7 @@ TEST(TopicNamesTest, CatalogMatchesInterfacesTable) {
   EXPECT_EQ(t.armTrajectory(), "rt/arm/joint_trajectory");
   EXPECT_EQ(t.gripperCommand(), "rt/gripper/command");
   EXPECT_EQ(t.gripperState(), "rt/gripper/state");
+  EXPECT_EQ(t.tfStatic(), "rt/tf_static");
   EXPECT_EQ(t.cloudPreview(), "rt/pats/cloud_preview");
   EXPECT_EQ(t.graspRequest(), "rt/pats/grasp_request");
   EXPECT_EQ(t.placeRequest(), "rt/pats/place_request");
@@ -53,3 +57,15 @@ TEST(TopicNamesTest, CatalogWithRobotNamespaces) {
 
 }  // namespace
 }  // namespace pats::comms
+
+TEST(ExecutorProtocolTest, RequestIdsRoundTripAndForeignIdsAreRefused) {
+  using pats::comms::protocol::requestIdFromWire;
+  using pats::comms::protocol::requestIdToWire;
+  for (const std::uint64_t id : {std::uint64_t{1}, std::uint64_t{42} << 48 | 7, UINT64_MAX}) {
+    EXPECT_EQ(requestIdFromWire(requestIdToWire(id)), id);
+  }
+  for (const char* foreign : {"", "0", "-1", " 1", "1a", "uuid-1234", "18446744073709551616",
+                              "123456789012345678901"}) {
+    EXPECT_FALSE(requestIdFromWire(foreign).has_value()) << foreign;
+  }
+}

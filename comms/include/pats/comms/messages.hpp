@@ -12,6 +12,7 @@
 #include <pats_msgs.h>
 #include <sensor_msgs.h>
 #include <std_msgs.h>
+#include <tf2_msgs.h>
 #include <trajectory_msgs.h>
 
 #include <concepts>
@@ -35,6 +36,9 @@ using Vector3 = geometry_msgs_msg_dds__Vector3_;
 using Quaternion = geometry_msgs_msg_dds__Quaternion_;
 using Pose = geometry_msgs_msg_dds__Pose_;
 using PoseStamped = geometry_msgs_msg_dds__PoseStamped_;
+using Transform = geometry_msgs_msg_dds__Transform_;
+using TransformStamped = geometry_msgs_msg_dds__TransformStamped_;
+using TFMessage = tf2_msgs_msg_dds__TFMessage_;
 using JointTrajectoryPoint = trajectory_msgs_msg_dds__JointTrajectoryPoint_;
 using JointTrajectory = trajectory_msgs_msg_dds__JointTrajectory_;
 using GraspRequest = pats_msgs_msg_dds__GraspRequest_;
@@ -89,6 +93,11 @@ PATS_COMMS_MESSAGE_TRAITS(Quaternion, geometry_msgs_msg_dds__Quaternion_,
 PATS_COMMS_MESSAGE_TRAITS(Pose, geometry_msgs_msg_dds__Pose_, "geometry_msgs/msg/Pose");
 PATS_COMMS_MESSAGE_TRAITS(PoseStamped, geometry_msgs_msg_dds__PoseStamped_,
                           "geometry_msgs/msg/PoseStamped");
+PATS_COMMS_MESSAGE_TRAITS(Transform, geometry_msgs_msg_dds__Transform_,
+                          "geometry_msgs/msg/Transform");
+PATS_COMMS_MESSAGE_TRAITS(TransformStamped, geometry_msgs_msg_dds__TransformStamped_,
+                          "geometry_msgs/msg/TransformStamped");
+PATS_COMMS_MESSAGE_TRAITS(TFMessage, tf2_msgs_msg_dds__TFMessage_, "tf2_msgs/msg/TFMessage");
 PATS_COMMS_MESSAGE_TRAITS(JointTrajectoryPoint, trajectory_msgs_msg_dds__JointTrajectoryPoint_,
                           "trajectory_msgs/msg/JointTrajectoryPoint");
 PATS_COMMS_MESSAGE_TRAITS(JointTrajectory, trajectory_msgs_msg_dds__JointTrajectory_,

@@ -25,4 +25,10 @@ msg::Pose toPoseMsg(const Eigen::Isometry3d& pose);
 /// \throws MessageError if the position is non-finite or the quaternion invalid.
 Eigen::Isometry3d toIsometry(const msg::Pose& pose);
 
+/// \brief geometry_msgs/Transform of a rigid transform (tf convention: maps points of the child
+/// frame into the parent frame).
+msg::Transform toTransformMsg(const Eigen::Isometry3d& transform);
+/// \brief Rigid transform of a Transform. \throws MessageError as toIsometry(Pose).
+Eigen::Isometry3d toIsometry(const msg::Transform& transform);
+
 }  // namespace pats::comms

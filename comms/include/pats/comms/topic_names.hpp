@@ -39,6 +39,9 @@ class TopicCatalog {
   std::string armTrajectory() const;   ///< trajectory_msgs/JointTrajectory, arm/joint_trajectory
   std::string gripperCommand() const;  ///< pats_msgs/GripperCommand, gripper/command
   std::string gripperState() const;    ///< pats_msgs/GripperState, gripper/state
+  /// tf2_msgs/TFMessage, tf_static (latched): the driver's fixed frames, at least
+  /// base → camera optical frame, so the executor can put camera clouds in the base frame.
+  std::string tfStatic() const;
   std::string cloudPreview() const;    ///< sensor_msgs/PointCloud2, <robot>/cloud_preview
   std::string graspRequest() const;    ///< pats_msgs/GraspRequest, <robot>/grasp_request
   std::string placeRequest() const;    ///< pats_msgs/PlaceRequest, <robot>/place_request
