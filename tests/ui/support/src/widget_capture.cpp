@@ -1,0 +1,34 @@
+#include "pats/ui/test/widget_capture.hpp"
+
+#include <QApplication>
+#include <QElapsedTimer>
+#include <QTest>
+#include <QWidget>
+
+namespace pats::ui::test {
+
+bool showExposed(QWidget& widget, QSize size, int timeoutMs) {
+  widget.resize(size);
+  widget.show();
+  widget.raise();
+  const bool exposed = QTest::qWaitForWindowExposed(&widget, timeoutMs);
+  settle();
+  return exposed;
+}
+
+void settle(int ms) {
+  QElapsedTimer timer;
+  timer.start();
+  do {
+    QApplication::processEvents(QEventLoop::AllEvents, 10);
+    QApplication::sendPostedEvents();
+  } while (timer.elapsed() < ms);
+}
+
+QImage capture(QWidget& widget) {
+  settle(0);
+  QImage image = widget.grab().toImage().convertToFormat(QImage::Format_RGB32);
+  return image.convertToFormat(QImage::Format_ARGB32);
+}
+
+}  // namespace pats::ui::test
