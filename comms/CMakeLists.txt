@@ -54,3 +54,19 @@ target_link_libraries(pats_comms
     PUBLIC pats_comms_types CycloneDDS::ddsc opencv_core Eigen3::Eigen
     PRIVATE Threads::Threads)
 pats_warnings(pats_comms)
+
+# pats::comms_link — the operator station's side on top of pats::comms: DdsRobotLink
+# (session::RobotLink over DDS), OperatorFeeds (colour, cloud preview, joints, topic health) and
+# the session ↔ wire conversions. Separate from pats::comms, which the executor and the simulator
+# link without the session / vision layers.
+if(TARGET pats::session)
+  add_library(pats_comms_link
+      src/session_conversion.cpp
+      src/dds_robot_link.cpp
+      src/operator_feeds.cpp)
+  add_library(pats::comms_link ALIAS pats_comms_link)
+  target_link_libraries(pats_comms_link PUBLIC pats::comms pats::session PRIVATE Threads::Threads)
+  pats_warnings(pats_comms_link)
+else()
+  message(STATUS "pats::comms_link skipped: pats::session is not part of this build")
+endif()

@@ -40,3 +40,20 @@ pats_add_gtest(pats_comms_bench_tests LABELS bench SOURCES bench_dds_test.cpp
 add_dependencies(pats_comms_bench_tests pats_bench_dds_driver)
 target_compile_definitions(pats_comms_bench_tests PRIVATE
     PATS_BENCH_DDS_DRIVER="$<TARGET_FILE:pats_bench_dds_driver>")
+
+# pats::comms_link (DdsRobotLink, OperatorFeeds): needs the session layer.
+if(TARGET pats::comms_link AND TARGET pats::session_test_support)
+  pats_add_gtest(pats_comms_link_unit_tests LABELS unit
+      SOURCES session_conversion_test.cpp
+      LIBS pats::comms_link)
+  # The workflow scenarios over {FakeRobotLink, DdsRobotLink}; the small hand-built tree of the
+  # session tests (tests/session/hand_built_tree.hpp) is included from there.
+  pats_add_gtest(pats_comms_link_integration_tests LABELS integration
+      SOURCES workflow_over_dds_test.cpp dds_robot_link_test.cpp operator_feeds_test.cpp
+      LIBS pats::comms_link pats::session_test_support)
+  target_include_directories(pats_comms_link_integration_tests PRIVATE
+      ${PROJECT_SOURCE_DIR}/tests/session)
+  add_dependencies(pats_comms_link_integration_tests pats_comms_test_peer)
+  target_compile_definitions(pats_comms_link_integration_tests PRIVATE
+      PATS_COMMS_TEST_PEER="$<TARGET_FILE:pats_comms_test_peer>")
+endif()

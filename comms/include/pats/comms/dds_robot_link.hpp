@@ -1,0 +1,154 @@
+#pragma once
+/// \file
+/// \brief `session::RobotLink` over Cyclone DDS: the operator station's side of the
+/// operator ↔ executor conversation of INTERFACES.md (vocabulary in executor_protocol.hpp).
+///
+/// Topics and QoS (comms/qos.hpp):
+/// - out: `/pats/grasp_request`, `/pats/place_request`, `/pats/command` — commandQos()
+///   (reliable, keep all);
+/// - in: `/pats/plan` — reliableQos(); `/pats/status` — statusQos() (reliable, transient local,
+///   keep last 1, liveliness lease: a late joiner gets the last status, executorAlive() notices
+///   a dead executor within the lease).
+///
+/// Mapping (session_conversion.hpp holds the field-by-field conversions):
+/// - Request ids: session ids ↔ wire strings with protocol::requestIdToWire / FromWire. Plans
+///   and results whose id does not parse belong to another client and are ignored (counted in
+///   LinkCounters::foreign); a status naming a foreign current request is delivered with
+///   requestId = kNoRequest (it still tells the robot's phase and whether it holds something).
+/// - GraspRequest → pats_msgs/GraspRequest: header stamp = send time (system clock),
+///   frame_id = protocol::kCameraOpticalFrame; expiry and snapshot_stamp as builtin Time from
+///   TimeNs; the mask as a mono8 Image of the snapshot size. PlaceRequest likewise, with
+///   grasp_request_id.
+/// - confirm / cancel → pats_msgs/Command CONFIRM / CANCEL with an expiry kCommandTimeToLive
+///   after sending; stop → STOP with no id and no expiry (STOP never expires).
+/// - Plan → session::Proposal: kind, feasible = accepted, reason, grasp type from
+///   approach_type, width, pose, approach, approach_distance; planningTime = plan header stamp −
+///   the time the request was sent, in s (0 for a request this link did not send, never < 0).
+/// - ExecutorStatus → session::RobotStatus (current_request_id, phase string → Phase, progress,
+///   holding, message, stamp); and one session::RobotResult per request, exactly once, when a
+///   status names it in last_request_id with last_result ≠ RESULT_NONE: kind remembered from the
+///   request, outcome from last_result, holding and message from that status. The status is
+///   queued before the result. Results of requests this link did not send are ignored.
+/// - Malformed inbound samples (non-finite pose, bad quaternion, unknown phase string, unknown
+///   kind or result code) are dropped: counted in LinkCounters::dropped, the reason kept in
+///   lastDropReason and handed to the log sink; nothing is queued and the link keeps working.
+///
+/// Threading: outbound calls (send*, confirm, cancel, stop) may come from any one thread (the
+/// workflow's); inbound samples are converted on Cyclone's threads (for an executor in the same
+/// process: on the thread that wrote the sample) and queued; poll(), counters(),
+/// executorAlive() and lastRoundTripMs() are thread-safe. Outbound calls never hold a lock
+/// while writing, so a robot side in the same process may answer from within the write.
+/// The destructor waits for callbacks in progress; after it returns no wakeup or log sink runs.
+
+#include <chrono>
+#include <cstdint>
+#include <deque>
+#include <functional>
+#include <memory>
+#include <mutex>
+#include <optional>
+#include <string>
+#include <unordered_map>
+
+#include "pats/comms/messages.hpp"
+#include "pats/comms/participant.hpp"
+#include "pats/comms/reader.hpp"
+#include "pats/comms/topic_names.hpp"
+#include "pats/comms/writer.hpp"
+#include "pats/session/robot_link.hpp"
+
+namespace pats::comms {
+
+/// What a DdsRobotLink has sent and taken in so far (a snapshot, for diagnostics and tests).
+struct LinkCounters {
+  std::uint64_t graspsSent = 0;
+  std::uint64_t placesSent = 0;
+  std::uint64_t commandsSent = 0;    ///< confirm, cancel and stop
+  std::uint64_t plansReceived = 0;   ///< every Plan sample taken (queued, foreign or dropped)
+  std::uint64_t statusesReceived = 0;  ///< every ExecutorStatus sample taken
+  std::uint64_t foreign = 0;         ///< plans / results of another client's requests, ignored
+  std::uint64_t dropped = 0;         ///< malformed samples
+  std::string lastDropReason;        ///< why the last one was dropped (empty if none)
+};
+
+/// Receives one line per dropped sample (called on Cyclone's threads; must not throw, must not
+/// call back into the link's setters).
+using LinkLogSink = std::function<void(const std::string& line)>;
+
+class DdsRobotLink final : public session::RobotLink {
+ public:
+  /// Expiry of confirm / cancel commands after they are sent.
+  static constexpr session::TimeNs kCommandTimeToLive = 5'000'000'000;
+  /// Requests remembered for results and planning time (the oldest are forgotten first).
+  static constexpr std::size_t kRememberedRequests = 4096;
+
+  /// Creates the writers and readers on `participant` with the names of `topics`.
+  /// `participant` and `topics` are borrowed and must outlive the link.
+  /// \throws DdsError if an entity cannot be created.
+  DdsRobotLink(const Participant& participant, const TopicCatalog& topics);
+  ~DdsRobotLink() override;
+  DdsRobotLink(const DdsRobotLink&) = delete;
+  DdsRobotLink& operator=(const DdsRobotLink&) = delete;
+
+  /// Each throws session::LinkError (nothing sent) for an invalid request (no id, empty mask,
+  /// pixel outside it) or when DDS refuses the write (e.g. reliable back-pressure timeout).
+  void sendGrasp(const session::GraspRequest& request) override;
+  void sendPlace(const session::PlaceRequest& request) override;
+  void confirm(session::RequestId id) override;
+  void cancel(session::RequestId id) override;
+  void stop() override;
+  /// Next queued Proposal / RobotStatus / RobotResult in arrival order (thread-safe).
+  std::optional<session::RobotMessage> poll() override;
+  /// Called on Cyclone's threads after each queued message. Replacing it waits for a call in
+  /// progress, so after setWakeup({}) returns the old callback no longer runs. The callback must
+  /// not call setWakeup itself.
+  void setWakeup(std::function<void()> wakeup) override;
+
+  /// The executor's status writer is alive (liveliness of /pats/status within its lease).
+  bool executorAlive() const;
+  /// Time from sending a request to the arrival of its first Plan, ms, for the last request
+  /// answered (nullopt before the first answer). Steady clock, includes the planning time.
+  std::optional<double> lastRoundTripMs() const;
+  LinkCounters counters() const;
+  /// Where drop reasons go (default: one line on stderr). Thread-safe.
+  void setLogSink(LinkLogSink sink);
+
+ private:
+  struct SentRequest {
+    session::RequestKind kind = session::RequestKind::kGrasp;
+    session::TimeNs sentAt = 0;  ///< system clock, ns
+    std::chrono::steady_clock::time_point sentSteady;
+    bool planned = false;
+    bool finished = false;
+  };
+
+  void remember(session::RequestId id, session::RequestKind kind, session::TimeNs sentAt);
+  void forget(session::RequestId id);
+  void sendCommand(std::uint8_t action, session::RequestId id, const char* what);
+  void onPlan(const msg::Plan& plan);
+  void onStatus(const msg::ExecutorStatus& status);
+  /// Counts a malformed sample (and the `received` counter of its topic), logs the reason.
+  void drop(std::string reason, std::uint64_t LinkCounters::*received);
+  void wake();
+
+  mutable std::mutex mutex_;  ///< guards everything below up to the wakeup
+  std::deque<session::RobotMessage> inbox_;
+  std::unordered_map<session::RequestId, SentRequest> requests_;
+  std::deque<session::RequestId> requestOrder_;
+  LinkCounters counters_;
+  std::optional<double> roundTripMs_;
+
+  std::mutex sinkMutex_;  ///< held while the log sink runs
+  LinkLogSink logSink_;
+  std::mutex wakeupMutex_;  ///< held while the wakeup runs
+  std::function<void()> wakeup_;
+
+  // Declared last: destroyed first, so no callback runs on the state above once it goes.
+  Writer<msg::GraspRequest> graspWriter_;
+  Writer<msg::PlaceRequest> placeWriter_;
+  Writer<msg::Command> commandWriter_;
+  Reader<msg::Plan> planReader_;
+  Reader<msg::ExecutorStatus> statusReader_;
+};
+
+}  // namespace pats::comms
