@@ -41,8 +41,10 @@ set(PATS_LAYERS
     app/sim
     app/operator)
 set(PATS_SKIP_LAYERS "" CACHE STRING "Layers (as in PATS_LAYERS) to leave out of this build")
+# Accept both a CMake list and a space-separated list (-DPATS_SKIP_LAYERS="ui app/operator").
+string(REPLACE " " ";" pats_skip_layers "${PATS_SKIP_LAYERS}")
 foreach(layer IN LISTS PATS_LAYERS)
-  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${layer}/CMakeLists.txt AND NOT layer IN_LIST PATS_SKIP_LAYERS)
+  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${layer}/CMakeLists.txt AND NOT layer IN_LIST pats_skip_layers)
     add_subdirectory(${layer})
   endif()
 endforeach()
