@@ -1,6 +1,7 @@
 // DdsRobotLink on real Cyclone: the wire form of what it sends, foreign and malformed answers,
 // results reported once, round-trip figures, a late joiner, liveliness of a killed executor
-// process, and a whole pick-and-place against a scripted executor in another process.
+// process, and against a scripted executor in another process: a whole pick-and-place, a stop,
+// an expired request rejected and a cancelled proposal.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -396,6 +397,78 @@ TEST_F(ScriptedExecutorTest, PickAndPlaceAcrossProcesses) {
   EXPECT_EQ(wf.state(), WS::kStopped);
   EXPECT_TRUE(executor.waitForLine("stopped", kDeadline));
   link.setWakeup({});
+}
+
+/// Polls `link`, keeping every message, until `done(messages)` holds or the deadline passes.
+template <class Done>
+std::vector<session::RobotMessage> collectUntil(session::RobotLink& link, Done done) {
+  std::vector<session::RobotMessage> messages;
+  const auto deadline = std::chrono::steady_clock::now() + kDeadline;
+  while (!done(messages) && std::chrono::steady_clock::now() < deadline) {
+    while (auto m = link.poll()) messages.push_back(std::move(*m));
+    std::this_thread::sleep_for(2ms);
+  }
+  return messages;
+}
+
+template <class T>
+std::vector<T> only(const std::vector<session::RobotMessage>& messages, RequestId id) {
+  std::vector<T> out;
+  for (const auto& m : messages) {
+    if (const auto* t = std::get_if<T>(&m); t && t->requestId == id) out.push_back(*t);
+  }
+  return out;
+}
+
+TEST_F(ScriptedExecutorTest, ExpiredRequestIsRejectedAndCancelEndsAProposedRequest) {
+  constexpr dds_domainid_t kDomain = 83;
+  Participant participant(kDomain);
+  const TopicCatalog topics;
+  DdsRobotLink link(participant, topics);
+  testing::ChildProcess executor(
+      {PATS_COMMS_TEST_PEER, "scripted-executor", std::to_string(kDomain)});
+  ASSERT_TRUE(executor.waitForLine("ready", kDeadline));
+  const auto matchDeadline = std::chrono::steady_clock::now() + kDeadline;
+  while (!link.executorAlive() && std::chrono::steady_clock::now() < matchDeadline)
+    std::this_thread::sleep_for(10ms);
+  ASSERT_TRUE(link.executorAlive());
+
+  // Expired a second before it was sent: the executor answers with a rejection and ends it.
+  session::GraspRequest late = graspRequest(31);
+  late.expiry = session::SystemClock().now() - 1'000'000'000;
+  link.sendGrasp(late);
+  auto messages = collectUntil(link, [](const auto& m) {
+    return !only<session::Proposal>(m, 31).empty() && !only<session::RobotResult>(m, 31).empty();
+  });
+  const auto rejections = only<session::Proposal>(messages, 31);
+  ASSERT_EQ(rejections.size(), 1u);
+  EXPECT_FALSE(rejections[0].feasible);
+  EXPECT_NE(rejections[0].reason.find("expired"), std::string::npos) << rejections[0].reason;
+  const auto rejected = only<session::RobotResult>(messages, 31);
+  ASSERT_EQ(rejected.size(), 1u);
+  EXPECT_EQ(rejected[0].outcome, session::Outcome::kRejected);
+  EXPECT_EQ(rejected[0].kind, RequestKind::kGrasp);
+
+  // A valid request is proposed; cancelling it before confirmation ends it as cancelled.
+  link.sendGrasp(graspRequest(32));
+  messages = collectUntil(link, [](const auto& m) {
+    return !only<session::Proposal>(m, 32).empty();
+  });
+  const auto proposals = only<session::Proposal>(messages, 32);
+  ASSERT_EQ(proposals.size(), 1u);
+  EXPECT_TRUE(proposals[0].feasible);
+  link.cancel(32);
+  EXPECT_TRUE(executor.waitForLine("cancelled", kDeadline));
+  messages = collectUntil(link, [](const auto& m) {
+    return !only<session::RobotResult>(m, 32).empty();
+  });
+  const auto cancelled = only<session::RobotResult>(messages, 32);
+  ASSERT_EQ(cancelled.size(), 1u);
+  EXPECT_EQ(cancelled[0].outcome, session::Outcome::kCancelled);
+  // The executor's periodic status repeats the last result: still reported once.
+  std::this_thread::sleep_for(300ms);
+  EXPECT_TRUE(only<session::RobotResult>(drain(link), 32).empty());
+  EXPECT_EQ(link.counters().dropped, 0u);
 }
 
 }  // namespace
