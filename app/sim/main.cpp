@@ -4,6 +4,8 @@
 #include <csignal>
 #include <cstdio>
 #include <exception>
+#include <filesystem>
+#include <fstream>
 #include <optional>
 #include <thread>
 
@@ -11,6 +13,8 @@
 #include "pats/comms/participant.hpp"
 #include "pats/comms/topic_names.hpp"
 #include "pats/sim/resource_locator.hpp"
+#include "pats/sim/scene_truth.hpp"
+#include "pats/sim/sim_error.hpp"
 #include "pats/sim/simulator.hpp"
 #include "sim_driver.hpp"
 
@@ -19,6 +23,27 @@ namespace {
 volatile std::sig_atomic_t g_interrupted = 0;
 void onSignal(int) { g_interrupted = 1; }
 constexpr auto kSignalPoll = std::chrono::milliseconds(50);
+
+// Writes `text` to `path` through a temporary file in the same folder, so a reader never sees
+// a partial file.
+void writeAtomically(const std::filesystem::path& path, const std::string& text) {
+  std::filesystem::path partial = path;
+  partial += ".partial";
+  {
+    std::ofstream out(partial, std::ios::binary | std::ios::trunc);
+    out << text;
+    out.close();
+    if (!out) throw pats::sim::SimError("cannot write " + partial.string());
+  }
+  std::filesystem::rename(partial, path);
+}
+
+constexpr const char* kTruthHelp =
+    "after the first camera frame, write the scene's ground truth as JSON to FILE: per object "
+    "its name, visible_pixels, bbox (u_min, v_min, u_max, v_max; inclusive), interior_pixel (u, "
+    "v, distance_px: the visible mask's pixel farthest from its border), position_base (m) and "
+    "upright; free_table_spots (pixel u, v; point_base on the place table; clearance_m), each "
+    "visible in the camera and clear of objects, best first (core/sim/README.md)";
 
 }  // namespace
 
@@ -30,27 +55,40 @@ int main(int argc, char** argv) {
   std::optional<int> domain;
   std::string robot_namespace(pats::comms::kDefaultRobotNamespace);
   bool loopback = false;
+  std::string truth_json;
   pats::sim::SimDriverOptions options;
   // Small default variation, so that different seeds give different (reproducible) trials.
   double jitter_m = 0.005;
   double jitter_yaw = 0.1;
-  app.add_option("--scene", scene, "shipped scene: cabinet1, cabinet2, tabletop")->capture_default_str();
-  app.add_option("--scene-file", scene_file, "an MJCF scene file instead of a shipped scene");
-  app.add_option("--speed", options.speed, "simulated seconds per wall second (0: as fast as possible)")
+  app.add_option("--scene", scene, "shipped scene: cabinet1, cabinet2, tabletop")
       ->capture_default_str();
-  app.add_option("--seed", seed, "seed of every random choice (object pose jitter)")->capture_default_str();
+  app.add_option("--scene-file", scene_file, "an MJCF scene file instead of a shipped scene");
+  app.add_option("--speed", options.speed,
+                 "simulated seconds per wall second (0: as fast as possible)")
+      ->capture_default_str();
+  app.add_option("--seed", seed, "seed of every random choice (object pose jitter)")
+      ->capture_default_str();
   app.add_option("--jitter", jitter_m, "objects start within ± this (m) of their scene position")
-      ->capture_default_str()->check(CLI::Range(0.0, 0.03));
+      ->capture_default_str()
+      ->check(CLI::Range(0.0, 0.03));
   app.add_option("--jitter-yaw", jitter_yaw, "objects start turned within ± this (rad)")
-      ->capture_default_str()->check(CLI::Range(0.0, 3.2));
+      ->capture_default_str()
+      ->check(CLI::Range(0.0, 3.2));
   app.add_option("--domain", domain, "DDS domain id (default: ROS_DOMAIN_ID or 0)");
-  app.add_option("--namespace", robot_namespace, "robot namespace of pats' own topics")->capture_default_str();
+  app.add_option("--namespace", robot_namespace, "robot namespace of pats' own topics")
+      ->capture_default_str();
   app.add_option("--camera-rate", options.camera_rate_hz, "camera frames per simulated second")
-      ->capture_default_str()->check(CLI::PositiveNumber);
-  app.add_option("--duration", options.duration_s, "exit after this many simulated seconds (0: run until Ctrl-C)")
+      ->capture_default_str()
+      ->check(CLI::PositiveNumber);
+  app.add_option("--duration", options.duration_s,
+                 "exit after this many simulated seconds (0: run until Ctrl-C)")
       ->check(CLI::NonNegativeNumber);
-  app.add_flag("--no-cloud", [&](std::int64_t) { options.publish_cloud = false; }, "do not publish the point cloud");
-  app.add_flag("--loopback", loopback, "use pats' loopback-only DDS configuration unless CYCLONEDDS_URI is set");
+  app.add_flag(
+      "--no-cloud", [&](std::int64_t) { options.publish_cloud = false; },
+      "do not publish the point cloud");
+  app.add_option("--truth-json", truth_json, kTruthHelp);
+  app.add_flag("--loopback", loopback,
+               "use pats' loopback-only DDS configuration unless CYCLONEDDS_URI is set");
   CLI11_PARSE(app, argc, argv);
 
   try {
@@ -59,18 +97,27 @@ int main(int argc, char** argv) {
     sim_options.seed = seed;
     sim_options.object_position_jitter_m = jitter_m;
     sim_options.object_yaw_jitter_rad = jitter_yaw;
-    auto simulator = scene_file.empty() ? pats::sim::Simulator::loadScene(scene, sim_options)
-                                        : std::make_unique<pats::sim::Simulator>(scene_file, sim_options);
+    auto simulator = scene_file.empty()
+                         ? pats::sim::Simulator::loadScene(scene, sim_options)
+                         : std::make_unique<pats::sim::Simulator>(scene_file, sim_options);
     const pats::comms::Participant participant(pats::comms::resolveDomainId(domain));
     const pats::comms::TopicCatalog topics(robot_namespace);
+    if (!truth_json.empty()) {
+      options.on_first_frame = [&simulator, path = std::filesystem::path(truth_json)] {
+        writeAtomically(path, pats::sim::toJson(pats::sim::captureSceneTruth(*simulator)));
+        std::printf("pats-sim: truth written to %s\n", path.c_str());
+        std::fflush(stdout);
+      };
+    }
     pats::sim::SimDriver driver(*simulator, participant, topics, options);
     const auto camera = simulator->cameraInfo();
     const auto& t = camera.base_from_camera.translation();
     const Eigen::Quaterniond q(camera.base_from_camera.linear());
-    std::printf("pats-sim: scene %s, domain %d, speed %g; camera_optical in base: xyz %.4f %.4f %.4f, "
-                "quaternion xyzw %.5f %.5f %.5f %.5f\n",
-                simulator->sceneName().c_str(), participant.domainId(), options.speed, t.x(), t.y(), t.z(),
-                q.x(), q.y(), q.z(), q.w());
+    std::printf(
+        "pats-sim: scene %s, domain %d, speed %g; camera_optical in base: xyz %.4f %.4f %.4f, "
+        "quaternion xyzw %.5f %.5f %.5f %.5f\n",
+        simulator->sceneName().c_str(), participant.domainId(), options.speed, t.x(), t.y(), t.z(),
+        q.x(), q.y(), q.z(), q.w());
     std::fflush(stdout);
     std::signal(SIGINT, onSignal);
     std::signal(SIGTERM, onSignal);

@@ -7,12 +7,15 @@
 #include <cstdio>
 #include <mutex>
 #include <thread>
+#include <utility>
 #include <vector>
 
+#include "pats/comms/executor_protocol.hpp"
 #include "pats/comms/image_conversion.hpp"
 #include "pats/comms/message.hpp"
 #include "pats/comms/messages.hpp"
 #include "pats/comms/point_cloud_conversion.hpp"
+#include "pats/comms/pose_conversion.hpp"
 #include "pats/comms/qos.hpp"
 #include "pats/comms/reader.hpp"
 #include "pats/comms/time_conversion.hpp"
@@ -24,7 +27,9 @@ namespace pats::sim {
 namespace {
 
 using comms::Clock;
-constexpr const char* kBaseFrameId = "panda_link0";
+// The executor protocol's frame names (the simulator's own constants must agree).
+constexpr std::string_view kBaseFrameId = comms::protocol::kBaseFrame;
+constexpr std::string_view kCameraFrameId = comms::protocol::kCameraOpticalFrame;
 constexpr const char* kDistortionModel = "plumb_bob";
 constexpr std::size_t kDistortionCoefficients = 5;
 // A gripper command's result is judged once the fingers are still, but not before this much
@@ -52,7 +57,8 @@ JointTrajectory fromMessage(const comms::msg::JointTrajectory& message) {
     const auto velocities = comms::viewSequence(point.velocities_);
     out.positions.assign(positions.begin(), positions.end());
     out.velocities.assign(velocities.begin(), velocities.end());
-    out.time_from_start = std::chrono::duration<double>(comms::toDuration(point.time_from_start_)).count();
+    out.time_from_start =
+        std::chrono::duration<double>(comms::toDuration(point.time_from_start_)).count();
     trajectory.points.push_back(std::move(out));
   }
   return trajectory;
@@ -68,6 +74,7 @@ struct SimDriver::Impl {
   comms::Writer<comms::msg::CameraInfo> camera_info;
   comms::Writer<comms::msg::PointCloud2> points;
   comms::Writer<comms::msg::GripperState> gripper_state;
+  comms::Writer<comms::msg::TFMessage> tf_static;
   std::mutex gripper_mutex;
   GripperTracking gripper;
   std::atomic<std::uint64_t> frames{0};
@@ -75,21 +82,30 @@ struct SimDriver::Impl {
   std::unique_ptr<comms::Reader<comms::msg::JointTrajectory>> trajectories;
   std::unique_ptr<comms::Reader<comms::msg::GripperCommand>> gripper_commands;
 
-  Impl(Simulator& simulator, const comms::Participant& participant, const comms::TopicCatalog& topics,
-       const SimDriverOptions& driver_options)
+  Impl(Simulator& simulator, const comms::Participant& participant,
+       const comms::TopicCatalog& topics, const SimDriverOptions& driver_options)
       : sim(simulator),
         options(driver_options),
         joint_states(participant, topics.jointStates(), comms::sensorQos()),
         color(participant, topics.colorImage(), comms::sensorQos()),
         camera_info(participant, topics.colorCameraInfo(), comms::latchedQos()),
         points(participant, topics.depthPoints(), comms::sensorQos()),
-        gripper_state(participant, topics.gripperState(), comms::reliableQos()) {
+        gripper_state(participant, topics.gripperState(), comms::reliableQos()),
+        tf_static(participant, topics.tfStatic(), comms::latchedQos()) {
+    if (kBaseFrameId != kBaseFrame || kCameraFrameId != kCameraOpticalFrame) {
+      throw SimError("pats::sim frame names differ from the executor protocol's");
+    }
+    publishTfStatic();
     trajectories = std::make_unique<comms::Reader<comms::msg::JointTrajectory>>(
         participant, topics.armTrajectory(), comms::reliableQos(),
-        [this](const comms::msg::JointTrajectory& message, const comms::SampleMeta&) { onTrajectory(message); });
+        [this](const comms::msg::JointTrajectory& message, const comms::SampleMeta&) {
+          onTrajectory(message);
+        });
     gripper_commands = std::make_unique<comms::Reader<comms::msg::GripperCommand>>(
         participant, topics.gripperCommand(), comms::commandQos(),
-        [this](const comms::msg::GripperCommand& message, const comms::SampleMeta&) { onGripper(message); });
+        [this](const comms::msg::GripperCommand& message, const comms::SampleMeta&) {
+          onGripper(message);
+        });
   }
 
   void onTrajectory(const comms::msg::JointTrajectory& message) {
@@ -127,10 +143,12 @@ struct SimDriver::Impl {
           next.active = false;
           next.result = pats_msgs_msg_dds__GripperState_Constants_RESULT_SUCCEEDED_;
           break;
-        default: throw SimError("unknown gripper mode " + std::to_string(message.mode_));
+        default:
+          throw SimError("unknown gripper mode " + std::to_string(message.mode_));
       }
     } catch (const SimError& error) {
-      std::fprintf(stderr, "pats-sim: gripper command %s rejected: %s\n", next.request_id.c_str(), error.what());
+      std::fprintf(stderr, "pats-sim: gripper command %s rejected: %s\n", next.request_id.c_str(),
+                   error.what());
       next.active = false;
       next.result = pats_msgs_msg_dds__GripperState_Constants_RESULT_REJECTED_;
     }
@@ -173,9 +191,20 @@ struct SimDriver::Impl {
     gripper_state.write(*message);
   }
 
+  // The fixed transform base → camera optical frame, latched (a late joiner gets it).
+  void publishTfStatic() {
+    comms::Message<comms::msg::TFMessage> message;
+    comms::allocateStructSequence(message->transforms_, 1);
+    auto& transform = message->transforms_._buffer[0];
+    comms::setHeader(transform.header_, Clock::now(), kBaseFrameId);
+    comms::assignString(transform.child_frame_id_, kCameraFrameId);
+    transform.transform_ = comms::toTransformMsg(sim.cameraInfo().base_from_camera);
+    tf_static.write(*message);
+  }
+
   void publishCameraInfo(const CameraInfo& info, Clock::time_point stamp) {
     comms::Message<comms::msg::CameraInfo> message;
-    comms::setHeader(message->header_, stamp, info.frame_id);
+    comms::setHeader(message->header_, stamp, kCameraFrameId);
     message->width_ = static_cast<std::uint32_t>(info.intrinsics.width);
     message->height_ = static_cast<std::uint32_t>(info.intrinsics.height);
     comms::assignString(message->distortion_model_, kDistortionModel);
@@ -196,7 +225,7 @@ struct SimDriver::Impl {
     const auto stamp = Clock::now();
     publishCameraInfo(frame.info, stamp);
     const cv::Mat rgb(frame.color.height, frame.color.width, CV_8UC3, frame.color.rgb.data());
-    color.write(*comms::toImageMsg(rgb, comms::encoding::kRgb8, stamp, frame.info.frame_id));
+    color.write(*comms::toImageMsg(rgb, comms::encoding::kRgb8, stamp, kCameraFrameId));
     if (options.publish_cloud) {
       std::vector<float> xyz;
       std::vector<std::uint32_t> packed;
@@ -204,11 +233,12 @@ struct SimDriver::Impl {
       packed.reserve(frame.cloud.size());
       for (const auto& p : frame.cloud) {
         xyz.insert(xyz.end(), {p.x, p.y, p.z});
-        packed.push_back((std::uint32_t{p.r} << (2 * kChannelBits)) | (std::uint32_t{p.g} << kChannelBits) | p.b);
+        packed.push_back((std::uint32_t{p.r} << (2 * kChannelBits)) |
+                         (std::uint32_t{p.g} << kChannelBits) | p.b);
       }
       const comms::CloudView view{static_cast<std::uint32_t>(frame.color.width),
                                   static_cast<std::uint32_t>(frame.color.height), xyz, packed};
-      points.write(*comms::toPointCloud2(view, stamp, frame.info.frame_id));
+      points.write(*comms::toPointCloud2(view, stamp, kCameraFrameId));
     }
     frames.fetch_add(1);
   }
@@ -239,6 +269,13 @@ std::uint64_t SimDriver::run() {
         s.publishFrame();
       } catch (const std::exception& error) {
         std::fprintf(stderr, "pats-sim: camera frame dropped: %s\n", error.what());
+      }
+      if (s.frames.load() > 0 && s.options.on_first_frame) {
+        try {
+          std::exchange(s.options.on_first_frame, nullptr)();
+        } catch (const std::exception& error) {
+          std::fprintf(stderr, "pats-sim: after the first frame: %s\n", error.what());
+        }
       }
       next = std::max(next + camera_period, now);
     }

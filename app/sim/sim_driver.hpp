@@ -2,6 +2,7 @@
 
 #include <atomic>
 #include <cstdint>
+#include <functional>
 #include <memory>
 #include <string>
 
@@ -13,20 +14,25 @@ namespace pats::sim {
 
 /// \brief Rates and pacing of the simulated driver.
 struct SimDriverOptions {
-  double speed = 1.0;              ///< simulated seconds per wall second; ≤ 0 = as fast as possible
+  double speed = 1.0;  ///< simulated seconds per wall second; ≤ 0 = as fast as possible
   double joint_state_rate_hz = 100.0;  ///< joint states and physics slices, in simulation time
   double gripper_state_rate_hz = 20.0;
-  double camera_rate_hz = 10.0;    ///< colour + cloud, in simulation time (best effort)
+  double camera_rate_hz = 10.0;  ///< colour + cloud, in simulation time (best effort)
   bool publish_cloud = true;
-  double duration_s = 0.0;         ///< stop after this much simulation time; 0 = until stopped
+  double duration_s = 0.0;  ///< stop after this much simulation time; 0 = until stopped
+  /// Called once, on the camera thread, right after the first camera frame was published (e.g.
+  /// to write the scene truth of that instant). An exception it throws is reported on stderr.
+  std::function<void()> on_first_frame;
 };
 
 /// \brief The simulator behind the driver topics of INTERFACES.md, as a real robot offers them:
 /// publishes /joint_states, /camera/color/image_raw, /camera/color/camera_info (latched),
-/// /camera/depth/points and /gripper/state; follows /arm/joint_trajectory (an empty trajectory
-/// stops the arm) and /gripper/command (move, grasp with a force limit, stop; expired or
-/// malformed commands are rejected in /gripper/state). A trajectory starts when it arrives
-/// (its header stamp is not used) and replaces the running one; stamps are wall-clock time.
+/// /camera/depth/points, /gripper/state and /tf_static (latched, once: the fixed transform
+/// base → camera_color_optical_frame, the frame_id of the image, camera info and cloud);
+/// follows /arm/joint_trajectory (an empty trajectory stops the arm) and /gripper/command (move,
+/// grasp with a force limit, stop; expired or malformed commands are rejected in /gripper/state). A
+/// trajectory starts when it arrives (its header stamp is not used) and replaces the running one;
+/// stamps are wall-clock time.
 ///
 /// Threads: run() steps the physics and publishes joint and gripper states on the calling
 /// thread; a second thread renders and publishes camera frames; commands arrive on Cyclone's

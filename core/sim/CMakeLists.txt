@@ -2,6 +2,7 @@
 find_package(mujoco 2.2 REQUIRED)
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 find_package(PNG REQUIRED)
+find_package(nlohmann_json REQUIRED)
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(OSMESA REQUIRED IMPORTED_TARGET osmesa)
 
@@ -12,6 +13,7 @@ add_library(pats_sim
     src/offscreen_renderer.cpp
     src/real_time_pacer.cpp
     src/resource_locator.cpp
+    src/scene_truth.cpp
     src/segmentation_image.cpp
     src/simulator.cpp
     src/trajectory_follower.cpp)
@@ -21,7 +23,7 @@ target_include_directories(pats_sim PUBLIC
     $<INSTALL_INTERFACE:include>)
 target_link_libraries(pats_sim
     PUBLIC Eigen3::Eigen
-    PRIVATE mujoco::mujoco PkgConfig::OSMESA PNG::PNG)
+    PRIVATE mujoco::mujoco PkgConfig::OSMESA PNG::PNG nlohmann_json::nlohmann_json)
 # Resource lookup falls back to the source tree's resources/ (see resource_locator.hpp).
 target_compile_definitions(pats_sim PRIVATE PATS_SIM_SOURCE_RESOURCE_DIR="${PROJECT_SOURCE_DIR}/resources")
 pats_warnings(pats_sim)

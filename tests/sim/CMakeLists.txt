@@ -4,19 +4,29 @@ endif()
 
 pats_add_gtest(pats_sim_unit_tests LABELS unit
     SOURCES camera_info_test.cpp joint_trajectory_test.cpp resource_locator_test.cpp
-            segmentation_image_test.cpp trajectory_follower_test.cpp
+            segmentation_image_test.cpp trajectory_follower_test.cpp interior_pixel_test.cpp
     LIBS pats::sim)
 
 # The integration suite runs real MuJoCo physics and OSMesa rendering; the IK helper loads the
 # same scene into MuJoCo directly to find joint configurations for given hand poses.
 find_package(mujoco 2.2 REQUIRED)
+find_package(nlohmann_json REQUIRED)
 pats_add_gtest(pats_sim_integration_tests LABELS integration
-    SOURCES simulator_test.cpp grasp_test.cpp scene_ik.cpp
-    LIBS pats::sim mujoco::mujoco)
+    SOURCES simulator_test.cpp grasp_test.cpp scene_ik.cpp scene_truth_test.cpp
+    LIBS pats::sim mujoco::mujoco nlohmann_json::nlohmann_json)
 
 # The DDS driver (app/sim) in-process on a private loopback domain, when comms is built.
 if(TARGET pats_sim_driver)
   pats_add_gtest(pats_sim_driver_tests LABELS integration
       SOURCES sim_driver_test.cpp
       LIBS pats_sim_driver)
+endif()
+
+# pats-sim as a child process (its --truth-json output), when the executable is built.
+if(TARGET pats_sim_app)
+  pats_add_gtest(pats_sim_cli_tests LABELS integration
+      SOURCES sim_cli_test.cpp
+      LIBS nlohmann_json::nlohmann_json)
+  target_include_directories(pats_sim_cli_tests PRIVATE ${PROJECT_SOURCE_DIR}/tests/comms)
+  add_dependencies(pats_sim_cli_tests pats_sim_app)
 endif()

@@ -9,6 +9,7 @@
 #include "pats/comms/message.hpp"
 #include "pats/comms/messages.hpp"
 #include "pats/comms/point_cloud_conversion.hpp"
+#include "pats/comms/pose_conversion.hpp"
 #include "pats/comms/qos.hpp"
 #include "pats/comms/reader.hpp"
 #include "pats/comms/time_conversion.hpp"
@@ -20,7 +21,8 @@ namespace {
 using namespace std::chrono_literals;
 using comms::msg::GripperCommand;
 using comms::msg::GripperState;
-constexpr dds_domainid_t kTestDomain = 117;  // private to this suite
+constexpr dds_domainid_t kTestDomain = 117;  // private to this suite (one id per test case:
+constexpr dds_domainid_t kTfTestDomain = 118;  // CTest runs the cases in parallel)
 constexpr auto kMatchTimeout = 10s;
 constexpr auto kSampleTimeout = 5s;
 
@@ -97,7 +99,7 @@ TEST(SimDriver, BehavesLikeARobotOnTheDriverTopics) {
   auto info = infos.take(kSampleTimeout);
   ASSERT_TRUE(info.has_value());
   EXPECT_NEAR((*info)->k_[0], 525.0, 0.5);
-  EXPECT_EQ(comms::viewString((*info)->header_.frame_id_), "camera_optical");
+  EXPECT_EQ(comms::viewString((*info)->header_.frame_id_), "camera_color_optical_frame");
   auto cloud = clouds.take(kSampleTimeout);
   ASSERT_TRUE(cloud.has_value());
   const auto points = comms::fromPointCloud2(**cloud);
@@ -132,6 +134,30 @@ TEST(SimDriver, BehavesLikeARobotOnTheDriverTopics) {
 
   driver.requestStop();
   physics.join();
+}
+
+TEST(SimDriver, PublishesTheCameraPoseOnTfStaticToALateJoiner) {
+  comms::useLoopbackConfigUnlessUserSet();
+  auto sim = Simulator::loadScene("tabletop");
+  const comms::Participant robot(kTfTestDomain);
+  const comms::TopicCatalog topics;
+  SimDriver driver(*sim, robot, topics, SimDriverOptions{});
+  // The driver has published already; this participant and reader join afterwards.
+  const comms::Participant client(kTfTestDomain);
+  comms::Reader<comms::msg::TFMessage> tf(client, topics.tfStatic(), comms::latchedQos());
+  auto message = tf.take(kMatchTimeout);
+  ASSERT_TRUE(message.has_value());
+  const auto transforms = comms::viewSequence((*message)->transforms_);
+  ASSERT_EQ(transforms.size(), 1U);
+  EXPECT_EQ(comms::viewString(transforms[0].header_.frame_id_), "base");
+  EXPECT_EQ(comms::viewString(transforms[0].child_frame_id_), "camera_color_optical_frame");
+  const Eigen::Isometry3d received = comms::toIsometry(transforms[0].transform_);
+  const Eigen::Isometry3d truth = sim->cameraInfo().base_from_camera;
+  EXPECT_LT((received.translation() - truth.translation()).norm(), 1e-6);
+  EXPECT_TRUE(received.linear().isApprox(truth.linear(), 1e-6));
+  // A camera point maps to the same base point through either transform.
+  const Eigen::Vector3d point(0.1, -0.05, 1.2);
+  EXPECT_LT((received * point - truth * point).norm(), 1e-6);
 }
 
 }  // namespace

@@ -55,7 +55,7 @@ TEST_P(EveryScene, LoadsAndTheCameraSeesEveryObject) {
   EXPECT_EQ(info.intrinsics.height, 480);
   EXPECT_NEAR(info.intrinsics.fx, 525.0, 0.5);
   EXPECT_NEAR(info.intrinsics.fy, 525.0, 0.5);
-  EXPECT_EQ(info.frame_id, "camera_optical");
+  EXPECT_EQ(info.frame_id, "camera_color_optical_frame");
 }
 
 INSTANTIATE_TEST_SUITE_P(Scenes, EveryScene, ::testing::Values("cabinet1", "cabinet2", "tabletop"));

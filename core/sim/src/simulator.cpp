@@ -23,7 +23,7 @@ constexpr const char* kTcpSite = "tcp";
 constexpr const char* kLeftPad = "left_pad";
 constexpr const char* kRightPad = "right_pad";
 constexpr const char* kGripperActuator = "panda_gripper";
-constexpr const char* kTableGeom = "table_top";
+constexpr const char* kTableGeom = kPlaceTableGeom;
 constexpr std::array<const char*, 2> kFingerJoints = {"panda_finger_joint1", "panda_finger_joint2"};
 // Official Franka velocity limits (rad/s), SOURCES.md of the shared robot data.
 constexpr std::array<double, kArmJointCount> kArmMaxVelocity = {2.1750, 2.1750, 2.1750, 2.1750,
@@ -598,7 +598,7 @@ std::optional<std::string> Simulator::heldObject() const {
   return std::nullopt;
 }
 
-double Simulator::surfaceHeight(std::string_view geom_name) const {
+SurfaceBox Simulator::surfaceBox(std::string_view geom_name) const {
   const auto& s = *impl_;
   const std::string name(geom_name);
   const int geom = mj_name2id(s.model, mjOBJ_GEOM, name.c_str());
@@ -606,11 +606,17 @@ double Simulator::surfaceHeight(std::string_view geom_name) const {
     throw SimError("no box geom '" + name + "' in scene " + s.scene_name);
   }
   std::lock_guard<std::mutex> lock(s.mutex);
-  const Eigen::Isometry3d base_from_geom =
+  SurfaceBox box;
+  box.base_from_box =
       s.worldFromBase().inverse() * poseOf(s.data->geom_xpos + 3 * geom, s.data->geom_xmat + 9 * geom);
   const mjtNum* size = s.model->geom_size + 3 * geom;
-  const Eigen::Vector3d half(size[0], size[1], size[2]);
-  return base_from_geom.translation().z() + base_from_geom.linear().row(2).cwiseAbs().dot(half);
+  box.half_extents = Eigen::Vector3d(size[0], size[1], size[2]);
+  return box;
+}
+
+double Simulator::surfaceHeight(std::string_view geom_name) const {
+  const SurfaceBox box = surfaceBox(geom_name);
+  return box.base_from_box.translation().z() + box.base_from_box.linear().row(2).cwiseAbs().dot(box.half_extents);
 }
 
 std::optional<Eigen::Vector3d> Simulator::freeTableSpot(double clearance_m) {

@@ -7,8 +7,10 @@
 namespace pats::sim {
 
 /// \brief Name of the optical frame of the simulated camera: x right, y down, z forward
-/// (along the optical axis), origin at the centre of projection — the ROS optical convention.
-inline constexpr const char* kCameraOpticalFrame = "camera_optical";
+/// (along the optical axis), origin at the centre of projection — the ROS optical convention
+/// (and the name a ROS RGB-D driver gives its colour optical frame; the driver topics and
+/// /tf_static use it as is).
+inline constexpr const char* kCameraOpticalFrame = "camera_color_optical_frame";
 /// \brief Name of the robot's base frame (panda_link0), in which poses are given.
 inline constexpr const char* kBaseFrame = "base";
 

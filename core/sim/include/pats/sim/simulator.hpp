@@ -26,25 +26,35 @@ namespace pats::sim {
 inline constexpr std::size_t kArmJointCount = 7;
 /// \brief Arm pose at load (rad): elbow up, hand low and to the side, out of the camera's view
 /// of the shelves and the table.
-inline constexpr std::array<double, kArmJointCount> kHomeArmPositions = {
-    2.85, 0.9, 0.0, -1.6, 0.0, 2.4, 0.785};
+inline constexpr std::array<double, kArmJointCount> kHomeArmPositions = {2.85, 0.9, 0.0,  -1.6,
+                                                                         0.0,  2.4, 0.785};
 /// \brief Widest opening of the hand (m).
 inline constexpr double kGripperMaxWidth = 0.08;
 /// \brief Default finger speed (m/s of opening) and the hand's maximum.
 inline constexpr double kGripperDefaultSpeed = 0.1;
 inline constexpr double kGripperMaxSpeed = 0.2;
-/// \brief Default and largest squeezing force (N) of the hand (Franka: 70 N continuous, 140 N peak).
+/// \brief Default and largest squeezing force (N) of the hand (Franka: 70 N continuous, 140 N
+/// peak).
 inline constexpr double kGripperDefaultForce = 40.0;
 inline constexpr double kGripperMaxForce = 140.0;
 
+/// \brief Name of the place table's top geom, present in every scene.
+inline constexpr const char* kPlaceTableGeom = "table_top";
+
+/// \brief A box geom: its pose in base and its half extents along its own axes (m).
+struct SurfaceBox {
+  Eigen::Isometry3d base_from_box = Eigen::Isometry3d::Identity();
+  Eigen::Vector3d half_extents = Eigen::Vector3d::Zero();
+};
+
 /// \brief How a scene is loaded.
 struct SimulatorOptions {
-  std::uint64_t seed = 0;                ///< seeds every random choice: same seed, same run
-  double object_position_jitter_m = 0.0; ///< objects start uniformly within ± this (x, y)
-  double object_yaw_jitter_rad = 0.0;    ///< and turned uniformly within ± this about z
+  std::uint64_t seed = 0;                 ///< seeds every random choice: same seed, same run
+  double object_position_jitter_m = 0.0;  ///< objects start uniformly within ± this (x, y)
+  double object_yaw_jitter_rad = 0.0;     ///< and turned uniformly within ± this about z
   std::array<double, kArmJointCount> initial_arm_positions = kHomeArmPositions;  ///< rad
-  double settle_time_s = 0.3;            ///< physics run at load so objects come to rest
-  TrajectoryTolerances tolerances;       ///< for followTrajectory()
+  double settle_time_s = 0.3;       ///< physics run at load so objects come to rest
+  TrajectoryTolerances tolerances;  ///< for followTrajectory()
 };
 
 /// \brief The simulated robot and its world: a MuJoCo scene with the Panda (7 DOF + hand on
@@ -52,9 +62,9 @@ struct SimulatorOptions {
 /// off-screen through OSMesa (no display needed).
 ///
 /// Frames: every pose is in the robot's `base` frame (panda_link0; x forward, z up); camera
-/// data are in `camera_optical`. Units SI. Time is simulation time, starting at 0 at load
-/// (before settling) and advancing only in step()/advance(); it runs as fast as the caller
-/// steps, so pace it with RealTimePacer for real time or `speed` × real time.
+/// data are in `camera_color_optical_frame` (kCameraOpticalFrame). Units SI. Time is simulation
+/// time, starting at 0 at load (before settling) and advancing only in step()/advance(); it runs as
+/// fast as the caller steps, so pace it with RealTimePacer for real time or `speed` × real time.
 ///
 /// Control: the arm holds its last setpoint with position servos (plus the gravity and
 /// Coriolis compensation a real Panda's controller applies); followTrajectory() feeds them
@@ -141,6 +151,8 @@ class Simulator {
   /// \brief Height (m, base z) of the top face of a named box geom: "shelf_bottom",
   /// "shelf_middle", "cabinet_top", "table_top". \throws SimError for an unknown geom.
   double surfaceHeight(std::string_view geom_name) const;
+  /// \brief Pose and size of a named box geom (as surfaceHeight). \throws SimError.
+  SurfaceBox surfaceBox(std::string_view geom_name) const;
   /// \brief A point on the table top, ≥ `clearance_m` (horizontally) from every object's
   /// bounding circle and from the table's edges, drawn with the simulator's seeded generator;
   /// nullopt if none is found. \throws SimError for a negative or non-finite clearance.

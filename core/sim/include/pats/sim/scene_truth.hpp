@@ -1,0 +1,95 @@
+#pragma once
+/// \file
+/// \brief What a trial harness (or a scripted demo) needs to tap like an operator who sees the
+/// scene: per object its visible pixels, bounding box and an interior pixel, and free spots on
+/// the place table that the camera sees. Ground truth: a real robot would not know it.
+///
+/// Pixels: u = column, v = row of the 640×480 camera image, (0, 0) top left. Points in `base`
+/// (metres). Computed from one colour+depth render and one segmentation render of the same
+/// state (Simulator::renderRgbd, renderSegmentation).
+
+#include <cstddef>
+#include <cstdint>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include <Eigen/Geometry>
+
+namespace pats::sim {
+
+class Simulator;
+
+/// \brief Inclusive pixel rectangle.
+struct PixelBox {
+  int u_min = 0;
+  int v_min = 0;
+  int u_max = -1;
+  int v_max = -1;
+};
+
+/// \brief The pixel of a region farthest from its border and its distance (px) to the nearest
+/// pixel outside the region (the image border counts as outside).
+struct InteriorPixel {
+  int u = 0;
+  int v = 0;
+  double distance_px = 0.0;
+};
+
+/// \brief The interior pixel of `mask` (width × height, row-major, non-zero = inside): the
+/// inside pixel with the largest Euclidean distance to every outside pixel and to the image
+/// border, the first in raster order among ties; nullopt for an empty region.
+/// \throws SimError if mask.size() != width × height or a size is not positive.
+std::optional<InteriorPixel> farthestInteriorPixel(const std::vector<std::uint8_t>& mask, int width,
+                                                   int height);
+
+/// \brief One movable object as the camera sees it.
+struct VisibleObject {
+  std::string name;
+  std::size_t visible_pixels = 0;  ///< 0: hidden (then box and interior are meaningless)
+  PixelBox box;                    ///< bounding box of the visible pixels
+  InteriorPixel interior;          ///< farthest-from-border pixel of the visible mask
+  Eigen::Vector3d position_base = Eigen::Vector3d::Zero();  ///< body origin in base (m)
+  bool upright = false;
+};
+
+/// \brief A spot on the place table the hand can put an object on.
+struct FreeSpot {
+  int u = 0;  ///< pixel of the spot in the camera image
+  int v = 0;
+  Eigen::Vector3d point_base = Eigen::Vector3d::Zero();  ///< on the table top (m)
+  double clearance_m = 0.0;  ///< horizontal distance to the nearest object's bounding circle
+};
+
+/// \brief How free spots are searched: a grid over the table top, every `grid_step_m`, at least
+/// `edge_margin_m` inside its edges and `min_clearance_m` from every object's bounding circle,
+/// visible (the rendered depth at its pixel agrees within `visibility_tolerance_m`, and the pixel
+/// shows no object). The `max_spots` best (largest clearance, ties: nearest the table centre)
+/// that are at least `min_separation_m` apart are kept.
+struct FreeSpotOptions {
+  double grid_step_m = 0.02;
+  double edge_margin_m = 0.06;
+  double min_clearance_m = 0.06;
+  double visibility_tolerance_m = 0.01;
+  double min_separation_m = 0.08;
+  int max_spots = 5;
+};
+
+/// \brief Truth of one instant.
+struct SceneTruth {
+  std::string scene;
+  double stamp = 0.0;  ///< simulation time (s) of the renders
+  int width = 0;
+  int height = 0;
+  std::vector<VisibleObject> objects;  ///< every movable object, model order
+  std::vector<FreeSpot> free_spots;    ///< best first; may be empty when the table is full
+};
+
+/// \brief Renders the current state and computes its truth. Thread-safe like the Simulator's
+/// render calls. \throws SimError for invalid options (non-positive step, negative margins).
+SceneTruth captureSceneTruth(Simulator& simulator, const FreeSpotOptions& options = {});
+
+/// \brief The truth as JSON (schema in core/sim/README.md, "Scene truth").
+std::string toJson(const SceneTruth& truth);
+
+}  // namespace pats::sim
