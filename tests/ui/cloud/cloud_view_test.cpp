@@ -1,0 +1,256 @@
+// The cloud view under Xvfb + Mesa llvmpipe: a real mOSD scene with a selected object, a ghost
+// gripper and a place target against its golden screenshot; the highlight's pixel mapping; bad
+// clouds; mouse and touch camera moves.
+#include <cmath>
+#include <limits>
+#include <memory>
+
+#include <gtest/gtest.h>
+#include <QPointingDevice>
+#include <QTest>
+
+#include "mosd_preview.hpp"
+#include "pats/ui/cloud_view.hpp"
+#include "pats/ui/test/golden.hpp"
+#include "pats/ui/test/widget_capture.hpp"
+
+namespace pats::ui::test {
+namespace {
+
+constexpr QSize kViewSize(800, 600);
+constexpr int kObject = 3;  // the dark can on the left (test31)
+
+double distance(const std::array<double, 3>& a, const std::array<double, 3>& b) {
+  return std::sqrt((a[0] - b[0]) * (a[0] - b[0]) + (a[1] - b[1]) * (a[1] - b[1]) +
+                   (a[2] - b[2]) * (a[2] - b[2]));
+}
+
+/// Renders the widget and waits for the frame.
+QImage renderNow(CloudView& view) {
+  const auto before = view.framesRendered();
+  view.update();
+  for (int i = 0; i < 100 && view.framesRendered() == before; ++i) settle(10);
+  return capture(view);
+}
+
+class CloudViewMosd : public ::testing::Test {
+ protected:
+  static void SetUpTestSuite() { preview_ = std::make_unique<MosdPreview>(loadMosdPreview("test31.pcd", 2)); }
+  static void TearDownTestSuite() { preview_.reset(); }
+  static std::unique_ptr<MosdPreview> preview_;
+};
+std::unique_ptr<MosdPreview> CloudViewMosd::preview_;
+
+TEST_F(CloudViewMosd, SelectionProposalAndPlaceTargetMatchGolden) {
+  const MosdPreview& p = *preview_;
+  ASSERT_EQ(p.cloud->width, 320);
+  ASSERT_EQ(p.cloud->height, 240);
+  CloudView view;
+  view.setViewpoint(p.cameraInBase());
+  view.setCloud(p.cloud);
+  const cv::Mat1b mask = p.scene.objectMask(kObject);
+  view.setHighlight(mask);
+  view.showProposal(topGraspProposal(p, kObject));
+  view.setPlaceTarget(tablePointNear(p, kObject, {-0.05, 0.15}));
+  ASSERT_TRUE(showExposed(view, kViewSize));
+
+  // Counted independently on the full-resolution scene: preview point (r, c) is pixel (2c, 2r).
+  std::size_t finite = 0, selected = 0;
+  for (int v = 0; v < 480; v += 2)
+    for (int u = 0; u < 640; u += 2) {
+      const cv::Vec3d q = p.pointInBase(u, v);
+      if (!std::isfinite(q[0])) continue;
+      ++finite;
+      if (mask(v, u) != 0) ++selected;
+    }
+  EXPECT_EQ(view.visiblePoints(), finite);
+  EXPECT_EQ(view.highlightedPoints(), selected);
+  EXPECT_GT(selected, 500u);
+
+  const QImage image = renderNow(view);
+  ASSERT_EQ(image.size(), kViewSize);
+  EXPECT_GT(view.lastFrameMs(), 0.0);
+  // Not a black or empty frame: most of the view is cloud, and the accents are there.
+  const QRgb corner = image.pixel(2, image.height() - 3);
+  EXPECT_GT(nonBackgroundFraction(image, corner, 24), 0.3);
+  int amber = 0, green = 0, magenta = 0;
+  for (int y = 0; y < image.height(); ++y)
+    for (int x = 0; x < image.width(); ++x) {
+      const QRgb c = image.pixel(x, y);
+      const int r = qRed(c), g = qGreen(c), b = qBlue(c);
+      if (r > 150 && g > 90 && g < 200 && b < 60 && r > g + 40) ++amber;
+      if (g > 120 && g > r + 40 && g > b + 20) ++green;
+      if (r > 120 && b > 100 && g < 90) ++magenta;
+    }
+  EXPECT_GT(amber, 2000) << "selection highlight";
+  EXPECT_GT(green, 800) << "ghost gripper";
+  EXPECT_GT(magenta, 150) << "place target";
+  EXPECT_TRUE(matchesGolden(image, "cloud_view_mosd_selection",
+                            GoldenOptions{.channelTolerance = 24, .allowedFraction = 0.01}));
+}
+
+TEST_F(CloudViewMosd, InfeasibleProposalAndClearedTargetDrawNothing) {
+  const MosdPreview& p = *preview_;
+  CloudView view;
+  view.setViewpoint(p.cameraInBase());
+  view.setCloud(p.cloud);
+  ASSERT_TRUE(showExposed(view, QSize(400, 300)));
+  const QImage plain = renderNow(view);
+
+  auto proposal = topGraspProposal(p, kObject);
+  view.showProposal(proposal);
+  view.setPlaceTarget(tablePointNear(p, kObject, {-0.05, 0.15}));
+  const QImage marked = renderNow(view);
+  EXPECT_GT(diffImages(marked, plain, 24).differingPixels, 400u);
+
+  proposal.feasible = false;
+  view.showProposal(proposal);
+  view.clearPlaceTarget();
+  const QImage cleared = renderNow(view);
+  EXPECT_EQ(diffImages(cleared, plain, 2).differingPixels, 0u);
+}
+
+TEST_F(CloudViewMosd, MouseOrbitsZoomsPansAndDoubleClickResets) {
+  const MosdPreview& p = *preview_;
+  CloudView view;
+  view.setViewpoint(p.cameraInBase());
+  view.setCloud(p.cloud);
+  ASSERT_TRUE(showExposed(view, QSize(400, 300)));
+  renderNow(view);
+  const auto eye0 = view.cameraPosition();
+  const auto focal0 = view.cameraFocalPoint();
+  const double d0 = distance(eye0, focal0);
+
+  // Left drag: orbit about the focal point (distance kept, eye moved).
+  QTest::mousePress(&view, Qt::LeftButton, {}, QPoint(200, 150));
+  QTest::mouseMove(&view, QPoint(260, 150));
+  QTest::mouseMove(&view, QPoint(300, 170));
+  QTest::mouseRelease(&view, Qt::LeftButton, {}, QPoint(300, 170));
+  EXPECT_GT(distance(view.cameraPosition(), eye0), 0.1 * d0);
+  EXPECT_LT(distance(view.cameraFocalPoint(), focal0), 1e-9);
+  EXPECT_NEAR(distance(view.cameraPosition(), view.cameraFocalPoint()), d0, 1e-6 * d0);
+
+  // Wheel: two notches forward zoom in by 1.1² (closer).
+  QWheelEvent wheel(QPointF(200, 150), view.mapToGlobal(QPointF(200, 150)), QPoint(),
+                    QPoint(0, 240), Qt::NoButton, Qt::NoModifier, Qt::NoScrollPhase, false);
+  QApplication::sendEvent(&view, &wheel);
+  EXPECT_NEAR(distance(view.cameraPosition(), view.cameraFocalPoint()), d0 / 1.21, 1e-6 * d0);
+
+  // Right drag: pan (focal point moves, distance kept).
+  const auto focal1 = view.cameraFocalPoint();
+  QTest::mousePress(&view, Qt::RightButton, {}, QPoint(200, 150));
+  QTest::mouseMove(&view, QPoint(150, 120));
+  QTest::mouseRelease(&view, Qt::RightButton, {}, QPoint(150, 120));
+  EXPECT_GT(distance(view.cameraFocalPoint(), focal1), 0.01);
+
+  // Double click: back to the default view.
+  QTest::mouseDClick(&view, Qt::LeftButton, {}, QPoint(200, 150));
+  EXPECT_LT(distance(view.cameraPosition(), eye0), 1e-6);
+  EXPECT_LT(distance(view.cameraFocalPoint(), focal0), 1e-6);
+  // The image after all that is a real frame again.
+  EXPECT_GT(view.framesRendered(), 1u);
+}
+
+TEST_F(CloudViewMosd, TouchOneFingerOrbitsTwoFingersPinchAndPan) {
+  const MosdPreview& p = *preview_;
+  CloudView view;
+  view.setCloud(p.cloud);
+  ASSERT_TRUE(showExposed(view, QSize(400, 300)));
+  renderNow(view);
+  QPointingDevice* screen = QTest::createTouchDevice(QInputDevice::DeviceType::TouchScreen);
+  const auto eye0 = view.cameraPosition();
+  const auto focal0 = view.cameraFocalPoint();
+  const double d0 = distance(eye0, focal0);
+
+  QTest::touchEvent(&view, screen).press(0, QPoint(200, 150));
+  QTest::touchEvent(&view, screen).move(0, QPoint(250, 150));
+  QTest::touchEvent(&view, screen).move(0, QPoint(300, 160));
+  QTest::touchEvent(&view, screen).release(0, QPoint(300, 160));
+  EXPECT_GT(distance(view.cameraPosition(), eye0), 0.1 * d0) << "one finger orbits";
+  EXPECT_LT(distance(view.cameraFocalPoint(), focal0), 1e-9);
+
+  // Two fingers spreading from 100 to 200 px apart: twice as close.
+  QTest::touchEvent(&view, screen).press(0, QPoint(150, 150)).press(1, QPoint(250, 150));
+  QTest::touchEvent(&view, screen).move(0, QPoint(125, 150)).move(1, QPoint(275, 150));
+  QTest::touchEvent(&view, screen).move(0, QPoint(100, 150)).move(1, QPoint(300, 150));
+  EXPECT_NEAR(distance(view.cameraPosition(), view.cameraFocalPoint()), d0 / 2, 1e-3 * d0);
+  // Both fingers moving up together: pan, distance kept.
+  const auto focal1 = view.cameraFocalPoint();
+  QTest::touchEvent(&view, screen).move(0, QPoint(100, 100)).move(1, QPoint(300, 100));
+  QTest::touchEvent(&view, screen).release(0, QPoint(100, 100)).release(1, QPoint(300, 100));
+  EXPECT_GT(distance(view.cameraFocalPoint(), focal1), 0.005);
+  EXPECT_NEAR(distance(view.cameraPosition(), view.cameraFocalPoint()), d0 / 2, 1e-3 * d0);
+}
+
+/// A 4×3 cloud on a line, one point without depth; an 8×6 mask (twice the size).
+std::shared_ptr<session::PreviewCloud> smallCloud() {
+  auto cloud = std::make_shared<session::PreviewCloud>();
+  cloud->frameId = "base";
+  cloud->width = 4;
+  cloud->height = 3;
+  for (int i = 0; i < 12; ++i) {
+    cloud->xyz.insert(cloud->xyz.end(), {0.4f + 0.01f * static_cast<float>(i % 4),
+                                         0.01f * static_cast<float>(i / 4), 0.0f});
+  }
+  cloud->xyz[3 * 5] = std::numeric_limits<float>::quiet_NaN();  // point (1, 1)
+  return cloud;
+}
+
+TEST(CloudView, HighlightFollowsThePreviewPixelMapping) {
+  CloudView view;
+  view.setCloud(smallCloud());
+  EXPECT_EQ(view.visiblePoints(), 11u);
+  cv::Mat1b mask(6, 8, std::uint8_t{0});
+  // Point (row r, col c) looks at mask pixel (x = 2c, y = 2r). Pixel (2, 2) is point (1, 1),
+  // the NaN one; pixel (6, 4) is point (2, 3); pixel (3, 0) is no point's (odd column).
+  mask(2, 2) = 255;
+  mask(4, 6) = 255;
+  mask(0, 3) = 255;
+  view.setHighlight(mask);
+  EXPECT_EQ(view.highlightedPoints(), 1u);
+  mask(0, 2) = 255;  // point (0, 1)
+  mask(0, 0) = 255;  // point (0, 0)
+  view.setHighlight(mask);
+  EXPECT_EQ(view.highlightedPoints(), 3u);
+  // The mask is copied: changing it afterwards changes nothing.
+  mask.setTo(255);
+  EXPECT_EQ(view.highlightedPoints(), 3u);
+  // A new cloud keeps the highlight mask.
+  view.setCloud(smallCloud());
+  EXPECT_EQ(view.highlightedPoints(), 3u);
+  view.setHighlight(cv::Mat1b());
+  EXPECT_EQ(view.highlightedPoints(), 0u);
+}
+
+TEST(CloudView, NullOrInconsistentCloudClearsTheView) {
+  CloudView view;
+  view.setCloud(smallCloud());
+  ASSERT_TRUE(showExposed(view, QSize(320, 240)));
+  EXPECT_EQ(view.visiblePoints(), 11u);
+  auto bad = smallCloud();
+  bad->rgb = {1, 2, 3};  // neither empty nor 3 per point
+  view.setCloud(bad);
+  EXPECT_EQ(view.visiblePoints(), 0u);
+  renderNow(view);
+  view.setCloud(smallCloud());
+  EXPECT_EQ(view.visiblePoints(), 11u);
+  view.setCloud(nullptr);
+  EXPECT_EQ(view.visiblePoints(), 0u);
+  const QImage empty = renderNow(view);
+  // Only the background gradient (and the base axes) is left.
+  EXPECT_LT(nonBackgroundFraction(empty, empty.pixel(2, empty.height() - 3), 40), 0.05);
+  // Garbage proposals and targets are ignored, not drawn, no crash.
+  session::Proposal nanPose;
+  nanPose.feasible = true;
+  nanPose.pose.position = {std::nan(""), 0, 0};
+  view.showProposal(nanPose);
+  session::Proposal zeroQuat;
+  zeroQuat.feasible = true;
+  zeroQuat.pose.orientation = {0, 0, 0, 0};
+  view.showProposal(zeroQuat);
+  view.setPlaceTarget(std::array<double, 3>{0, std::numeric_limits<double>::infinity(), 0});
+  renderNow(view);
+}
+
+}  // namespace
+}  // namespace pats::ui::test

@@ -1,0 +1,85 @@
+#pragma once
+/// \file
+/// \brief The VTK side of CloudView (private to pats::ui_cloud): render window, renderer and the actors of the cloud (selection recoloured), ghost gripper, place marker, grid and axes.
+/// GUI thread only. Rendering happens when the owner calls window()->Render() inside paintGL.
+
+#include <array>
+#include <cstddef>
+#include <memory>
+#include <optional>
+#include <vector>
+
+#include <opencv2/core.hpp>
+#include <vtkActor.h>
+#include <vtkAssembly.h>
+#include <vtkAxesActor.h>
+#include <vtkGenericOpenGLRenderWindow.h>
+#include <vtkPolyData.h>
+#include <vtkRenderer.h>
+#include <vtkSmartPointer.h>
+#include <vtkUnsignedCharArray.h>
+
+#include "pats/session/preview_cloud.hpp"
+#include "pats/session/robot_link.hpp"
+
+namespace pats::ui::detail {
+
+using Vec3 = std::array<double, 3>;
+
+class CloudScene {
+ public:
+  CloudScene();
+  ~CloudScene();
+  CloudScene(const CloudScene&) = delete;
+  CloudScene& operator=(const CloudScene&) = delete;
+
+  vtkGenericOpenGLRenderWindow* window() const { return window_; }
+
+  /// False (and nothing shown) for an inconsistent cloud.
+  bool setCloud(std::shared_ptr<const session::PreviewCloud> cloud);
+  bool hasCloud() const { return cloud_ != nullptr; }
+  void setHighlight(const cv::Mat1b& mask);
+  void showProposal(const std::optional<session::Proposal>& proposal);
+  void setPlaceTarget(std::optional<Vec3> point);
+  void setViewpoint(std::optional<Vec3> eye) { viewpoint_ = eye; }
+  void resetView();
+  /// True until the camera is moved after the last resetView (a resize then re-frames).
+  bool defaultView() const { return defaultView_; }
+  /// Camera moves for touch (and tests): orbit about the focal point (a drag across the view's
+  /// height turns 180°), dolly by `factor` (> 1 moves closer), pan so the content follows a drag
+  /// of (dx, dy) pixels (y up). `viewHeight` in the same pixels.
+  void orbit(double dxPixels, double dyPixels, int viewHeight);
+  void dolly(double factor);
+  void pan(double dxPixels, double dyPixels, int viewHeight);
+
+  std::size_t visiblePoints() const { return visibleIndex_.size(); }
+  std::size_t highlightedPoints() const { return highlighted_; }
+  Vec3 cameraPosition() const;
+  Vec3 cameraFocalPoint() const;
+
+ private:
+  void rebuildPoints();
+  void rebuildHighlight();
+  void rebuildGrid();
+
+  vtkSmartPointer<vtkGenericOpenGLRenderWindow> window_;
+  vtkSmartPointer<vtkRenderer> renderer_;
+  vtkSmartPointer<vtkActor> points_;
+  /// Colours of the drawn points (the clouds, selected ones in amber).
+  vtkSmartPointer<vtkUnsignedCharArray> colours_;
+  vtkSmartPointer<vtkActor> grid_;
+  vtkSmartPointer<vtkAxesActor> axes_;
+  vtkSmartPointer<vtkAssembly> ghost_;
+  vtkSmartPointer<vtkActor> approach_;
+  vtkSmartPointer<vtkAssembly> placeMarker_;
+
+  std::shared_ptr<const session::PreviewCloud> cloud_;
+  cv::Mat1b mask_;
+  /// Cloud index of every finite point, in drawing order.
+  std::vector<std::size_t> visibleIndex_;
+  std::size_t highlighted_ = 0;
+  std::optional<Vec3> viewpoint_;
+  bool defaultView_ = true;
+};
+
+}  // namespace pats::ui::detail
