@@ -1,0 +1,17 @@
+# Screenshot goldens of the operator window (pats::ui) over a real segmented scene.
+if(NOT TARGET pats::ui OR NOT COMMAND pats_add_ui_test)
+  return()
+endif()
+find_package(OpenCV REQUIRED COMPONENTS core imgproc)
+find_package(Qt6 REQUIRED COMPONENTS Test)
+
+add_library(pats_ui_widgets_test_scene STATIC scene_fixture.cpp)
+target_include_directories(pats_ui_widgets_test_scene PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(pats_ui_widgets_test_scene PUBLIC pats::session pats::vision opencv_imgproc)
+target_compile_definitions(pats_ui_widgets_test_scene PRIVATE
+  PATS_SHARED_DATA_DIR="${PATS_SHARED_DATA_DIR}")
+pats_warnings(pats_ui_widgets_test_scene)
+
+pats_add_ui_test(ui_widgets_golden_tests LABELS unit TIMEOUT 120
+  SOURCES widgets_golden_test.cpp
+  LIBS pats::ui pats::session_test_support pats_ui_widgets_test_scene Qt6::Test)

@@ -1,0 +1,71 @@
+#pragma once
+/// \file
+/// \brief The operator window over a real scene, driven like the product: an OperatorController
+/// on session's in-memory FakeRobotLink (what the robot answers is pushed by the test) and a
+/// manual clock (so ages and elapsed times in screenshots are fixed), the theme of the app, the
+/// pinned window size, and taps delivered as mouse events on the scene view. Test code only.
+
+#include <QTest>
+#include <memory>
+
+#include "pats/session/testing/fake_robot_link.hpp"
+#include "pats/ui/main_window.hpp"
+#include "pats/ui/operator_controller.hpp"
+#include "pats/ui/scene_view.hpp"
+#include "pats/ui/test/widget_capture.hpp"
+#include "pats/ui/theme.hpp"
+#include "scene_fixture.hpp"
+
+namespace pats::ui::testing {
+
+inline constexpr session::TimeNs kMs = 1'000'000;
+
+struct Harness {
+  explicit Harness(const RealScene& s)
+      : scene(s), clock(s.snapshot->stamp + 40 * kMs), controller(link, clock), window(controller) {}
+
+  /// Live frame (the scene's image stamped like the snapshot), preview cloud, a healthy link.
+  void feedLive() {
+    controller.setLiveFrame({scene.snapshot->stamp, "camera", scene.labelled.image});
+    controller.setPreviewCloud(scene.preview);
+    controller.setLinkHealth(healthy());
+  }
+  static LinkHealth healthy() {
+    LinkHealth h;
+    h.executorAlive = true;
+    h.everConnected = true;
+    h.roundTripMs = 3.4;
+    h.simulatedRobot = true;
+    h.topics = {{"camera", 15.0, 0.04, false},
+                {"cloud", 5.0, 0.12, false},
+                {"joints", 100, 0.01, false},
+                {"status", 10, 0.05, false}};
+    return h;
+  }
+  bool show() {
+    return test::showExposed(window, {MainWindow::kDefaultWidth, MainWindow::kDefaultHeight});
+  }
+  /// A left click (press + release) on the scene view at image pixel `px`.
+  void tapPixel(cv::Point px) {
+    SceneView& view = window.sceneView();
+    QTest::mouseClick(&view, Qt::LeftButton, Qt::NoModifier,
+                      view.widgetPointOf(px).toPoint());
+    test::settle(20);
+  }
+  /// Delivers what the fake robot pushed (the wakeup posts a queued update).
+  void deliver() { test::settle(30); }
+  /// The window as drawn; the layout must keep the pinned size whatever it shows.
+  QImage grab() {
+    test::settle(30);
+    EXPECT_EQ(window.size(), QSize(MainWindow::kDefaultWidth, MainWindow::kDefaultHeight));
+    return test::capture(window);
+  }
+
+  const RealScene& scene;
+  session::testing::FakeRobotLink link;
+  session::testing::ManualClock clock;
+  OperatorController controller;
+  MainWindow window;
+};
+
+}  // namespace pats::ui::testing

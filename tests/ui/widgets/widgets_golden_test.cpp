@@ -1,0 +1,205 @@
+// Screenshot goldens of the operator window over a real mOSD table scene, segmented by
+// pats::vision, driven through the OperatorController on session's FakeRobotLink: live view,
+// a selection with an added and a subtracted part, the tree browser after a jump, a grasp
+// proposal (ghost gripper), execution, a rejection, the link lost. Each also checks the state
+// behind the picture, so a golden cannot pass on a wrong workflow.
+#include <gtest/gtest.h>
+
+#include <QAbstractButton>
+#include <QTest>
+#include <QToolButton>
+
+#include <opencv2/imgproc.hpp>
+
+#include "harness.hpp"
+#include "pats/ui/control_panel.hpp"
+#include "pats/ui/operator_actions.hpp"
+#include "pats/ui/status_strip.hpp"
+#include "pats/ui/test/golden.hpp"
+#include "pats/ui/tree_browser.hpp"
+
+namespace pats::ui::testing {
+namespace {
+
+using session::WorkflowState;
+using test::matchesGolden;
+
+class WidgetsGolden : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    scene_ = realScene();
+    if (scene_ == nullptr) GTEST_SKIP() << "shared data absent: " PATS_SHARED_DATA_DIR;
+    ASSERT_GE(scene_->labelled.objects.size(), 2u);
+    static const bool themed = applyTheme(*qApp);
+    ASSERT_TRUE(themed);
+    h_ = std::make_unique<Harness>(*scene_);
+    h_->feedLive();
+    ASSERT_TRUE(h_->show());
+  }
+  int objectA() const { return scene_->labelled.objects[0]; }
+  int objectB() const { return scene_->labelled.objects[1]; }
+
+  /// Selects object A with a tap on the (already segmented) snapshot.
+  void selectA() {
+    ASSERT_TRUE(h_->controller.selectOn(scene_->snapshot, scene_->objectCentre(objectA())));
+    ASSERT_EQ(h_->controller.state(), WorkflowState::kSelecting);
+  }
+  /// Grasp point tool, tap on A: a request goes out; answers nothing yet.
+  void requestGraspOnA() {
+    selectA();
+    h_->window.actions().graspPoint->trigger();
+    h_->tapPixel(scene_->objectCentre(objectA()));
+    ASSERT_EQ(h_->controller.state(), WorkflowState::kAwaitingGraspProposal);
+    ASSERT_EQ(h_->link.grasps.size(), 1u);
+  }
+  void answerGrasp() {
+    const auto& req = h_->link.grasps.back();
+    h_->link.push(scene_->topGraspAt(req.id, req.pixel, 0.062));
+    h_->deliver();
+    ASSERT_EQ(h_->controller.state(), WorkflowState::kGraspProposalShown);
+  }
+
+  const RealScene* scene_ = nullptr;
+  std::unique_ptr<Harness> h_;
+};
+
+TEST_F(WidgetsGolden, LiveView) {
+  EXPECT_EQ(h_->controller.state(), WorkflowState::kLive);
+  EXPECT_TRUE(h_->window.actions().stop->isEnabled());
+  EXPECT_FALSE(h_->window.actions().confirm->isEnabled());
+  EXPECT_TRUE(matchesGolden(h_->grab(), "operator_live_view"));
+}
+
+TEST_F(WidgetsGolden, SelectionWithAddedAndSubtractedParts) {
+  // The tap on A selects the most salient segment there: both boxes. Subtract at B (tool
+  // button, tap) takes the same segment, so "Down" refines the subtracted part until it is box B
+  // alone; then add back a finer part at B's top (its label), again refined with "Down".
+  selectA();
+  const auto* sel = h_->controller.workflow().selection();
+  const auto& tree = sel->snapshot().tree;
+  const cv::Point b = scene_->objectCentre(objectB());
+  ASSERT_TRUE(sel->contains(b.x, b.y)) << "the first selection should cover both objects";
+  const double areaPair = sel->area();
+  const double areaB = cv::countNonZero(scene_->labelled.objectMask(objectB()));
+  auto tapButton = [&](QAction* a) {
+    QTest::mouseClick(h_->window.controlPanel().buttonFor(a), Qt::LeftButton);
+  };
+  auto activeArea = [&] {
+    return static_cast<double>(tree.area(sel->parts()[*sel->activeIndex()].node));
+  };
+  tapButton(h_->window.actions().subtract);
+  EXPECT_EQ(h_->controller.tool(), Tool::kSubtract);
+  h_->tapPixel(b);
+  ASSERT_EQ(sel->parts().size(), 2u) << h_->controller.lastMessage().toStdString();
+  for (int i = 0; i < 12 && activeArea() > 1.3 * areaB; ++i) tapButton(h_->window.actions().down);
+  ASSERT_LE(activeArea(), 1.3 * areaB);
+  EXPECT_GT(sel->area(), 0.2 * areaPair);
+  EXPECT_LT(sel->area(), areaPair);
+  EXPECT_FALSE(sel->contains(b.x, b.y));
+  const double afterSubtract = sel->area();
+  const cv::Rect boxB = cv::boundingRect(scene_->labelled.objectMask(objectB()));
+  const cv::Point label(boxB.x + boxB.width / 2, boxB.y + boxB.height / 6);
+  tapButton(h_->window.actions().add);
+  h_->tapPixel(label);
+  ASSERT_EQ(sel->parts().size(), 3u) << h_->controller.lastMessage().toStdString();
+  for (int i = 0; i < 12 && activeArea() > 0.3 * areaB; ++i) tapButton(h_->window.actions().down);
+  ASSERT_LE(activeArea(), 0.3 * areaB);
+  EXPECT_GT(sel->area(), afterSubtract);
+  EXPECT_LT(sel->area(), areaPair);
+  EXPECT_TRUE(sel->contains(label.x, label.y));
+  EXPECT_TRUE(h_->window.actions().undo->toolTip().contains("down", Qt::CaseInsensitive))
+      << h_->window.actions().undo->toolTip().toStdString();
+  EXPECT_TRUE(matchesGolden(h_->grab(), "operator_selection_add_subtract"));
+}
+
+TEST_F(WidgetsGolden, TreeBrowserJump) {
+  selectA();
+  TreeBrowser& tree = h_->window.treeBrowser();
+  test::settle(20);
+  const auto ladder = tree.ladder();
+  ASSERT_GE(ladder.size(), 3u);
+  const vision::NodeId before = h_->controller.workflow().selection()->activeNode();
+  // Tap the row two scales coarser than the active one.
+  std::size_t activeRow = 0;
+  for (std::size_t i = 0; i < ladder.size(); ++i)
+    if (ladder[i] == before) activeRow = i;
+  const std::size_t target = std::min(activeRow + 2, ladder.size() - 1);
+  ASSERT_NE(target, activeRow);
+  QWidget* row = tree.row(target);
+  ASSERT_NE(row, nullptr);
+  QTest::mouseClick(row, Qt::LeftButton, Qt::NoModifier, row->rect().center());
+  test::settle(20);
+  EXPECT_EQ(h_->controller.workflow().selection()->activeNode(), ladder[target]);
+  EXPECT_TRUE(matchesGolden(h_->grab(), "operator_tree_browser_jump"));
+}
+
+TEST_F(WidgetsGolden, GraspProposal) {
+  requestGraspOnA();
+  answerGrasp();
+  EXPECT_TRUE(h_->window.actions().confirm->isEnabled());
+  EXPECT_TRUE(h_->window.controlPanel().planText().contains("Planned in 0.84 s"))
+      << h_->window.controlPanel().planText().toStdString();
+  EXPECT_TRUE(matchesGolden(h_->grab(), "operator_grasp_proposal"));
+}
+
+TEST_F(WidgetsGolden, Executing) {
+  requestGraspOnA();
+  answerGrasp();
+  QToolButton* confirm = h_->window.controlPanel().buttonFor(h_->window.actions().confirm);
+  ASSERT_NE(confirm, nullptr);
+  QTest::mouseClick(confirm, Qt::LeftButton);
+  ASSERT_EQ(h_->controller.state(), WorkflowState::kExecuting);
+  ASSERT_EQ(h_->link.confirms.size(), 1u);
+  const session::RequestId id = h_->link.confirms.back();
+  h_->clock.advance(1200 * kMs);
+  h_->link.push(session::RobotStatus{id, session::Phase::kPlanning, 1.0, false, "planned", 0});
+  h_->deliver();
+  h_->clock.advance(1500 * kMs);
+  h_->link.push(
+      session::RobotStatus{id, session::Phase::kApproaching, 0.45, false, "approaching", 0});
+  h_->deliver();
+  h_->clock.advance(700 * kMs);
+  h_->controller.setLiveFrame({h_->clock.now() - 45 * kMs, "camera", scene_->labelled.image});
+  h_->window.update();
+  EXPECT_EQ(h_->controller.state(), WorkflowState::kExecuting);
+  ASSERT_TRUE(h_->controller.executionElapsed());
+  EXPECT_NEAR(*h_->controller.executionElapsed(), 3.4, 1e-6);
+  EXPECT_TRUE(h_->window.statusStrip().executorText().contains("APPROACHING"))
+      << h_->window.statusStrip().executorText().toStdString();
+  EXPECT_TRUE(matchesGolden(h_->grab(), "operator_executing"));
+}
+
+TEST_F(WidgetsGolden, GraspRejected) {
+  requestGraspOnA();
+  const auto& req = h_->link.grasps.back();
+  session::Proposal p;
+  p.requestId = req.id;
+  p.feasible = false;
+  p.reason = "no collision-free approach: the gripper would hit the neighbouring object";
+  p.planningTime = 1.92;
+  h_->link.push(p);
+  h_->deliver();
+  ASSERT_EQ(h_->controller.state(), WorkflowState::kGraspRejected);
+  EXPECT_FALSE(h_->window.actions().confirm->isEnabled());
+  EXPECT_EQ(h_->window.controlPanel().reasonText().toStdString(), p.reason);
+  EXPECT_TRUE(matchesGolden(h_->grab(), "operator_grasp_rejected"));
+}
+
+TEST_F(WidgetsGolden, LinkLost) {
+  LinkHealth lost = Harness::healthy();
+  lost.executorAlive = false;
+  lost.roundTripMs.reset();
+  for (auto& t : lost.topics) {
+    t.rateHz = 0;
+    t.ageSeconds = 6.5;
+    t.stale = true;
+  }
+  h_->controller.setLinkHealth(lost);
+  h_->clock.advance(6500 * kMs);  // the last frame is as old as the topics say
+  h_->window.update();
+  EXPECT_TRUE(h_->window.statusStrip().executorText().contains("reconnecting"));
+  EXPECT_TRUE(matchesGolden(h_->grab(), "operator_link_lost"));
+}
+
+}  // namespace
+}  // namespace pats::ui::testing

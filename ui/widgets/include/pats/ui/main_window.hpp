@@ -1,0 +1,58 @@
+#pragma once
+/// \file
+/// \brief The operator station's window: status strip on top; the scene view; the 3D cloud view
+/// (when pats::ui_cloud is built) above the tree browser; the control panel with STOP; the phase
+/// strip at the bottom; the help overlay over everything. A view over an OperatorController it
+/// does not own. GUI thread only.
+
+#include <QWidget>
+
+namespace pats::ui {
+
+class CloudView;
+class ControlPanel;
+class HelpOverlay;
+class OperatorActions;
+class OperatorController;
+class PhaseStrip;
+class SceneView;
+class StatusStrip;
+class TreeBrowser;
+
+class MainWindow : public QWidget {
+  Q_OBJECT
+
+ public:
+  /// The window size the layout is designed for (and the screenshot tests pin).
+  static constexpr int kDefaultWidth = 1280;
+  static constexpr int kDefaultHeight = 800;
+
+  /// `controller` is borrowed and must outlive the window.
+  explicit MainWindow(OperatorController& controller, QWidget* parent = nullptr);
+  ~MainWindow() override;
+
+  SceneView& sceneView() const { return *scene_; }
+  TreeBrowser& treeBrowser() const { return *tree_; }
+  ControlPanel& controlPanel() const { return *panel_; }
+  PhaseStrip& phaseStrip() const { return *phases_; }
+  StatusStrip& statusStrip() const { return *status_; }
+  OperatorActions& actions() const { return *actions_; }
+  HelpOverlay& helpOverlay() const { return *help_; }
+  /// The 3D view; nullptr when pats::ui_cloud is not part of the build.
+  CloudView* cloudView() const { return cloud_; }
+
+ private:
+  void updateCloudView();
+
+  OperatorController& controller_;
+  OperatorActions* actions_ = nullptr;
+  SceneView* scene_ = nullptr;
+  TreeBrowser* tree_ = nullptr;
+  ControlPanel* panel_ = nullptr;
+  PhaseStrip* phases_ = nullptr;
+  StatusStrip* status_ = nullptr;
+  HelpOverlay* help_ = nullptr;
+  CloudView* cloud_ = nullptr;
+};
+
+}  // namespace pats::ui

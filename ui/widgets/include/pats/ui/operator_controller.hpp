@@ -1,0 +1,188 @@
+#pragma once
+/// \file
+/// \brief The operator station's logic on the GUI thread: owns the session::Workflow, turns taps
+/// on the image into workflow actions according to the chosen tool, segments a new snapshot on a
+/// worker thread, and keeps what the views draw (live frame, preview cloud, link health, timing).
+///
+/// Threading: lives on the GUI thread; every public member must be called there. The RobotLink's
+/// wakeup (any thread) is turned into a queued Workflow::update() on the GUI thread. Segmentation
+/// runs on a private one-thread pool; its result is handed back with a queued invocation.
+
+#include <QObject>
+#include <QThreadPool>
+#include <QTimer>
+#include <chrono>
+#include <cstdint>
+#include <memory>
+#include <optional>
+#include <vector>
+
+#include <opencv2/core.hpp>
+
+#include "pats/session/clock.hpp"
+#include "pats/session/preview_cloud.hpp"
+#include "pats/session/robot_link.hpp"
+#include "pats/session/workflow.hpp"
+#include "pats/ui/queued_wakeup.hpp"
+#include "pats/ui/view_model.hpp"
+#include "pats/vision/segmenter.hpp"
+
+namespace pats::ui {
+
+/// What a tap on the image does while a snapshot is frozen.
+enum class Tool {
+  kSelect,      ///< start the selection over at the tap
+  kAdd,         ///< add the segment at the tap
+  kSubtract,    ///< subtract the segment at the tap
+  kGraspPoint,  ///< the tap is the grasp point: a grasp request is sent at once
+};
+const char* toString(Tool tool);
+
+struct ControllerOptions {
+  session::WorkflowOptions workflow;
+  vision::SegmenterOptions segmenter;
+  /// Period of expiry checks and of the elapsed-time refresh while the robot moves.
+  std::chrono::milliseconds tickPeriod{100};
+};
+
+/// One measured tap: from the input event to the end of the first paint showing its result.
+struct TapLatency {
+  bool segmented = false;  ///< the tap froze a new snapshot (includes its segmentation)
+  double milliseconds = 0;
+};
+
+class OperatorController : public QObject {
+  Q_OBJECT
+
+ public:
+  using Clock = std::chrono::steady_clock;
+
+  /// `link` and `clock` are borrowed and must outlive the controller.
+  OperatorController(session::RobotLink& link, const session::Clock& clock,
+                     ControllerOptions options = {}, QObject* parent = nullptr);
+  /// Waits for a running segmentation to finish (its result is dropped).
+  ~OperatorController() override;
+
+  // --- inputs from the transport (GUI thread) ---
+
+  void setLiveFrame(LiveFrame frame);
+  void setPreviewCloud(std::shared_ptr<const session::PreviewCloud> cloud);
+  void setLinkHealth(LinkHealth health);
+
+  // --- operator actions; a refused action changes nothing and its reason is posted ---
+
+  /// A tap on the image at pixel `px` (u = column, v = row of the image shown): live → freeze and
+  /// select (segmentation on the worker); selecting → the tool's edit; holding → place target;
+  /// done / failed / stopped → dismiss, then as from the state reached.
+  session::ActionResult tap(cv::Point px);
+  /// Starts a selection on an already segmented snapshot (offline inputs, tests); kLive only.
+  session::ActionResult selectOn(std::shared_ptr<const session::Snapshot> snapshot, cv::Point px);
+  void setTool(Tool tool);
+  Tool tool() const { return tool_; }
+  session::ActionResult up();
+  session::ActionResult down();
+  session::ActionResult removeActive();
+  session::ActionResult undo();
+  session::ActionResult redo();
+  session::ActionResult resetSelection();
+  session::ActionResult jumpToScale(vision::NodeId node);
+  session::ActionResult confirm();
+  session::ActionResult back();
+  session::ActionResult stop();
+  session::ActionResult republish();
+  /// Switches to the grasp-point tool: the next tap on the selection is the new grasp point.
+  session::ActionResult chooseAnotherGraspPoint();
+
+  // --- what the views show ---
+
+  const session::Workflow& workflow() const { return workflow_; }
+  session::WorkflowState state() const { return workflow_.state(); }
+  /// True while the frozen snapshot (not the live frame) is shown: selecting … grasp rejected.
+  bool showsSnapshot() const;
+  /// A snapshot is being segmented after a live tap.
+  bool segmenting() const { return segmenting_; }
+  std::optional<cv::Point> pendingTap() const;
+  const std::optional<LiveFrame>& liveFrame() const { return live_; }
+  /// Age of the shown image on the robot clock (now − stamp), seconds: the live frame's, or the
+  /// frozen snapshot's; nullopt without an image. Meaningful when the clocks agree (the
+  /// embedded simulator, or a robot synchronised by NTP/PTP).
+  std::optional<double> shownImageAgeSeconds() const;
+  /// The image the scene view shows (the snapshot's while one is frozen, else the live frame);
+  /// empty Mat before the first frame.
+  cv::Mat shownImage() const;
+  const std::shared_ptr<const session::PreviewCloud>& previewCloud() const { return cloud_; }
+  const LinkHealth& linkHealth() const { return health_; }
+  /// Elapsed times below are measured on the session clock given to the constructor.
+  /// Seconds since the current execution (grasp or place) was confirmed; nullopt when idle.
+  std::optional<double> executionElapsed() const;
+  /// Seconds since the executor entered its current phase; nullopt when idle.
+  std::optional<double> phaseElapsed() const;
+  /// Seconds since the current grasp / place request was sent, while its proposal is awaited.
+  std::optional<double> awaitingSeconds() const;
+  /// Last action's outcome text, and whether it was a refusal or a warning.
+  const QString& lastMessage() const { return lastMessage_; }
+  bool lastMessageIsWarning() const { return lastWarning_; }
+  /// Bumps on every change the views must redraw (state, selection, proposal, tool, frame).
+  std::uint64_t revision() const { return revision_; }
+
+  // --- instrumentation ---
+
+  /// Called by the scene view at the end of each paint with the revision it drew.
+  void notePainted(std::uint64_t revision);
+  const std::vector<TapLatency>& tapLatencies() const { return tapLatencies_; }
+
+ signals:
+  /// The workflow, the selection, the tool or the proposal changed.
+  void changed();
+  void liveFrameChanged();
+  void cloudChanged();
+  void healthChanged();
+  /// An action's outcome or a workflow warning.
+  void messagePosted(const QString& text, bool warning);
+
+ private:
+  session::ActionResult report(session::ActionResult result);
+  session::ActionResult refuse(const QString& why);
+  session::ActionResult editSelection(session::EditResult (session::Selection::*edit)());
+  session::ActionResult applyEdit(const session::EditResult& result);
+  session::ActionResult startLiveSelection(cv::Point px);
+  void onSegmented(std::shared_ptr<const session::Snapshot> snapshot, cv::Point px,
+                   Clock::time_point tapTime, QString error);
+  void pump();
+  void onTick();
+  void onStateChange(session::WorkflowState from, session::WorkflowState to);
+  void trackPhase();
+  void bump();
+  void awaitPaint(Clock::time_point tapTime, bool segmented);
+
+  void syncSelectionMode();
+
+  session::RobotLink& link_;
+  const session::Clock& clock_;
+  ControllerOptions options_;
+  session::Workflow workflow_;
+  QueuedWakeup wakeup_;
+  QThreadPool pool_;
+  QTimer tick_;
+  Tool tool_ = Tool::kSelect;
+  bool segmenting_ = false;
+  std::optional<cv::Point> pendingTap_;
+  std::optional<LiveFrame> live_;
+  std::shared_ptr<const session::PreviewCloud> cloud_;
+  LinkHealth health_;
+  /// On the session clock (so elapsed times follow the injected clock, as the workflow does).
+  std::optional<session::TimeNs> executionStart_, phaseStart_, awaitStart_;
+  std::optional<session::Phase> lastPhase_;
+  QString lastMessage_;
+  bool lastWarning_ = false;
+  std::uint64_t revision_ = 1;
+  struct AwaitedPaint {
+    std::uint64_t revision = 0;
+    Clock::time_point tapTime;
+    bool segmented = false;
+  };
+  std::optional<AwaitedPaint> awaited_;
+  std::vector<TapLatency> tapLatencies_;
+};
+
+}  // namespace pats::ui

@@ -1,0 +1,101 @@
+#pragma once
+/// \file
+/// \brief The scene view: the camera image (live, or the frozen snapshot while selecting) with
+/// the selection (green border around the active segment, translucent fill, subtracted parts in
+/// red), the tap preview, grasp / place markers, the ghost gripper of the proposal, a frame-age
+/// badge and a hint line. Tap to act; hover (mouse) or press-and-hold (touch) previews a tap;
+/// pinch or wheel zooms, drag pans when zoomed. GUI thread only.
+
+#include <QElapsedTimer>
+#include <QImage>
+#include <QPainterPath>
+#include <QTimer>
+#include <QWidget>
+#include <cstdint>
+#include <optional>
+
+#include <opencv2/core.hpp>
+
+#include "pats/ui/image_projection.hpp"
+
+class QGestureEvent;
+
+namespace pats::ui {
+
+class OperatorController;
+
+class SceneView : public QWidget {
+  Q_OBJECT
+
+ public:
+  /// `controller` is borrowed and must outlive the view.
+  explicit SceneView(OperatorController& controller, QWidget* parent = nullptr);
+  ~SceneView() override;
+
+  /// Widget position of image pixel `px` (its centre) under the current zoom and pan.
+  QPointF widgetPointOf(cv::Point px) const;
+  /// Image pixel under widget position `p`; nullopt off the image.
+  std::optional<cv::Point> imagePixelAt(QPointF p) const;
+  /// Back to the whole image in view.
+  void fitToView();
+  /// Zooms by `factor` about widget point `anchor`.
+  void zoomBy(double factor, QPointF anchor);
+  double zoom() const { return zoom_; }
+  /// Size of the shown image (pixels); empty before the first frame.
+  QSize imageSize() const { return shown_.size(); }
+
+  QSize sizeHint() const override { return {720, 540}; }
+  QSize minimumSizeHint() const override { return {320, 240}; }
+
+ protected:
+  bool event(QEvent* e) override;
+  void paintEvent(QPaintEvent* e) override;
+  void mousePressEvent(QMouseEvent* e) override;
+  void mouseMoveEvent(QMouseEvent* e) override;
+  void mouseReleaseEvent(QMouseEvent* e) override;
+  void wheelEvent(QWheelEvent* e) override;
+  void leaveEvent(QEvent* e) override;
+  void resizeEvent(QResizeEvent* e) override;
+
+ private:
+  struct Preview;
+  void refreshImage();
+  void refreshOverlay();
+  void refreshProjection();
+  void updatePreview(QPointF widgetPos);
+  void clearPreview();
+  bool gestureEvent(QGestureEvent* e);
+  QTransform imageToWidget() const;
+  void clampPan();
+
+  void paintSelection(QPainter& p, const QTransform& t);
+  void paintPreview(QPainter& p, const QTransform& t);
+  void paintMarkers(QPainter& p, const QTransform& t);
+  void paintGhostGripper(QPainter& p, const QTransform& t);
+  void paintBadges(QPainter& p);
+  void paintHint(QPainter& p);
+
+  OperatorController& controller_;
+  // What is shown, and the caches built from it.
+  const void* shownSource_ = nullptr;  ///< data pointer of the Mat behind shown_
+  QImage shown_;
+  std::uint64_t overlayKey_ = 0;
+  const void* overlaySnapshot_ = nullptr;
+  struct Overlay;
+  std::unique_ptr<Overlay> overlay_;
+  const void* projectionCloud_ = nullptr;
+  std::optional<ImageProjection> projection_;
+  std::unique_ptr<Preview> preview_;
+  // View transform: zoom_ ≥ 1 relative to fit, pan_ in widget pixels.
+  double zoom_ = 1;
+  QPointF pan_;
+  // Pointer state.
+  bool pressed_ = false;
+  bool dragging_ = false;
+  bool holding_ = false;
+  bool gestureActive_ = false;
+  QPointF pressPos_, lastPos_;
+  QTimer holdTimer_;
+};
+
+}  // namespace pats::ui

@@ -1,0 +1,94 @@
+#include "pats/ui/help_overlay.hpp"
+
+#include <QAction>
+#include <QEvent>
+#include <QKeyEvent>
+#include <QPainter>
+
+#include "pats/ui/operator_actions.hpp"
+
+namespace pats::ui {
+
+HelpOverlay::HelpOverlay(const OperatorActions& actions, QWidget& parent)
+    : QWidget(&parent), actions_(actions) {
+  setObjectName("helpOverlay");
+  setFocusPolicy(Qt::StrongFocus);
+  parent.installEventFilter(this);
+  hide();
+}
+
+void HelpOverlay::toggle() {
+  if (isVisible()) {
+    hide();
+    return;
+  }
+  setGeometry(parentWidget()->rect());
+  show();
+  raise();
+  setFocus();
+}
+
+bool HelpOverlay::eventFilter(QObject* watched, QEvent* e) {
+  if (watched == parentWidget() && e->type() == QEvent::Resize)
+    setGeometry(parentWidget()->rect());
+  return QWidget::eventFilter(watched, e);
+}
+
+void HelpOverlay::mousePressEvent(QMouseEvent*) { hide(); }
+
+void HelpOverlay::keyPressEvent(QKeyEvent*) { hide(); }
+
+void HelpOverlay::paintEvent(QPaintEvent*) {
+  QPainter p(this);
+  p.setRenderHint(QPainter::Antialiasing);
+  p.fillRect(rect(), QColor(5, 8, 12, 200));
+  const auto list = actions_.all();
+  const int rows = static_cast<int>((list.size() + 1) / 2);
+  const int rowH = 34;
+  const QSizeF cardSize(std::min(width() - 80, 980), 110 + rows * rowH);
+  const QRectF card(QPointF((width() - cardSize.width()) / 2, (height() - cardSize.height()) / 2),
+                    cardSize);
+  p.setPen(QPen(QColor(0x4EA8F7), 1.5));
+  p.setBrush(QColor(0x1B2430));
+  p.drawRoundedRect(card, 16, 16);
+  QFont f = font();
+  f.setPixelSize(22);
+  f.setBold(true);
+  p.setFont(f);
+  p.setPen(QColor(0xE6EDF3));
+  p.drawText(card.adjusted(28, 18, -28, 0), Qt::AlignLeft | Qt::AlignTop, "Keyboard shortcuts");
+  f.setPixelSize(13);
+  f.setBold(false);
+  p.setFont(f);
+  p.setPen(QColor(0x8B98A9));
+  p.drawText(card.adjusted(28, 52, -28, 0), Qt::AlignLeft | Qt::AlignTop,
+             "Everything also works by touch: tap to act, press and hold to preview, pinch to "
+             "zoom, drag to pan. Tap anywhere to close.");
+  const double colW = (card.width() - 56) / 2;
+  for (int i = 0; i < static_cast<int>(list.size()); ++i) {
+    const QAction* a = list[static_cast<std::size_t>(i)];
+    const double x = card.left() + 28 + (i / rows) * colW;
+    const double y = card.top() + 90 + (i % rows) * rowH;
+    QStringList keys;
+    for (const auto& k : a->shortcuts()) keys << k.toString(QKeySequence::NativeText);
+    const QString keyText = keys.join(" / ");
+    f.setBold(true);
+    f.setPixelSize(13);
+    p.setFont(f);
+    const QFontMetrics fm(f);
+    const QRectF keyRect(x, y, std::max(64, fm.horizontalAdvance(keyText) + 16), 26);
+    p.setPen(QPen(QColor(0x33414F), 1));
+    p.setBrush(QColor(0x232F3E));
+    p.drawRoundedRect(keyRect, 6, 6);
+    p.setPen(QColor(0xF5B83D));
+    p.drawText(keyRect, Qt::AlignCenter, keyText);
+    f.setBold(false);
+    p.setFont(f);
+    p.setPen(QColor(0xE6EDF3));
+    p.drawText(QRectF(keyRect.right() + 12, y, colW - keyRect.width() - 24, 26),
+               Qt::AlignVCenter | Qt::AlignLeft,
+               a->text() + " — " + a->property("baseToolTip").toString());
+  }
+}
+
+}  // namespace pats::ui

@@ -1,0 +1,114 @@
+#include "pats/ui/main_window.hpp"
+
+#include <QAction>
+#include <QHBoxLayout>
+#include <QLabel>
+#include <QVBoxLayout>
+
+#include "pats/ui/control_panel.hpp"
+#include "pats/ui/help_overlay.hpp"
+#include "pats/ui/operator_actions.hpp"
+#include "pats/ui/operator_controller.hpp"
+#include "pats/ui/phase_strip.hpp"
+#include "pats/ui/scene_view.hpp"
+#include "pats/ui/status_strip.hpp"
+#include "pats/ui/theme.hpp"
+#include "pats/ui/tree_browser.hpp"
+#ifdef PATS_UI_HAS_CLOUD
+#include "pats/ui/cloud_view.hpp"
+#endif
+
+namespace pats::ui {
+
+namespace {
+constexpr int kSideColumnWidth = 300;
+constexpr int kPanelWidth = 340;
+constexpr int kCloudHeight = 250;
+constexpr double kZoomStep = 1.25;
+
+QLabel* columnTitle(const QString& text) {
+  auto* l = new QLabel(text);
+  l->setObjectName("sectionTitle");
+  return l;
+}
+}  // namespace
+
+MainWindow::MainWindow(OperatorController& controller, QWidget* parent)
+    : QWidget(parent), controller_(controller) {
+  setObjectName("mainWindow");
+  setWindowTitle("pats operator");
+  setWindowIcon(applicationIcon());
+  resize(kDefaultWidth, kDefaultHeight);
+
+  actions_ = new OperatorActions(controller_, *this);
+  scene_ = new SceneView(controller_);
+  tree_ = new TreeBrowser(controller_);
+  panel_ = new ControlPanel(controller_, *actions_);
+  phases_ = new PhaseStrip(controller_);
+  status_ = new StatusStrip(controller_);
+  panel_->setFixedWidth(kPanelWidth);
+
+  auto* side = new QFrame;
+  side->setObjectName("panel");
+  side->setFixedWidth(kSideColumnWidth);
+  auto* sideLayout = new QVBoxLayout(side);
+  sideLayout->setContentsMargins(10, 10, 10, 10);
+  sideLayout->setSpacing(8);
+#ifdef PATS_UI_HAS_CLOUD
+  sideLayout->addWidget(columnTitle("3D VIEW"));
+  cloud_ = new CloudView;
+  cloud_->setFixedHeight(kCloudHeight);
+  sideLayout->addWidget(cloud_);
+  connect(&controller_, &OperatorController::cloudChanged, this,
+          [this] { cloud_->setCloud(controller_.previewCloud()); });
+  connect(&controller_, &OperatorController::changed, this, &MainWindow::updateCloudView);
+  connect(actions_->resetCloudView, &QAction::triggered, this, [this] { cloud_->resetView(); });
+#else
+  actions_->resetCloudView->setEnabled(false);
+#endif
+  sideLayout->addWidget(columnTitle("SCALES · FINEST TO WHOLE IMAGE"));
+  sideLayout->addWidget(tree_, 1);
+
+  auto* middle = new QHBoxLayout;
+  middle->setSpacing(8);
+  middle->addWidget(scene_, 1);
+  middle->addWidget(side);
+  middle->addWidget(panel_);
+
+  auto* outer = new QVBoxLayout(this);
+  outer->setContentsMargins(8, 8, 8, 8);
+  outer->setSpacing(8);
+  outer->addWidget(status_);
+  outer->addLayout(middle, 1);
+  outer->addWidget(phases_);
+
+  help_ = new HelpOverlay(*actions_, *this);
+  connect(actions_->help, &QAction::triggered, help_, &HelpOverlay::toggle);
+  connect(actions_->fitView, &QAction::triggered, scene_, &SceneView::fitToView);
+  connect(actions_->zoomIn, &QAction::triggered, this,
+          [this] { scene_->zoomBy(kZoomStep, QPointF(scene_->rect().center())); });
+  connect(actions_->zoomOut, &QAction::triggered, this,
+          [this] { scene_->zoomBy(1.0 / kZoomStep, QPointF(scene_->rect().center())); });
+}
+
+MainWindow::~MainWindow() = default;
+
+void MainWindow::updateCloudView() {
+#ifdef PATS_UI_HAS_CLOUD
+  const auto& wf = controller_.workflow();
+  const session::Selection* selection = wf.selection();
+  cloud_->setHighlight(controller_.showsSnapshot() && selection != nullptr ? selection->mask()
+                                                                            : cv::Mat1b());
+  const auto s = wf.state();
+  const bool proposalShown = s == session::WorkflowState::kGraspProposalShown ||
+                             s == session::WorkflowState::kPlaceProposalShown;
+  cloud_->showProposal(proposalShown ? wf.proposal() : std::nullopt);
+  if (s == session::WorkflowState::kPlaceProposalShown && wf.proposal() &&
+      wf.proposal()->feasible)
+    cloud_->setPlaceTarget(wf.proposal()->pose.position);
+  else
+    cloud_->setPlaceTarget(std::nullopt);
+#endif
+}
+
+}  // namespace pats::ui

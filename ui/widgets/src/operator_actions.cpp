@@ -1,0 +1,136 @@
+#include "pats/ui/operator_actions.hpp"
+
+#include <QAction>
+#include <QActionGroup>
+#include <QWidget>
+
+#include "pats/ui/operator_controller.hpp"
+#include "pats/ui/theme.hpp"
+
+namespace pats::ui {
+
+using session::WorkflowState;
+
+namespace {
+
+bool graspRequestStates(WorkflowState s) {
+  return s == WorkflowState::kGraspPointChosen || s == WorkflowState::kAwaitingGraspProposal ||
+         s == WorkflowState::kGraspProposalShown || s == WorkflowState::kGraspRejected;
+}
+
+bool placeRequestStates(WorkflowState s) {
+  return s == WorkflowState::kPlacePointChosen || s == WorkflowState::kAwaitingPlaceProposal ||
+         s == WorkflowState::kPlaceProposalShown || s == WorkflowState::kPlaceRejected;
+}
+
+}  // namespace
+
+QAction* OperatorActions::make(const char* icon, const QString& text, const QString& tip,
+                               const QList<QKeySequence>& keys) {
+  auto* a = new QAction(themeIcon(icon), text, &window_);
+  a->setShortcuts(keys);
+  a->setShortcutContext(Qt::WindowShortcut);
+  a->setProperty("baseToolTip", tip);
+  window_.addAction(a);
+  return a;
+}
+
+OperatorActions::OperatorActions(OperatorController& controller, QWidget& window)
+    : QObject(&window), controller_(controller), window_(window) {
+  select = make("select", "Select", "Tap selects the most salient segment", {Qt::Key_S});
+  add = make("add", "Add", "Tap adds a part to the selection", {Qt::Key_A});
+  subtract = make("subtract", "Subtract", "Tap removes a part from the selection", {Qt::Key_X});
+  graspPoint = make("grasp", "Grasp", "Tap the grasp point on the selection: the robot "
+                    "answers with a proposal", {Qt::Key_G});
+  for (QAction* a : {select, add, subtract, graspPoint}) a->setCheckable(true);
+  auto* tools = new QActionGroup(this);
+  tools->setExclusive(true);
+  for (QAction* a : {select, add, subtract, graspPoint}) tools->addAction(a);
+  up = make("up", "Up", "Coarser: the segment's parent in the tree",
+            {Qt::Key_PageUp, Qt::Key_Up});
+  down = make("down", "Down", "Finer: the child that holds the tap",
+              {Qt::Key_PageDown, Qt::Key_Down});
+  remove = make("delete", "Delete", "Remove the active segment",
+                {Qt::Key_Delete, Qt::Key_Backspace});
+  undo = make("undo", "Undo", "Undo", {QKeySequence::Undo});
+  redo = make("redo", "Redo", "Redo", {QKeySequence(Qt::CTRL | Qt::Key_Y),
+                                       QKeySequence(Qt::CTRL | Qt::SHIFT | Qt::Key_Z)});
+  reset = make("reset", "Reset", "Clear the selection (undoable)", {Qt::Key_R});
+  confirm = make("confirm", "Confirm", "Execute the proposal shown",
+                 {Qt::Key_Return, Qt::Key_Enter});
+  back = make("back", "Back", "One step back (cancels a pending request)", {Qt::Key_Escape});
+  republish = make("republish", "Republish", "Send the selection / target again",
+                   {Qt::Key_P});
+  stop = make("stop", "STOP", "Stop the robot at once", {Qt::Key_Space, Qt::Key_Pause});
+  help = make("help", "Help", "Keyboard shortcuts", {Qt::Key_F1, Qt::Key_H, Qt::Key_Question});
+  fitView = make("fit", "Fit", "Show the whole image", {Qt::Key_0, Qt::Key_F});
+  zoomIn = make("fit", "Zoom in", "Zoom into the image", {Qt::Key_Plus, Qt::Key_Equal});
+  zoomOut = make("fit", "Zoom out", "Zoom out of the image", {Qt::Key_Minus});
+  resetCloudView = make("fit", "3D view", "Reset the 3D view", {Qt::Key_V});
+  stop->setShortcutContext(Qt::ApplicationShortcut);
+
+  connect(select, &QAction::triggered, this, [this] { controller_.setTool(Tool::kSelect); });
+  connect(add, &QAction::triggered, this, [this] { controller_.setTool(Tool::kAdd); });
+  connect(subtract, &QAction::triggered, this, [this] { controller_.setTool(Tool::kSubtract); });
+  connect(graspPoint, &QAction::triggered, this, [this] { controller_.chooseAnotherGraspPoint(); });
+  connect(up, &QAction::triggered, this, [this] { controller_.up(); });
+  connect(down, &QAction::triggered, this, [this] { controller_.down(); });
+  connect(remove, &QAction::triggered, this, [this] { controller_.removeActive(); });
+  connect(undo, &QAction::triggered, this, [this] { controller_.undo(); });
+  connect(redo, &QAction::triggered, this, [this] { controller_.redo(); });
+  connect(reset, &QAction::triggered, this, [this] { controller_.resetSelection(); });
+  connect(confirm, &QAction::triggered, this, [this] { controller_.confirm(); });
+  connect(back, &QAction::triggered, this, [this] { controller_.back(); });
+  connect(republish, &QAction::triggered, this, [this] { controller_.republish(); });
+  connect(stop, &QAction::triggered, this, [this] { controller_.stop(); });
+  connect(&controller_, &OperatorController::changed, this, &OperatorActions::refresh);
+  refresh();
+}
+
+std::vector<QAction*> OperatorActions::all() const {
+  return {select, add,     subtract,  graspPoint, up,     down,    remove,
+          undo,   redo,    reset,     confirm,    back,   republish, stop,
+          help,   fitView, zoomIn,    zoomOut,    resetCloudView};
+}
+
+void OperatorActions::refresh() {
+  const WorkflowState s = controller_.state();
+  const auto* selection = controller_.workflow().selection();
+  const bool editable = controller_.showsSnapshot() && selection != nullptr;
+  const bool hasSelection = editable && !selection->empty();
+  for (QAction* a : {select, add, subtract}) a->setEnabled(editable);
+  graspPoint->setEnabled(hasSelection);
+  select->setChecked(controller_.tool() == Tool::kSelect);
+  add->setChecked(controller_.tool() == Tool::kAdd);
+  subtract->setChecked(controller_.tool() == Tool::kSubtract);
+  graspPoint->setChecked(controller_.tool() == Tool::kGraspPoint);
+  // The parts, not the mask: a subtracted part may leave the mask empty and still be refined.
+  const bool hasActive = editable && selection->activeIndex().has_value();
+  up->setEnabled(hasActive);
+  down->setEnabled(hasActive);
+  remove->setEnabled(hasActive);
+  reset->setEnabled(editable && !selection->parts().empty());
+  undo->setEnabled(editable && selection->canUndo());
+  redo->setEnabled(editable && selection->canRedo());
+  confirm->setEnabled(s == WorkflowState::kGraspProposalShown ||
+                      s == WorkflowState::kPlaceProposalShown);
+  republish->setEnabled(graspRequestStates(s) || placeRequestStates(s));
+  back->setEnabled(controller_.segmenting() ||
+                   (s != WorkflowState::kLive && s != WorkflowState::kHolding));
+  stop->setEnabled(true);
+
+  auto tip = [](QAction* a, const QString& extra = {}) {
+    QString text = a->property("baseToolTip").toString();
+    if (!extra.isEmpty()) text += ": " + extra;
+    if (!a->shortcut().isEmpty())
+      text += "  [" + a->shortcut().toString(QKeySequence::NativeText) + "]";
+    a->setToolTip(text);
+  };
+  for (QAction* a : all()) tip(a);
+  if (editable) {
+    if (const auto d = selection->undoDescription()) tip(undo, QString::fromStdString(*d));
+    if (const auto d = selection->redoDescription()) tip(redo, QString::fromStdString(*d));
+  }
+}
+
+}  // namespace pats::ui

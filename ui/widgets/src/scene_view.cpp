@@ -1,0 +1,687 @@
+#include "pats/ui/scene_view.hpp"
+
+#include <QGestureEvent>
+#include <QMouseEvent>
+#include <QPainter>
+#include <QPinchGesture>
+#include <QWheelEvent>
+#include <algorithm>
+#include <array>
+#include <cmath>
+
+#include "overlay_painter.hpp"
+#include "pats/ui/operator_controller.hpp"
+
+namespace pats::ui {
+
+using session::WorkflowState;
+
+namespace {
+
+constexpr double kMaxZoom = 8.0;
+constexpr double kDragThresholdPx = 12.0;  ///< a press that moves further is a drag, not a tap
+constexpr int kHoldMs = 450;               ///< press-and-hold shows the preview
+constexpr double kWheelStep = 1.0015;      ///< zoom per wheel unit (120 units per notch)
+constexpr int kBadgeHeight = 30;
+// The Panda hand in the TCP frame (z = approach, y = closing axis), metres.
+constexpr double kFingerLength = 0.045;
+constexpr double kPalmToWrist = 0.06;
+constexpr double kPalmOverhang = 0.012;
+
+struct Colours {
+  QColor green{detail::kSelectionGreen};
+  QColor red{detail::kSubtractRed};
+  QColor amber{detail::kGraspAmber};
+  QColor blue{detail::kPlaceBlue};
+  QColor chip{17, 22, 29, 215};
+  QColor text{230, 237, 243};
+  QColor muted{139, 152, 169};
+};
+const Colours kColours;
+
+QPen cosmetic(const QColor& c, double width, Qt::PenStyle style = Qt::SolidLine) {
+  QPen pen(c, width, style, Qt::RoundCap, Qt::RoundJoin);
+  pen.setCosmetic(true);
+  return pen;
+}
+
+/// Rotates `v` (TCP frame) by the unit quaternion q = (x, y, z, w).
+std::array<double, 3> rotate(const std::array<double, 4>& q, const std::array<double, 3>& v) {
+  const double x = q[0], y = q[1], z = q[2], w = q[3];
+  // v' = v + 2w (q×v) + 2 q×(q×v)
+  const double cx = y * v[2] - z * v[1], cy = z * v[0] - x * v[2], cz = x * v[1] - y * v[0];
+  const double ccx = y * cz - z * cy, ccy = z * cx - x * cz, ccz = x * cy - y * cx;
+  return {v[0] + 2 * (w * cx + ccx), v[1] + 2 * (w * cy + ccy), v[2] + 2 * (w * cz + ccz)};
+}
+
+void drawChip(QPainter& p, QPointF topLeft, const QString& text, const QColor& dot,
+              const QColor& fg = kColours.text, bool alignRight = false) {
+  const QFontMetrics fm(p.font());
+  const int w = fm.horizontalAdvance(text) + (dot.isValid() ? 34 : 20);
+  QRectF r(topLeft, QSizeF(w, kBadgeHeight));
+  if (alignRight) r.moveRight(topLeft.x());
+  p.setPen(Qt::NoPen);
+  p.setBrush(kColours.chip);
+  p.drawRoundedRect(r, kBadgeHeight / 2.0, kBadgeHeight / 2.0);
+  double x = r.left() + 10;
+  if (dot.isValid()) {
+    p.setBrush(dot);
+    p.drawEllipse(QPointF(x + 6, r.center().y()), 5, 5);
+    x += 16;
+  }
+  p.setPen(fg);
+  p.drawText(QRectF(x, r.top(), r.right() - x - 8, r.height()), Qt::AlignVCenter, text);
+}
+
+QString ageText(double seconds) {
+  if (seconds < 1.0) return QString("%1 ms").arg(std::max(0, static_cast<int>(seconds * 1000)));
+  if (seconds < 60.0) return QString("%1 s").arg(seconds, 0, 'f', 1);
+  return QString("%1 min").arg(static_cast<int>(seconds / 60));
+}
+
+QString graspSummary(const session::Proposal& p) {
+  QString type = p.kind == session::RequestKind::kPlace ? "Place"
+                 : p.graspType == session::GraspType::kSide ? "Side grasp"
+                                                            : "Top grasp";
+  if (p.kind == session::RequestKind::kGrasp)
+    type += QString(", opening %1 mm").arg(static_cast<int>(std::lround(p.gripperWidth * 1000)));
+  return type;
+}
+
+}  // namespace
+
+struct SceneView::Overlay {
+  detail::SelectionOverlay selection;
+};
+
+struct SceneView::Preview {
+  vision::NodeId leaf = vision::kNoNode;
+  std::uint64_t revision = 0;
+  bool ok = false;
+  QPainterPath outline;
+  QString label;
+  QPointF anchor;  ///< widget position of the pointer
+};
+
+SceneView::SceneView(OperatorController& controller, QWidget* parent)
+    : QWidget(parent), controller_(controller) {
+  setObjectName("sceneView");
+  setMouseTracking(true);
+  setAttribute(Qt::WA_AcceptTouchEvents);
+  setAttribute(Qt::WA_OpaquePaintEvent);
+  grabGesture(Qt::PinchGesture);
+  setSizePolicy(QSizePolicy::Expanding, QSizePolicy::Expanding);
+  holdTimer_.setSingleShot(true);
+  holdTimer_.setInterval(kHoldMs);
+  connect(&holdTimer_, &QTimer::timeout, this, [this] {
+    if (!pressed_ || dragging_ || gestureActive_) return;
+    holding_ = true;
+    updatePreview(lastPos_);
+  });
+  connect(&controller_, &OperatorController::changed, this, [this] {
+    if (!controller_.showsSnapshot()) clearPreview();
+    update();
+  });
+  connect(&controller_, &OperatorController::liveFrameChanged, this, [this] {
+    if (!controller_.showsSnapshot()) update();
+  });
+  connect(&controller_, &OperatorController::cloudChanged, this, [this] { update(); });
+}
+
+SceneView::~SceneView() = default;
+
+// --- geometry ---
+
+QTransform SceneView::imageToWidget() const {
+  if (shown_.isNull()) return {};
+  const double fit = std::min(width() / static_cast<double>(shown_.width()),
+                              height() / static_cast<double>(shown_.height()));
+  const double s = fit * zoom_;
+  QTransform t;
+  t.translate(width() / 2.0 + pan_.x() - shown_.width() * s / 2.0,
+              height() / 2.0 + pan_.y() - shown_.height() * s / 2.0);
+  t.scale(s, s);
+  return t;
+}
+
+QPointF SceneView::widgetPointOf(cv::Point px) const {
+  return imageToWidget().map(QPointF(px.x + 0.5, px.y + 0.5));
+}
+
+std::optional<cv::Point> SceneView::imagePixelAt(QPointF p) const {
+  if (shown_.isNull()) return std::nullopt;
+  const QPointF q = imageToWidget().inverted().map(p);
+  const int u = static_cast<int>(std::floor(q.x())), v = static_cast<int>(std::floor(q.y()));
+  if (u < 0 || v < 0 || u >= shown_.width() || v >= shown_.height()) return std::nullopt;
+  return cv::Point(u, v);
+}
+
+void SceneView::clampPan() {
+  if (shown_.isNull()) return;
+  const double fit = std::min(width() / static_cast<double>(shown_.width()),
+                              height() / static_cast<double>(shown_.height()));
+  const double s = fit * zoom_;
+  const double mx = std::max(0.0, (shown_.width() * s - width()) / 2.0);
+  const double my = std::max(0.0, (shown_.height() * s - height()) / 2.0);
+  pan_.setX(std::clamp(pan_.x(), -mx, mx));
+  pan_.setY(std::clamp(pan_.y(), -my, my));
+}
+
+void SceneView::fitToView() {
+  zoom_ = 1;
+  pan_ = {};
+  update();
+}
+
+void SceneView::zoomBy(double factor, QPointF anchor) {
+  if (shown_.isNull() || !(factor > 0)) return;
+  const QPointF imagePoint = imageToWidget().inverted().map(anchor);
+  zoom_ = std::clamp(zoom_ * factor, 1.0, kMaxZoom);
+  pan_ += anchor - imageToWidget().map(imagePoint);
+  clampPan();
+  clearPreview();
+  update();
+}
+
+void SceneView::resizeEvent(QResizeEvent* e) {
+  QWidget::resizeEvent(e);
+  clampPan();
+}
+
+// --- caches ---
+
+void SceneView::refreshImage() {
+  const cv::Mat image = controller_.shownImage();
+  if (image.empty()) {
+    shown_ = {};
+    shownSource_ = nullptr;
+    return;
+  }
+  if (image.data == shownSource_ && shown_.width() == image.cols) return;
+  const QSize before = shown_.size();
+  shown_ = detail::toQImage(image);
+  shownSource_ = image.data;
+  if (shown_.size() != before) fitToView();
+}
+
+void SceneView::refreshOverlay() {
+  const session::Selection* selection = controller_.workflow().selection();
+  if (selection == nullptr || !controller_.showsSnapshot()) {
+    overlay_.reset();
+    overlaySnapshot_ = nullptr;
+    return;
+  }
+  const void* snap = selection->sharedSnapshot().get();
+  if (overlay_ && overlaySnapshot_ == snap && overlayKey_ == selection->revision()) return;
+  overlay_ = std::make_unique<Overlay>();
+  overlay_->selection = detail::buildSelectionOverlay(*selection);
+  overlaySnapshot_ = snap;
+  overlayKey_ = selection->revision();
+}
+
+void SceneView::refreshProjection() {
+  const auto& cloud = controller_.previewCloud();
+  if (cloud.get() == projectionCloud_) return;
+  projectionCloud_ = cloud.get();
+  projection_.reset();
+  if (cloud && !shown_.isNull())
+    projection_ = ImageProjection::fit(*cloud, cv::Size(shown_.width(), shown_.height()));
+}
+
+// --- preview ---
+
+void SceneView::clearPreview() {
+  if (!preview_) return;
+  preview_.reset();
+  update();
+}
+
+void SceneView::updatePreview(QPointF widgetPos) {
+  const session::Selection* selection = controller_.workflow().selection();
+  const auto px = imagePixelAt(widgetPos);
+  if (!controller_.showsSnapshot() || selection == nullptr || !px ||
+      controller_.tool() == Tool::kGraspPoint) {
+    clearPreview();
+    return;
+  }
+  const auto& tree = selection->snapshot().tree;
+  const vision::NodeId leaf = tree.leafAt(px->x, px->y);
+  if (preview_ && preview_->leaf == leaf && preview_->revision == controller_.revision()) {
+    preview_->anchor = widgetPos;
+    update();
+    return;
+  }
+  auto next = std::make_unique<Preview>();
+  next->leaf = leaf;
+  next->revision = controller_.revision();
+  next->anchor = widgetPos;
+  const session::Preview pv = selection->preview(px->x, px->y);
+  next->ok = pv.ok();
+  if (pv.ok() && tree.valid(pv.node)) {
+    cv::Rect box;
+    const cv::Mat1b mask = detail::nodeMask(tree, pv.node, box);
+    next->outline = detail::contourPath(mask, box.tl());
+    next->label = QString("%1 · %2 px").arg(QString::fromStdString(pv.description)).arg(
+        static_cast<qlonglong>(pv.area));
+  }
+  preview_ = std::move(next);
+  update();
+}
+
+// --- input ---
+
+bool SceneView::event(QEvent* e) {
+  if (e->type() == QEvent::Gesture) return gestureEvent(static_cast<QGestureEvent*>(e));
+  if (e->type() == QEvent::TouchBegin || e->type() == QEvent::TouchUpdate) {
+    const auto* touch = static_cast<QTouchEvent*>(e);
+    if (touch->points().size() > 1) {  // a second finger: a gesture, never a tap
+      gestureActive_ = true;
+      holdTimer_.stop();
+      clearPreview();
+    }
+  }
+  return QWidget::event(e);
+}
+
+bool SceneView::gestureEvent(QGestureEvent* e) {
+  auto* pinch = static_cast<QPinchGesture*>(e->gesture(Qt::PinchGesture));
+  if (pinch == nullptr) return false;
+  gestureActive_ = pinch->state() != Qt::GestureFinished && pinch->state() != Qt::GestureCanceled;
+  holdTimer_.stop();
+  const QPointF centre = mapFromGlobal(pinch->centerPoint().toPoint());
+  if (pinch->changeFlags() & QPinchGesture::ScaleFactorChanged)
+    zoomBy(pinch->scaleFactor(), centre);
+  if (pinch->changeFlags() & QPinchGesture::CenterPointChanged) {
+    pan_ += pinch->centerPoint() - pinch->lastCenterPoint();
+    clampPan();
+    update();
+  }
+  e->accept(pinch);
+  return true;
+}
+
+void SceneView::mousePressEvent(QMouseEvent* e) {
+  if (e->button() != Qt::LeftButton) return;
+  pressed_ = true;
+  dragging_ = false;
+  holding_ = false;
+  if (e->source() == Qt::MouseEventNotSynthesized) gestureActive_ = false;
+  pressPos_ = lastPos_ = e->position();
+  holdTimer_.start();
+}
+
+void SceneView::mouseMoveEvent(QMouseEvent* e) {
+  const QPointF pos = e->position();
+  if (!pressed_) {
+    if (e->source() == Qt::MouseEventNotSynthesized) updatePreview(pos);  // mouse hover
+    return;
+  }
+  if (!dragging_ && !holding_ && QLineF(pos, pressPos_).length() > kDragThresholdPx) {
+    dragging_ = true;
+    holdTimer_.stop();
+    clearPreview();
+  }
+  if (dragging_ && zoom_ > 1.0 && !gestureActive_) {
+    pan_ += pos - lastPos_;
+    clampPan();
+    update();
+  }
+  if (holding_) updatePreview(pos);
+  lastPos_ = pos;
+}
+
+void SceneView::mouseReleaseEvent(QMouseEvent* e) {
+  if (e->button() != Qt::LeftButton || !pressed_) return;
+  pressed_ = false;
+  holdTimer_.stop();
+  const bool wasTap = !dragging_ && !gestureActive_;
+  const bool wasHold = holding_;
+  dragging_ = holding_ = false;
+  if (wasHold && e->source() != Qt::MouseEventNotSynthesized) clearPreview();
+  if (!wasTap) return;
+  if (const auto px = imagePixelAt(e->position())) controller_.tap(*px);
+}
+
+void SceneView::wheelEvent(QWheelEvent* e) {
+  zoomBy(std::pow(kWheelStep, e->angleDelta().y()), e->position());
+  e->accept();
+}
+
+void SceneView::leaveEvent(QEvent* e) {
+  QWidget::leaveEvent(e);
+  if (!pressed_) clearPreview();
+}
+
+// --- painting ---
+
+void SceneView::paintEvent(QPaintEvent*) {
+  const std::uint64_t revision = controller_.revision();
+  refreshImage();
+  refreshOverlay();
+  refreshProjection();
+  QPainter p(this);
+  p.fillRect(rect(), QColor(0x0B, 0x0F, 0x14));
+  p.setRenderHint(QPainter::Antialiasing);
+  if (!shown_.isNull()) {
+    const QTransform t = imageToWidget();
+    p.save();
+    p.setTransform(t);
+    p.setRenderHint(QPainter::SmoothPixmapTransform, zoom_ < 2.0);
+    p.drawImage(QPointF(0, 0), shown_);
+    p.restore();
+    paintSelection(p, t);
+    paintPreview(p, t);
+    paintMarkers(p, t);
+    paintGhostGripper(p, t);
+  } else {
+    p.setPen(kColours.muted);
+    QFont f = font();
+    f.setPixelSize(20);
+    p.setFont(f);
+    p.drawText(rect(), Qt::AlignCenter, "Waiting for the robot camera…");
+  }
+  QFont chipFont = font();
+  chipFont.setPixelSize(13);
+  chipFont.setBold(true);
+  p.setFont(chipFont);
+  paintBadges(p);
+  paintHint(p);
+  controller_.notePainted(revision);
+}
+
+void SceneView::paintSelection(QPainter& p, const QTransform& t) {
+  if (!overlay_) return;
+  const auto& o = overlay_->selection;
+  p.save();
+  p.setTransform(t);
+  p.setRenderHint(QPainter::SmoothPixmapTransform, false);
+  p.drawImage(QPointF(0, 0), o.fill);
+  p.setBrush(Qt::NoBrush);
+  p.setPen(cosmetic(kColours.red, 2.0, Qt::DashLine));
+  p.drawPath(o.subtractedOutline);
+  p.setPen(cosmetic(QColor(63, 208, 122, 200), 1.5));
+  p.drawPath(o.selectionOutline);
+  // The active segment: a dark halo under a bright border reads on any background.
+  p.setPen(cosmetic(QColor(0, 0, 0, 150), 5.0));
+  p.drawPath(o.activeOutline);
+  p.setPen(cosmetic(kColours.green, 3.0));
+  p.drawPath(o.activeOutline);
+  p.restore();
+}
+
+void SceneView::paintPreview(QPainter& p, const QTransform& t) {
+  if (!preview_ || !preview_->ok) return;
+  p.save();
+  p.setTransform(t);
+  p.setBrush(Qt::NoBrush);
+  p.setPen(cosmetic(QColor(0, 0, 0, 160), 4.0));
+  p.drawPath(preview_->outline);
+  p.setPen(cosmetic(QColor(255, 255, 255, 230), 2.0, Qt::DashLine));
+  p.drawPath(preview_->outline);
+  p.restore();
+  if (!preview_->label.isEmpty()) {
+    QFont f = font();
+    f.setPixelSize(13);
+    p.setFont(f);
+    drawChip(p, preview_->anchor + QPointF(18, 12), preview_->label, QColor(255, 255, 255));
+  }
+}
+
+void SceneView::paintMarkers(QPainter& p, const QTransform& t) {
+  const auto& wf = controller_.workflow();
+  const WorkflowState s = wf.state();
+  const bool rejected = s == WorkflowState::kGraspRejected || s == WorkflowState::kPlaceRejected;
+  auto ring = [&](cv::Point px, const QColor& c, bool isRejected) {
+    const QPointF w = t.map(QPointF(px.x + 0.5, px.y + 0.5));
+    p.setBrush(Qt::NoBrush);
+    p.setPen(QPen(QColor(0, 0, 0, 170), 6));
+    p.drawEllipse(w, 14, 14);
+    p.setPen(QPen(isRejected ? kColours.red : c, 3));
+    p.drawEllipse(w, 14, 14);
+    if (isRejected) {
+      p.drawLine(w + QPointF(-8, -8), w + QPointF(8, 8));
+      p.drawLine(w + QPointF(-8, 8), w + QPointF(8, -8));
+    } else {
+      p.drawLine(w + QPointF(-22, 0), w + QPointF(-9, 0));
+      p.drawLine(w + QPointF(9, 0), w + QPointF(22, 0));
+      p.drawLine(w + QPointF(0, -22), w + QPointF(0, -9));
+      p.drawLine(w + QPointF(0, 9), w + QPointF(0, 22));
+      p.setPen(Qt::NoPen);
+      p.setBrush(c);
+      p.drawEllipse(w, 3.5, 3.5);
+    }
+  };
+  if (controller_.showsSnapshot() && wf.graspPoint())
+    ring(*wf.graspPoint(), kColours.amber, rejected && s == WorkflowState::kGraspRejected);
+  const bool placeShown = s == WorkflowState::kPlacePointChosen ||
+                          s == WorkflowState::kAwaitingPlaceProposal ||
+                          s == WorkflowState::kPlaceProposalShown ||
+                          s == WorkflowState::kPlaceRejected || s == WorkflowState::kPlacing;
+  if (placeShown && wf.placePoint())
+    ring(*wf.placePoint(), kColours.blue, s == WorkflowState::kPlaceRejected);
+  if (const auto tap = controller_.pendingTap()) {  // segmenting: where the tap landed
+    const QPointF w = t.map(QPointF(tap->x + 0.5, tap->y + 0.5));
+    p.setPen(QPen(kColours.green, 3));
+    p.setBrush(QColor(63, 208, 122, 60));
+    p.drawEllipse(w, 18, 18);
+  }
+}
+
+void SceneView::paintGhostGripper(QPainter& p, const QTransform& t) {
+  const auto& wf = controller_.workflow();
+  const WorkflowState s = wf.state();
+  const bool shown =
+      s == WorkflowState::kGraspProposalShown || s == WorkflowState::kPlaceProposalShown;
+  if (!shown || !wf.proposal() || !wf.proposal()->feasible) return;
+  const session::Proposal& prop = *wf.proposal();
+  const std::optional<cv::Point> anchorPx =
+      prop.kind == session::RequestKind::kGrasp ? wf.graspPoint() : wf.placePoint();
+  const QColor ghost = prop.kind == session::RequestKind::kGrasp ? kColours.amber : kColours.blue;
+
+  if (projection_) {
+    auto at = [&](double x, double y, double z) -> std::optional<QPointF> {
+      const auto r = rotate(prop.pose.orientation, {x, y, z});
+      const auto q = projection_->project({prop.pose.position[0] + r[0],
+                                           prop.pose.position[1] + r[1],
+                                           prop.pose.position[2] + r[2]});
+      if (!q) return std::nullopt;
+      return t.map(QPointF(q->x, q->y));
+    };
+    const double hw = std::max(prop.gripperWidth, 0.01) / 2;
+    const double palm = -kFingerLength;
+    const std::array<std::array<double, 3>, 2> segmentsFrom[] = {
+        {{{0, -hw, 0}, {0, -hw, palm}}},
+        {{{0, hw, 0}, {0, hw, palm}}},
+        {{{0, -hw - kPalmOverhang, palm}, {0, hw + kPalmOverhang, palm}}},
+        {{{0, 0, palm}, {0, 0, palm - kPalmToWrist}}},
+    };
+    QPainterPath hand;
+    bool ok = true;
+    for (const auto& seg : segmentsFrom) {
+      const auto a = at(seg[0][0], seg[0][1], seg[0][2]);
+      const auto b = at(seg[1][0], seg[1][1], seg[1][2]);
+      if (!a || !b) {
+        ok = false;
+        break;
+      }
+      hand.moveTo(*a);
+      hand.lineTo(*b);
+    }
+    if (ok) {
+      // Approach path: from the pre-grasp point along the approach direction to the TCP.
+      const auto& ap = prop.approach;
+      const auto& pos = prop.pose.position;
+      const double len = prop.approachLength;
+      const auto start = projection_->project(
+          {pos[0] - ap[0] * len, pos[1] - ap[1] * len, pos[2] - ap[2] * len});
+      const auto end = projection_->project({pos[0], pos[1], pos[2]});
+      if (start && end && len > 0) {
+        p.setPen(cosmetic(QColor(255, 255, 255, 200), 2.0, Qt::DashLine));
+        p.drawLine(t.map(QPointF(start->x, start->y)), t.map(QPointF(end->x, end->y)));
+      }
+      p.setBrush(Qt::NoBrush);
+      p.setPen(QPen(QColor(0, 0, 0, 140), 10, Qt::SolidLine, Qt::RoundCap));
+      p.drawPath(hand);
+      QColor fill = ghost;
+      fill.setAlpha(210);
+      p.setPen(QPen(fill, 6, Qt::SolidLine, Qt::RoundCap));
+      p.drawPath(hand);
+      return;
+    }
+  }
+  // No projection (no preview cloud yet): a schematic gripper above the point.
+  if (!anchorPx) return;
+  const QPointF w = t.map(QPointF(anchorPx->x + 0.5, anchorPx->y + 0.5));
+  QPainterPath icon;
+  icon.moveTo(w + QPointF(-16, -20));
+  icon.lineTo(w + QPointF(-16, -44));
+  icon.lineTo(w + QPointF(16, -44));
+  icon.lineTo(w + QPointF(16, -20));
+  icon.moveTo(w + QPointF(0, -44));
+  icon.lineTo(w + QPointF(0, -64));
+  p.setBrush(Qt::NoBrush);
+  p.setPen(QPen(QColor(0, 0, 0, 140), 10, Qt::SolidLine, Qt::RoundCap));
+  p.drawPath(icon);
+  p.setPen(QPen(ghost, 6, Qt::SolidLine, Qt::RoundCap));
+  p.drawPath(icon);
+}
+
+void SceneView::paintBadges(QPainter& p) {
+  const bool frozen = controller_.showsSnapshot();
+  drawChip(p, QPointF(12, 12), frozen ? "SNAPSHOT" : "LIVE",
+           frozen ? kColours.amber : kColours.green);
+  const auto age = controller_.shownImageAgeSeconds();
+  if (age) {
+    const QColor c = frozen       ? kColours.muted
+                     : *age < 0.3 ? kColours.green
+                     : *age < 1.0 ? kColours.amber
+                                  : kColours.red;
+    const QString text = frozen ? "frozen " + ageText(*age) : "frame " + ageText(*age);
+    drawChip(p, QPointF(width() - 12, 12), text, c, kColours.text, true);
+  } else {
+    drawChip(p, QPointF(width() - 12, 12), "no camera", kColours.red, kColours.text, true);
+  }
+  const LinkHealth& health = controller_.linkHealth();
+  if (!health.executorAlive) {  // centred, unmissable: commands will not reach the robot
+    const QString text = health.everConnected ? "LINK LOST · reconnecting…" : "CONNECTING TO THE ROBOT…";
+    QFont f = p.font();
+    f.setPixelSize(16);
+    p.save();
+    p.setFont(f);
+    const int w = QFontMetrics(f).horizontalAdvance(text) + 48;
+    const QRectF r((width() - w) / 2.0, 12 + kBadgeHeight + 10, w, 40);
+    p.setPen(QPen(kColours.red, 2));
+    p.setBrush(QColor(74, 28, 28, 235));
+    p.drawRoundedRect(r, 10, 10);
+    p.setPen(QColor(255, 220, 220));
+    p.drawText(r, Qt::AlignCenter, text);
+    p.restore();
+  }
+  if (zoom_ > 1.0 + 1e-3)
+    drawChip(p, QPointF(12, 12 + kBadgeHeight + 8), QString("zoom ×%1").arg(zoom_, 0, 'f', 1),
+             QColor());
+}
+
+void SceneView::paintHint(QPainter& p) {
+  const auto& wf = controller_.workflow();
+  QString text;
+  QColor accent = kColours.green;
+  const QString reason = QString::fromStdString(wf.reason());
+  switch (wf.state()) {
+    case WorkflowState::kLive:
+      text = controller_.segmenting() ? "Segmenting the snapshot…" : "Tap an object to select it";
+      break;
+    case WorkflowState::kSelecting:
+      text = controller_.tool() == Tool::kGraspPoint
+                 ? "Tap the grasp point on the selection"
+                 : "Refine the selection, or choose Grasp and tap the object";
+      break;
+    case WorkflowState::kGraspPointChosen:
+    case WorkflowState::kAwaitingGraspProposal:
+      text = "Waiting for the robot's grasp proposal…";
+      accent = kColours.amber;
+      break;
+    case WorkflowState::kGraspProposalShown:
+      text = graspSummary(*wf.proposal()) + " — Confirm, or tap another point";
+      accent = kColours.amber;
+      break;
+    case WorkflowState::kGraspRejected:
+      text = "Rejected: " + reason + ". Tap another grasp point, or refine.";
+      accent = kColours.red;
+      break;
+    case WorkflowState::kExecuting:
+      text = "The robot is picking the object — STOP preempts";
+      accent = kColours.amber;
+      break;
+    case WorkflowState::kHolding:
+      text = "Holding the object — tap where to place it";
+      accent = kColours.blue;
+      break;
+    case WorkflowState::kPlacePointChosen:
+    case WorkflowState::kAwaitingPlaceProposal:
+      text = "Waiting for the robot's place proposal…";
+      accent = kColours.blue;
+      break;
+    case WorkflowState::kPlaceProposalShown:
+      text = "Place proposal — Confirm, or tap another target";
+      accent = kColours.blue;
+      break;
+    case WorkflowState::kPlaceRejected:
+      text = "Rejected: " + reason + ". Tap another target.";
+      accent = kColours.red;
+      break;
+    case WorkflowState::kPlacing:
+      text = "The robot is placing the object — STOP preempts";
+      accent = kColours.blue;
+      break;
+    case WorkflowState::kDone:
+      text = "Done — tap an object to start the next pick";
+      break;
+    case WorkflowState::kFailed:
+      text = "Failed: " + reason + ". Tap to start over.";
+      accent = kColours.red;
+      break;
+    case WorkflowState::kStopped:
+      text = "Stopped — tap to continue";
+      accent = kColours.red;
+      break;
+  }
+  QFont f = font();
+  f.setPixelSize(16);
+  f.setBold(true);
+  p.setFont(f);
+  const QFontMetrics fm(f);
+  // Up to two lines (a rejection reason is long); what does not fit is elided.
+  const int maxText = std::max(100, width() - 64);
+  QRect bounds = fm.boundingRect(QRect(0, 0, maxText, 1000), Qt::TextWordWrap, text);
+  QString shown = text;
+  const int lineH = fm.lineSpacing();
+  if (bounds.height() > 2 * lineH + 2) {
+    // Keep the first line as laid out, elide the rest onto the second.
+    QString first;
+    const QStringList words = text.split(' ');
+    int i = 0;
+    for (; i < words.size(); ++i) {
+      const QString next = first.isEmpty() ? words[i] : first + ' ' + words[i];
+      if (fm.horizontalAdvance(next) > maxText) break;
+      first = next;
+    }
+    const QString rest = fm.elidedText(QStringList(words.mid(i)).join(' '), Qt::ElideRight,
+                                       maxText);
+    shown = first + '\n' + rest;
+    bounds = fm.boundingRect(QRect(0, 0, maxText, 1000), 0, shown);
+  }
+  const int w = bounds.width() + 32;
+  const int hgt = bounds.height() + 18;
+  const QRectF r((width() - w) / 2.0, height() - 16 - hgt, w, hgt);
+  p.setPen(Qt::NoPen);
+  p.setBrush(kColours.chip);
+  p.drawRoundedRect(r, 10, 10);
+  p.setBrush(accent);
+  p.drawRoundedRect(QRectF(r.left(), r.top(), 6, r.height()), 3, 3);
+  p.setPen(kColours.text);
+  p.drawText(r.adjusted(18, 9, -8, -9), Qt::AlignVCenter | Qt::AlignLeft | Qt::TextWordWrap,
+             shown);
+}
+
+}  // namespace pats::ui

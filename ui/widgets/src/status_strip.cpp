@@ -1,0 +1,122 @@
+#include "pats/ui/status_strip.hpp"
+
+#include <QHBoxLayout>
+#include <QLabel>
+#include <QToolButton>
+
+#include "pats/ui/operator_controller.hpp"
+#include "pats/ui/theme.hpp"
+
+namespace pats::ui {
+
+namespace {
+
+QString chipStyle(const char* bg, const char* fg, const char* border) {
+  return QString("QLabel { background: %1; color: %2; border: 1px solid %3; border-radius: 8px; "
+                 "padding: 4px 7px; font-size: 12px; }")
+      .arg(bg, fg, border);
+}
+
+QString ageText(double s) {
+  if (s < 0) return "never";
+  if (s < 1) return QString("%1 ms").arg(static_cast<int>(s * 1000));
+  if (s < 120) return QString("%1 s").arg(s, 0, 'f', 1);
+  return QString("%1 min").arg(static_cast<int>(s / 60));
+}
+
+}  // namespace
+
+StatusStrip::StatusStrip(OperatorController& controller, QWidget* parent)
+    : QFrame(parent), controller_(controller) {
+  setObjectName("panel");
+  setFixedHeight(52);
+  auto* row = new QHBoxLayout(this);
+  row->setContentsMargins(10, 6, 10, 6);
+  row->setSpacing(6);
+  executor_ = new QLabel;
+  message_ = new QLabel;
+  message_->setObjectName("hint");
+  message_->setMinimumWidth(40);
+  message_->setSizePolicy(QSizePolicy::Ignored, QSizePolicy::Preferred);
+  topics_ = new QHBoxLayout;
+  topics_->setSpacing(6);
+  roundTrip_ = new QLabel;
+  simBadge_ = new QLabel("SIMULATED ROBOT");
+  simBadge_->setStyleSheet(chipStyle("#2A2147", "#C9B8FF", "#6B55C7"));
+  simBadge_->setToolTip("The embedded simulator (pats-sim), not a real robot");
+  problem_ = new QLabel;
+  problem_->setStyleSheet(chipStyle("#4A1C1C", "#FFB4B4", "#E5484D"));
+  restart_ = new QToolButton;
+  restart_->setObjectName("restartButton");
+  restart_->setText("Restart");
+  restart_->setIcon(themeIcon("restart"));
+  restart_->setToolButtonStyle(Qt::ToolButtonTextBesideIcon);
+  restart_->setFocusPolicy(Qt::NoFocus);
+  connect(restart_, &QToolButton::clicked, this, [this] {
+    if (!restartName_.isEmpty()) emit restartRequested(restartName_);
+  });
+  row->addWidget(executor_);
+  row->addWidget(message_, 1);
+  row->addLayout(topics_);
+  row->addWidget(roundTrip_);
+  row->addWidget(problem_);
+  row->addWidget(restart_);
+  row->addWidget(simBadge_);
+  connect(&controller_, &OperatorController::healthChanged, this, &StatusStrip::refresh);
+  connect(&controller_, &OperatorController::changed, this, &StatusStrip::refresh);
+  refresh();
+}
+
+QString StatusStrip::executorText() const { return executor_->text(); }
+
+void StatusStrip::refresh() {
+  const LinkHealth& h = controller_.linkHealth();
+  const auto& status = controller_.workflow().robotStatus();
+  if (!h.executorAlive) {
+    executor_->setText(h.everConnected ? "EXECUTOR · reconnecting…" : "EXECUTOR · connecting…");
+    executor_->setStyleSheet(chipStyle("#4A3A12", "#F5B83D", "#F5B83D"));
+    message_->setText(h.everConnected ? "robot silent" : "waiting for the executor");
+    message_->setToolTip(h.everConnected
+                             ? "No status from the robot: commands wait until it is back"
+                             : "Waiting for the robot's executor to answer");
+  } else {
+    const QString phase = status ? QString::fromLatin1(session::toString(status->phase)) : "idle";
+    QString text = "EXECUTOR · " + phase.toUpper();
+    if (status && status->holding) text += " · HOLDING";
+    executor_->setText(text);
+    executor_->setStyleSheet(chipStyle("#1F3A2B", "#3FD07A", "#2E7D4F"));
+    message_->setText(status ? QString::fromStdString(status->message) : QString());
+  }
+  // Topic chips: recreated (a handful).
+  while (QLayoutItem* item = topics_->takeAt(0)) {
+    delete item->widget();
+    delete item;
+  }
+  for (const auto& t : h.topics) {
+    auto* chip = new QLabel(QString("%1 %2 Hz · %3")
+                                .arg(QString::fromStdString(t.name))
+                                .arg(t.rateHz, 0, 'f', t.rateHz < 10 ? 1 : 0)
+                                .arg(ageText(t.ageSeconds)));
+    chip->setStyleSheet(t.stale ? chipStyle("#161C24", "#4E5A68", "#232C37")
+                                : chipStyle("#232F3E", "#C9D4E0", "#33414F"));
+    chip->setToolTip(t.stale ? "stale: no recent data on this topic" : "receiving");
+    topics_->addWidget(chip);
+  }
+  roundTrip_->setText(h.roundTripMs ? QString("RTT %1 ms").arg(*h.roundTripMs, 0, 'f', 1)
+                                    : QString("RTT –"));
+  roundTrip_->setStyleSheet(chipStyle("#232F3E", "#C9D4E0", "#33414F"));
+  simBadge_->setVisible(h.simulatedRobot);
+  if (!h.children.empty()) {
+    const auto& c = h.children.front();
+    problem_->setText(QString::fromStdString(c.name + " " + c.message));
+    restartName_ = QString::fromStdString(c.name);
+    problem_->show();
+    restart_->show();
+  } else {
+    restartName_.clear();
+    problem_->hide();
+    restart_->hide();
+  }
+}
+
+}  // namespace pats::ui
