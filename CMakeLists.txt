@@ -53,3 +53,6 @@ if(PATS_BUILD_TESTS)
   enable_testing()
   add_subdirectory(tests)
 endif()
+
+# Debian packages pats-operator and pats-robot (CPack; packaging/check-packages.sh).
+include(${CMAKE_CURRENT_SOURCE_DIR}/packaging/Packaging.cmake)

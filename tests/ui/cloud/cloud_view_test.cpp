@@ -2,6 +2,8 @@
 // gripper and a place target against its golden screenshot; the highlight's pixel mapping; bad
 // clouds; mouse and touch camera moves.
 #include <cmath>
+#include <filesystem>
+#include <string>
 #include <limits>
 #include <memory>
 
@@ -35,7 +37,13 @@ QImage renderNow(CloudView& view) {
 
 class CloudViewMosd : public ::testing::Test {
  protected:
-  static void SetUpTestSuite() { preview_ = std::make_unique<MosdPreview>(loadMosdPreview("test31.pcd", 2)); }
+  // Loaded once for the suite; skipped (as the project's data-driven tests are) when the shared
+  // data is not there, a failure when it is there but cannot be read.
+  void SetUp() override {
+    const std::string file = std::string(PATS_SHARED_DATA_DIR) + "/rgbd/pcl_mosd/test31.pcd";
+    if (!std::filesystem::exists(file)) GTEST_SKIP() << "no mOSD scene at " << file;
+    if (!preview_) preview_ = std::make_unique<MosdPreview>(loadMosdPreview("test31.pcd", 2));
+  }
   static void TearDownTestSuite() { preview_.reset(); }
   static std::unique_ptr<MosdPreview> preview_;
 };
