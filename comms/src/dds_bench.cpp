@@ -304,10 +304,7 @@ int runDdsBenchPeer(const DdsBenchOptions& options, std::istream& in, std::ostre
 DdsBenchReport runDdsBench(const DdsBenchOptions& options,
                            const std::vector<std::string>& peer_command) {
   DdsBenchReport report;
-  const char* uri = std::getenv("CYCLONEDDS_URI");
-  report.config = uri != nullptr && std::string_view(uri) == loopbackConfigXml()
-                      ? "loopback"
-                      : "user CYCLONEDDS_URI";
+  report.config = describeDdsConfig();
   Participant participant(options.domain);
   const Topics topics;
   const Qos sensor = options.reliable_sensors ? reliableQos(1) : sensorQos();

@@ -1,5 +1,8 @@
 #include "pats/comms/dds_environment.hpp"
 
+#include <pthread.h>
+#include <sched.h>
+
 #include <charconv>
 #include <cstdlib>
 #include <stdexcept>
@@ -11,6 +14,10 @@ namespace {
 constexpr int kMaxDomainId = 232;
 constexpr const char* kUriVariable = "CYCLONEDDS_URI";
 constexpr const char* kRosDomainVariable = "ROS_DOMAIN_ID";
+constexpr const char* kRealtimeVariable = "PATS_DDS_REALTIME_RECEIVE";
+constexpr std::string_view kDomainEnd = "</Domain>";
+
+void* doNothing(void*) { return nullptr; }
 
 dds_domainid_t checkRange(long long value, std::string_view text) {
   if (value < 0 || value > kMaxDomainId) {
@@ -21,15 +28,57 @@ dds_domainid_t checkRange(long long value, std::string_view text) {
 }
 }  // namespace
 
+std::string loopbackConfig(bool realtime_receive) {
+  std::string xml(loopbackConfigXml());
+  if (!realtime_receive) return xml;
+  const std::size_t end = xml.rfind(kDomainEnd);
+  if (end == std::string::npos) throw std::logic_error("loopback configuration has no </Domain>");
+  const std::string threads =
+      "  <Threads>\n"
+      "      <Thread Name=\"recv\">\n"
+      "        <Scheduling><Class>realtime</Class><Priority>" +
+      std::to_string(kRealtimeReceivePriority) +
+      "</Priority></Scheduling>\n"
+      "      </Thread>\n"
+      "    </Threads>\n  ";
+  xml.insert(end, threads);
+  return xml;
+}
+
+bool realtimeThreadsPermitted() {
+  pthread_attr_t attr;
+  if (pthread_attr_init(&attr) != 0) return false;
+  sched_param param{};
+  param.sched_priority = kRealtimeReceivePriority;
+  bool ok = pthread_attr_setinheritsched(&attr, PTHREAD_EXPLICIT_SCHED) == 0 &&
+            pthread_attr_setschedpolicy(&attr, SCHED_FIFO) == 0 &&
+            pthread_attr_setschedparam(&attr, &param) == 0;
+  pthread_t thread;
+  ok = ok && pthread_create(&thread, &attr, doNothing, nullptr) == 0;
+  if (ok) pthread_join(thread, nullptr);
+  pthread_attr_destroy(&attr);
+  return ok;
+}
+
 DdsConfigSource useLoopbackConfigUnlessUserSet() {
   const char* current = std::getenv(kUriVariable);
   if (current != nullptr && *current != '\0') return DdsConfigSource::kUser;
+  const char* realtime = std::getenv(kRealtimeVariable);
+  const bool allowed = realtime == nullptr || std::string_view(realtime) != "0";
   // Cyclone accepts the XML itself as the URI value.
-  const std::string xml(loopbackConfigXml());
+  const std::string xml = loopbackConfig(allowed && realtimeThreadsPermitted());
   if (setenv(kUriVariable, xml.c_str(), 1) != 0) {
     throw std::runtime_error("cannot set CYCLONEDDS_URI");
   }
   return DdsConfigSource::kLoopback;
+}
+
+std::string describeDdsConfig() {
+  const char* current = std::getenv(kUriVariable);
+  if (current == nullptr || *current == '\0') return "Cyclone default (CYCLONEDDS_URI unset)";
+  if (current == loopbackConfig(false)) return "loopback";
+  if (current == loopbackConfig(true)) return "loopback, realtime receive thread";
+  return "user CYCLONEDDS_URI";
 }
 
 dds_domainid_t parseDomainId(std::string_view text) {

@@ -34,6 +34,12 @@
            the kernel from dropping them while the receive thread is busy. -->
       <SocketReceiveBufferSize min="default" max="32MB" />
       <SocketSendBufferSize min="default" max="4MB" />
+      <!-- One receive thread ("recv") for every socket: it is the thread that must keep the
+           socket drained while a 9.8 MB cloud (more than the 8 MB a stock Linux grants a socket)
+           arrives, and only "recv" can be given a scheduling class in Cyclone 0.10. Programs
+           that may create SCHED_FIFO threads append a Threads section making it realtime
+           (useLoopbackConfigUnlessUserSet, dds_environment.hpp). -->
+      <MultipleReceiveThreads>false</MultipleReceiveThreads>
     </Internal>
   </Domain>
 </CycloneDDS>

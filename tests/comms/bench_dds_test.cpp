@@ -43,7 +43,8 @@ TEST(BenchDdsTest, ShortRunReportsEveryStream) {
     expected_max = step["target_hz"].get<double>();
   }
   EXPECT_EQ(j["cloud_max_hz"].get<double>(), expected_max);
-  EXPECT_EQ(j["config"], "loopback");
+  // "loopback", or "loopback, realtime receive thread" where SCHED_FIFO is permitted.
+  EXPECT_EQ(j["config"].get<std::string>().rfind("loopback", 0), 0u) << j["config"];
 }
 
 }  // namespace

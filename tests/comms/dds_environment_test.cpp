@@ -5,6 +5,7 @@
 #include <string>
 
 #include "pats/comms/dds_environment.hpp"
+#include "pats/comms/participant.hpp"
 
 namespace pats::comms {
 namespace {
@@ -33,6 +34,35 @@ TEST(DdsEnvironmentTest, LoopbackConfigOnlyWhenUserSetNone) {
   const std::string uri = std::getenv("CYCLONEDDS_URI");
   EXPECT_NE(uri.find("<NetworkInterface name=\"lo\""), std::string::npos);
   EXPECT_NE(uri.find("<AllowMulticast>false</AllowMulticast>"), std::string::npos);
+}
+
+TEST(DdsEnvironmentTest, RealtimeReceiveThreadOnlyWhenPermittedAndNotRefused) {
+  const std::string plain = loopbackConfig(false);
+  const std::string realtime = loopbackConfig(true);
+  EXPECT_EQ(plain, std::string(loopbackConfigXml()));
+  EXPECT_EQ(plain.find("<Threads>"), std::string::npos);
+  const std::size_t threads = realtime.find("<Thread Name=\"recv\">");
+  ASSERT_NE(threads, std::string::npos);
+  EXPECT_NE(realtime.find("<Class>realtime</Class><Priority>10</Priority>"), std::string::npos);
+  EXPECT_LT(threads, realtime.rfind("</Domain>"));  // inside the Domain element
+
+  ASSERT_EQ(unsetenv("CYCLONEDDS_URI"), 0);
+  EXPECT_EQ(describeDdsConfig(), "Cyclone default (CYCLONEDDS_URI unset)");
+  ASSERT_EQ(setenv("PATS_DDS_REALTIME_RECEIVE", "0", 1), 0);
+  EXPECT_EQ(useLoopbackConfigUnlessUserSet(), DdsConfigSource::kLoopback);
+  EXPECT_EQ(std::getenv("CYCLONEDDS_URI"), plain);
+  EXPECT_EQ(describeDdsConfig(), "loopback");
+  ASSERT_EQ(unsetenv("PATS_DDS_REALTIME_RECEIVE"), 0);
+  ASSERT_EQ(unsetenv("CYCLONEDDS_URI"), 0);
+  EXPECT_EQ(useLoopbackConfigUnlessUserSet(), DdsConfigSource::kLoopback);
+  const bool permitted = realtimeThreadsPermitted();
+  EXPECT_EQ(std::getenv("CYCLONEDDS_URI"), permitted ? realtime : plain);
+  EXPECT_EQ(describeDdsConfig(), permitted ? "loopback, realtime receive thread" : "loopback");
+  // Cyclone accepts the configuration chosen: a participant comes up.
+  EXPECT_NO_THROW(Participant(53));
+  ASSERT_EQ(setenv("CYCLONEDDS_URI", "file:///etc/my-cyclone.xml", 1), 0);
+  EXPECT_EQ(describeDdsConfig(), "user CYCLONEDDS_URI");
+  ASSERT_EQ(unsetenv("CYCLONEDDS_URI"), 0);
 }
 
 TEST(DdsEnvironmentTest, CompiledInConfigIsTheResourceFile) {

@@ -79,7 +79,7 @@ struct DdsBenchReport {
   /// superseded samples by design and are reported per topic only.
   std::uint64_t reliable_lost = 0;
   double image_p99_ms = 0;
-  std::string config;                  ///< "loopback" or "user (CYCLONEDDS_URI)"
+  std::string config;                  ///< describeDdsConfig() of the publishing process
 };
 
 /// \brief Runs the benchmark: spawns the peer with `peer_command` (argv; the peer inherits the

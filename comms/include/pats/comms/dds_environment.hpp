@@ -20,10 +20,32 @@ enum class DdsConfigSource {
   kLoopback,  ///< CYCLONEDDS_URI was set to the loopback configuration
 };
 
-/// \brief Sets CYCLONEDDS_URI to the loopback configuration unless the user set their own.
+/// \brief SCHED_FIFO priority of Cyclone's receive thread when it may run realtime.
+inline constexpr int kRealtimeReceivePriority = 10;
+
+/// \brief The loopback configuration as the programs use it: loopbackConfigXml(), plus, when
+/// `realtime_receive`, a Threads section running Cyclone's receive thread ("recv") in the
+/// realtime class (SCHED_FIFO, kRealtimeReceivePriority). Realtime, that thread preempts the
+/// ordinary (e.g. compiler) load of a busy host as soon as datagrams arrive, so a 9.8 MB cloud
+/// does not overflow the socket buffer and images are not delayed behind a time slice.
+std::string loopbackConfig(bool realtime_receive);
+
+/// \brief Whether this process may create a SCHED_FIFO thread at kRealtimeReceivePriority
+/// (root, CAP_SYS_NICE or RLIMIT_RTPRIO ≥ 10): tried with a short-lived thread, exactly as
+/// Cyclone would create its receive thread. Cyclone fails to create the domain if it cannot,
+/// hence the check.
+bool realtimeThreadsPermitted();
+
+/// \brief Sets CYCLONEDDS_URI to the loopback configuration unless the user set their own:
+/// loopbackConfig(true) when realtimeThreadsPermitted() and PATS_DDS_REALTIME_RECEIVE is not
+/// "0", else loopbackConfig(false).
 /// Call it before creating the first participant and before starting threads (it calls setenv);
 /// child processes inherit the choice.
 DdsConfigSource useLoopbackConfigUnlessUserSet();
+
+/// \brief The active configuration in words, for reports: "loopback", "loopback, realtime
+/// receive thread", "user CYCLONEDDS_URI" or "Cyclone default (CYCLONEDDS_URI unset)".
+std::string describeDdsConfig();
 
 /// \brief Domain id: `flag` if given, else ROS_DOMAIN_ID if set, else 0.
 /// \throws std::invalid_argument if the value is not an integer in [0, 232] (the largest id
