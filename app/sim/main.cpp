@@ -6,6 +6,7 @@
 #include <exception>
 #include <filesystem>
 #include <fstream>
+#include <mutex>
 #include <optional>
 #include <thread>
 
@@ -21,7 +22,9 @@
 namespace {
 
 volatile std::sig_atomic_t g_interrupted = 0;
+volatile std::sig_atomic_t g_truth_requests = 0;  // SIGUSR1s received
 void onSignal(int) { g_interrupted = 1; }
+void onTruthRequest(int) { g_truth_requests = g_truth_requests + 1; }
 constexpr auto kSignalPoll = std::chrono::milliseconds(50);
 
 // Writes `text` to `path` through a temporary file in the same folder, so a reader never sees
@@ -39,11 +42,29 @@ void writeAtomically(const std::filesystem::path& path, const std::string& text)
 }
 
 constexpr const char* kTruthHelp =
-    "after the first camera frame, write the scene's ground truth as JSON to FILE: per object "
-    "its name, visible_pixels, bbox (u_min, v_min, u_max, v_max; inclusive), interior_pixel (u, "
-    "v, distance_px: the visible mask's pixel farthest from its border), position_base (m) and "
-    "upright; free_table_spots (pixel u, v; point_base on the place table; clearance_m), each "
-    "visible in the camera and clear of objects, best first (core/sim/README.md)";
+    "after the first camera frame, and again on every SIGUSR1, write the scene's ground truth as "
+    "JSON to FILE (sequence 0, 1, ...; the line 'pats-sim: truth N written to FILE' follows): per "
+    "object its name, visible_pixels, bbox (u_min, v_min, u_max, v_max; inclusive), "
+    "interior_pixel (u, v, distance_px: the visible mask's pixel farthest from its border), "
+    "position_base and half_extents (m), upright, mask_rle; table_height, held_object; "
+    "free_table_spots (pixel u, v; point_base on the place table; clearance_m), each visible in "
+    "the camera and clear of objects, best first (core/sim/README.md)";
+
+// Captures and writes truth number `sequence`; reports a failure on stderr and goes on.
+void writeTruth(pats::sim::Simulator& simulator, const std::filesystem::path& path,
+                std::uint64_t sequence) {
+  try {
+    auto truth = pats::sim::captureSceneTruth(simulator);
+    truth.sequence = sequence;
+    writeAtomically(path, pats::sim::toJson(truth));
+    std::printf("pats-sim: truth %llu written to %s\n", static_cast<unsigned long long>(sequence),
+                path.c_str());
+  } catch (const std::exception& error) {
+    std::fprintf(stderr, "pats-sim: truth %llu not written: %s\n",
+                 static_cast<unsigned long long>(sequence), error.what());
+  }
+  std::fflush(stdout);
+}
 
 }  // namespace
 
@@ -87,6 +108,10 @@ int main(int argc, char** argv) {
       "--no-cloud", [&](std::int64_t) { options.publish_cloud = false; },
       "do not publish the point cloud");
   app.add_option("--truth-json", truth_json, kTruthHelp);
+  bool shadows = false;
+  app.add_flag("--shadows", shadows,
+               "render the colour image with the lights' shadows (off by default: the shadow pass "
+               "about halves the camera rate of the software renderer, core/sim/README.md)");
   app.add_flag("--loopback", loopback,
                "use pats' loopback-only DDS configuration unless CYCLONEDDS_URI is set");
   CLI11_PARSE(app, argc, argv);
@@ -97,18 +122,20 @@ int main(int argc, char** argv) {
     sim_options.seed = seed;
     sim_options.object_position_jitter_m = jitter_m;
     sim_options.object_yaw_jitter_rad = jitter_yaw;
+    sim_options.camera_shadows = shadows;
     auto simulator = scene_file.empty()
                          ? pats::sim::Simulator::loadScene(scene, sim_options)
                          : std::make_unique<pats::sim::Simulator>(scene_file, sim_options);
     const pats::comms::Participant participant(pats::comms::resolveDomainId(domain));
     const pats::comms::TopicCatalog topics(robot_namespace);
-    if (!truth_json.empty()) {
-      options.on_first_frame = [&simulator, path = std::filesystem::path(truth_json)] {
-        writeAtomically(path, pats::sim::toJson(pats::sim::captureSceneTruth(*simulator)));
-        std::printf("pats-sim: truth written to %s\n", path.c_str());
-        std::fflush(stdout);
-      };
-    }
+    const std::filesystem::path truth_path(truth_json);
+    std::mutex truth_mutex;  // the first-frame write and SIGUSR1 rewrites run on two threads
+    std::uint64_t truth_sequence = 0;
+    const auto nextTruth = [&] {
+      std::lock_guard<std::mutex> lock(truth_mutex);
+      writeTruth(*simulator, truth_path, truth_sequence++);
+    };
+    if (!truth_json.empty()) options.on_first_frame = nextTruth;
     pats::sim::SimDriver driver(*simulator, participant, topics, options);
     const auto camera = simulator->cameraInfo();
     const auto& t = camera.base_from_camera.translation();
@@ -121,15 +148,34 @@ int main(int argc, char** argv) {
     std::fflush(stdout);
     std::signal(SIGINT, onSignal);
     std::signal(SIGTERM, onSignal);
+    if (!truth_json.empty()) std::signal(SIGUSR1, onTruthRequest);
     std::thread watcher([&] {
-      while (g_interrupted == 0) std::this_thread::sleep_for(kSignalPoll);
+      std::sig_atomic_t truths_served = 0;
+      while (g_interrupted == 0) {
+        std::this_thread::sleep_for(kSignalPoll);
+        // Requests that arrive before the first frame's truth are served by the same loop once
+        // that one exists, so the numbering stays 0, 1, 2, ...
+        if (g_truth_requests != truths_served && driver.cameraStats().published > 0) {
+          truths_served = g_truth_requests;
+          nextTruth();
+        }
+      }
       driver.requestStop();
     });
     const auto frames = driver.run();
     g_interrupted = 1;
     watcher.join();
+    const auto stats = driver.cameraStats();
     std::printf("pats-sim: stopped at %.2f s simulated, %llu camera frames\n", simulator->time(),
                 static_cast<unsigned long long>(frames));
+    std::printf(
+        "pats-sim: camera %dx%d%s: %llu rendered, %llu published (%.1f Hz over %.1f s wall), "
+        "%llu replaced; median render %.1f ms, publish %.1f ms\n",
+        camera.intrinsics.width, camera.intrinsics.height, shadows ? " with shadows" : "",
+        static_cast<unsigned long long>(stats.rendered),
+        static_cast<unsigned long long>(stats.published), stats.published_hz, stats.wall_s,
+        static_cast<unsigned long long>(stats.replaced), stats.render_ms_median,
+        stats.publish_ms_median);
     return 0;
   } catch (const std::exception& error) {
     std::fprintf(stderr, "pats-sim: %s\n", error.what());

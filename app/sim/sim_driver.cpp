@@ -2,10 +2,13 @@
 
 #include <opencv2/core.hpp>
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <condition_variable>
 #include <cstdio>
 #include <mutex>
+#include <optional>
 #include <thread>
 #include <utility>
 #include <vector>
@@ -38,6 +41,14 @@ constexpr double kGripperSettleS = 0.1;
 constexpr double kMoveWidthTolerance = 0.005;  // m
 constexpr auto kCameraPoll = std::chrono::milliseconds(1);
 constexpr int kChannelBits = 8;
+constexpr std::size_t kStatsWindow = 1000;  // camera timings kept for the medians
+
+double median(std::vector<double> values) {
+  if (values.empty()) return 0.0;
+  const auto middle = values.begin() + static_cast<std::ptrdiff_t>(values.size() / 2);
+  std::nth_element(values.begin(), middle, values.end());
+  return *middle;
+}
 
 struct GripperTracking {
   std::string request_id;
@@ -220,27 +231,135 @@ struct SimDriver::Impl {
     camera_info.write(*message);
   }
 
-  void publishFrame() {
-    auto frame = sim.renderRgbd();
-    const auto stamp = Clock::now();
+  // Publishes one rendered frame: camera info, colour and (optionally) the organized cloud, all
+  // stamped with the instant the frame was rendered.
+  void publishFrame(RgbdFrame& frame, Clock::time_point stamp) {
     publishCameraInfo(frame.info, stamp);
     const cv::Mat rgb(frame.color.height, frame.color.width, CV_8UC3, frame.color.rgb.data());
     color.write(*comms::toImageMsg(rgb, comms::encoding::kRgb8, stamp, kCameraFrameId));
     if (options.publish_cloud) {
-      std::vector<float> xyz;
-      std::vector<std::uint32_t> packed;
-      xyz.reserve(3 * frame.cloud.size());
-      packed.reserve(frame.cloud.size());
-      for (const auto& p : frame.cloud) {
-        xyz.insert(xyz.end(), {p.x, p.y, p.z});
-        packed.push_back((std::uint32_t{p.r} << (2 * kChannelBits)) |
-                         (std::uint32_t{p.g} << kChannelBits) | p.b);
+      cloud_xyz.resize(3 * frame.cloud.size());
+      cloud_rgb.resize(frame.cloud.size());
+      for (std::size_t i = 0; i < frame.cloud.size(); ++i) {
+        const auto& p = frame.cloud[i];
+        cloud_xyz[3 * i] = p.x;
+        cloud_xyz[3 * i + 1] = p.y;
+        cloud_xyz[3 * i + 2] = p.z;
+        cloud_rgb[i] =
+            (std::uint32_t{p.r} << (2 * kChannelBits)) | (std::uint32_t{p.g} << kChannelBits) | p.b;
       }
       const comms::CloudView view{static_cast<std::uint32_t>(frame.color.width),
-                                  static_cast<std::uint32_t>(frame.color.height), xyz, packed};
+                                  static_cast<std::uint32_t>(frame.color.height), cloud_xyz,
+                                  cloud_rgb};
       points.write(*comms::toPointCloud2(view, stamp, kCameraFrameId));
     }
-    frames.fetch_add(1);
+  }
+
+  // --- camera pipeline: the render thread fills `pending`, the publish thread empties it ---
+  std::mutex camera_mutex;
+  std::condition_variable camera_ready;
+  std::optional<std::pair<RgbdFrame, Clock::time_point>> pending;  // guarded by camera_mutex
+  bool camera_done = false;                                        // guarded by camera_mutex
+  std::vector<float> cloud_xyz;                                    // publish thread only
+  std::vector<std::uint32_t> cloud_rgb;                            // publish thread only
+  mutable std::mutex stats_mutex;
+  std::vector<double> render_ms, publish_ms;  // guarded by stats_mutex
+  std::uint64_t rendered = 0, replaced = 0;   // guarded by stats_mutex
+  std::optional<std::chrono::steady_clock::time_point> first_publish, last_publish;
+
+  void renderLoop(const std::atomic<bool>& running, double camera_period) {
+    double next = sim.time();
+    while (running.load()) {
+      const double now = sim.time();
+      if (now < next) {
+        std::this_thread::sleep_for(kCameraPoll);
+        continue;
+      }
+      next = std::max(next + camera_period, now);
+      try {
+        const auto start = std::chrono::steady_clock::now();
+        const auto stamp = Clock::now();
+        RgbdFrame frame = sim.renderRgbd();
+        const double ms =
+            std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start)
+                .count();
+        bool superseded = false;
+        {
+          std::lock_guard<std::mutex> lock(camera_mutex);
+          superseded = pending.has_value();
+          pending.emplace(std::move(frame), stamp);
+        }
+        camera_ready.notify_one();
+        std::lock_guard<std::mutex> lock(stats_mutex);
+        ++rendered;
+        if (superseded) ++replaced;
+        record(render_ms, ms);
+      } catch (const std::exception& error) {
+        std::fprintf(stderr, "pats-sim: camera frame dropped: %s\n", error.what());
+      }
+    }
+    {
+      std::lock_guard<std::mutex> lock(camera_mutex);
+      camera_done = true;
+    }
+    camera_ready.notify_one();
+  }
+
+  void publishLoop() {
+    while (true) {
+      std::pair<RgbdFrame, Clock::time_point> item;
+      {
+        std::unique_lock<std::mutex> lock(camera_mutex);
+        camera_ready.wait(lock, [&] { return pending.has_value() || camera_done; });
+        if (!pending) return;
+        item = std::move(*pending);
+        pending.reset();
+      }
+      try {
+        const auto start = std::chrono::steady_clock::now();
+        publishFrame(item.first, item.second);
+        const auto end = std::chrono::steady_clock::now();
+        frames.fetch_add(1);
+        {
+          std::lock_guard<std::mutex> lock(stats_mutex);
+          record(publish_ms, std::chrono::duration<double, std::milli>(end - start).count());
+          if (!first_publish) first_publish = end;
+          last_publish = end;
+        }
+      } catch (const std::exception& error) {
+        std::fprintf(stderr, "pats-sim: camera frame dropped: %s\n", error.what());
+        continue;
+      }
+      if (options.on_first_frame) {
+        try {
+          std::exchange(options.on_first_frame, nullptr)();
+        } catch (const std::exception& error) {
+          std::fprintf(stderr, "pats-sim: after the first frame: %s\n", error.what());
+        }
+      }
+    }
+  }
+
+  // Keeps the most recent kStatsWindow timings (a long run must not grow without bound).
+  static void record(std::vector<double>& window, double value) {
+    if (window.size() >= kStatsWindow) window.erase(window.begin());
+    window.push_back(value);
+  }
+
+  CameraStats cameraStats() const {
+    std::lock_guard<std::mutex> lock(stats_mutex);
+    CameraStats stats;
+    stats.rendered = rendered;
+    stats.published = frames.load();
+    stats.replaced = replaced;
+    stats.render_ms_median = median(render_ms);
+    stats.publish_ms_median = median(publish_ms);
+    if (first_publish && last_publish && stats.published > 1) {
+      stats.wall_s = std::chrono::duration<double>(*last_publish - *first_publish).count();
+      if (stats.wall_s > 0.0)
+        stats.published_hz = static_cast<double>(stats.published - 1) / stats.wall_s;
+    }
+    return stats;
   }
 };
 
@@ -257,29 +376,13 @@ std::uint64_t SimDriver::run() {
   const double camera_period = 1.0 / s.options.camera_rate_hz;
   const double start = s.sim.time();
   std::atomic<bool> running{true};
-  std::thread camera([&] {
-    double next = s.sim.time();
-    while (running.load()) {
-      const double now = s.sim.time();
-      if (now < next) {
-        std::this_thread::sleep_for(kCameraPoll);
-        continue;
-      }
-      try {
-        s.publishFrame();
-      } catch (const std::exception& error) {
-        std::fprintf(stderr, "pats-sim: camera frame dropped: %s\n", error.what());
-      }
-      if (s.frames.load() > 0 && s.options.on_first_frame) {
-        try {
-          std::exchange(s.options.on_first_frame, nullptr)();
-        } catch (const std::exception& error) {
-          std::fprintf(stderr, "pats-sim: after the first frame: %s\n", error.what());
-        }
-      }
-      next = std::max(next + camera_period, now);
-    }
-  });
+  std::thread publisher([&s] { s.publishLoop(); });
+  std::thread camera([&s, &running, camera_period] { s.renderLoop(running, camera_period); });
+  const auto join = [&] {
+    running.store(false);
+    camera.join();
+    publisher.join();
+  };
   RealTimePacer pacer(s.options.speed, start);
   double next_gripper = start;
   try {
@@ -295,13 +398,13 @@ std::uint64_t SimDriver::run() {
       pacer.waitFor(now);
     }
   } catch (...) {
-    running.store(false);
-    camera.join();
+    join();
     throw;
   }
-  running.store(false);
-  camera.join();
+  join();
   return s.frames.load();
 }
+
+CameraStats SimDriver::cameraStats() const { return impl_->cameraStats(); }
 
 }  // namespace pats::sim

@@ -20,9 +20,20 @@ struct SimDriverOptions {
   double camera_rate_hz = 10.0;  ///< colour + cloud, in simulation time (best effort)
   bool publish_cloud = true;
   double duration_s = 0.0;  ///< stop after this much simulation time; 0 = until stopped
-  /// Called once, on the camera thread, right after the first camera frame was published (e.g.
+  /// Called once, on the camera publishing thread, right after the first frame was published (e.g.
   /// to write the scene truth of that instant). An exception it throws is reported on stderr.
   std::function<void()> on_first_frame;
+};
+
+/// \brief Camera figures of a SimDriver so far (medians over the last 1000 frames).
+struct CameraStats {
+  std::uint64_t rendered = 0;      ///< RGB-D frames rendered
+  std::uint64_t published = 0;     ///< frames published (camera info, colour, cloud)
+  std::uint64_t replaced = 0;      ///< rendered frames superseded before the publisher took them
+  double render_ms_median = 0.0;   ///< renderRgbd() wall time
+  double publish_ms_median = 0.0;  ///< conversion + DDS writes of one frame, wall time
+  double wall_s = 0.0;             ///< from the first to the last published frame
+  double published_hz = 0.0;       ///< (published − 1) / wall_s
 };
 
 /// \brief The simulator behind the driver topics of INTERFACES.md, as a real robot offers them:
@@ -35,7 +46,9 @@ struct SimDriverOptions {
 /// stamps are wall-clock time.
 ///
 /// Threads: run() steps the physics and publishes joint and gripper states on the calling
-/// thread; a second thread renders and publishes camera frames; commands arrive on Cyclone's
+/// thread; a second thread renders camera frames and a third publishes them (so a frame is
+/// rendered while the previous one is converted and written; when the publisher lags, the
+/// newest rendered frame replaces an unpublished one); commands arrive on Cyclone's
 /// listener threads and go straight to the thread-safe Simulator. requestStop() may be called
 /// from any thread (e.g. a signal handler's flag watcher).
 class SimDriver {
@@ -53,6 +66,8 @@ class SimDriver {
   std::uint64_t run();
   /// \brief Makes run() return soon.
   void requestStop() { stop_requested_.store(true); }
+  /// \brief Camera rate and timings so far. Thread-safe.
+  CameraStats cameraStats() const;
 
  private:
   struct Impl;

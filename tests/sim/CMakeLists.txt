@@ -30,3 +30,12 @@ if(TARGET pats_sim_app)
   target_include_directories(pats_sim_cli_tests PRIVATE ${PROJECT_SOURCE_DIR}/tests/comms)
   add_dependencies(pats_sim_cli_tests pats_sim_app)
 endif()
+
+# Camera rate as a subscriber sees it (prints figures; `ctest -L bench`).
+if(TARGET pats_sim_app)
+  pats_add_gtest(pats_sim_camera_bench LABELS bench
+      SOURCES camera_rate_bench.cpp
+      LIBS pats::comms)
+  target_include_directories(pats_sim_camera_bench PRIVATE ${PROJECT_SOURCE_DIR}/tests/comms)
+  add_dependencies(pats_sim_camera_bench pats_sim_app)
+endif()

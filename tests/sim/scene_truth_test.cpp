@@ -34,6 +34,10 @@ TEST_P(SceneTruthOf, TapsLandOnTheObjectsAndSpotsOnTheFreeTable) {
     EXPECT_EQ(seen.visible_pixels, segmentation.pixelCount(object.name)) << object.name;
     ASSERT_GT(seen.visible_pixels, 0U) << object.name;
     EXPECT_LT((seen.position_base - object.base_from_object.translation()).norm(), 1e-9);
+    EXPECT_EQ(seen.half_extents, object.half_extents);
+    EXPECT_EQ(maskFromRuns(seen.mask_runs, truth.width, truth.height),
+              segmentation.mask(object.name))
+        << object.name;
     // The interior pixel shows the object, lies in the box, well inside the mask.
     const auto index = static_cast<std::size_t>(seen.interior.v * truth.width + seen.interior.u);
     EXPECT_EQ(segmentation.object_names[static_cast<std::size_t>(segmentation.labels[index])],
@@ -74,6 +78,14 @@ TEST_P(SceneTruthOf, TapsLandOnTheObjectsAndSpotsOnTheFreeTable) {
       EXPECT_GE(truth.free_spots[t].clearance_m, spot.clearance_m);
     }
   }
+}
+
+TEST(MaskFromRuns, PaintsTheRunsAndRejectsRunsOutsideTheImage) {
+  const std::vector<std::pair<std::size_t, std::size_t>> runs = {{1, 2}, {5, 1}};
+  EXPECT_EQ(maskFromRuns(runs, 3, 2), (std::vector<std::uint8_t>{0, 255, 255, 0, 0, 255}));
+  EXPECT_THROW(maskFromRuns({{5, 2}}, 3, 2), SimError);
+  EXPECT_THROW(maskFromRuns({{6, 0}}, 3, 2), SimError);
+  EXPECT_THROW(maskFromRuns({}, 0, 2), SimError);
 }
 
 INSTANTIATE_TEST_SUITE_P(Scenes, SceneTruthOf,

@@ -1,10 +1,12 @@
 // pats-sim as a child process: --truth-json writes the scene truth after the first frame.
 #include <gtest/gtest.h>
+#include <signal.h>
 #include <nlohmann/json.hpp>
 
 #include <chrono>
 #include <filesystem>
 #include <fstream>
+#include <stdexcept>
 
 #include "child_process.hpp"
 
@@ -15,34 +17,63 @@ using namespace std::chrono_literals;
 namespace fs = std::filesystem;
 constexpr const char* kDomain = "119";  // private to this test
 
-TEST(PatsSimCli, WritesTheSceneTruthAfterTheFirstFrame) {
+nlohmann::json readJson(const fs::path& path) {
+  std::ifstream in(path);
+  if (!in.good()) throw std::runtime_error("cannot read " + path.string());
+  return nlohmann::json::parse(in);
+}
+
+TEST(PatsSimCli, WritesTheSceneTruthAfterTheFirstFrameAndOnEverySigusr1) {
   const fs::path dir = fs::path(PATS_BINARY_DIR) / "tests" / "pats_sim_cli_truth";
   fs::remove_all(dir);
   fs::create_directories(dir);
   const fs::path truth = dir / "truth.json";
   comms::testing::ChildProcess sim({std::string(PATS_BINARY_DIR) + "/bin/pats-sim", "--scene",
                                     "tabletop", "--loopback", "--domain", kDomain, "--no-cloud",
-                                    "--speed", "0", "--duration", "2", "--truth-json",
-                                    truth.string()});
-  bool announced = false;
-  while (auto line = sim.readLine(120s)) {
-    if (line->rfind("pats-sim: truth written to ", 0) == 0) announced = true;
-  }
-  EXPECT_EQ(sim.wait(30s), 0);
-  ASSERT_TRUE(announced);
-  std::ifstream in(truth);
-  ASSERT_TRUE(in.good());
-  const auto json = nlohmann::json::parse(in);
-  EXPECT_EQ(json["scene"], "tabletop");
-  ASSERT_EQ(json["objects"].size(), 10U);
-  for (const auto& object : json["objects"]) {
+                                    "--truth-json", truth.string()});
+  ASSERT_TRUE(sim.waitForLine("pats-sim: truth 0 written to " + truth.string(), 120s));
+  const auto first = readJson(truth);
+  EXPECT_EQ(first["sequence"], 0);
+  EXPECT_EQ(first["scene"], "tabletop");
+  EXPECT_TRUE(first["held_object"].is_null());
+  ASSERT_EQ(first["objects"].size(), 10U);
+  const int width = first["image"]["width"];
+  for (const auto& object : first["objects"]) {
     EXPECT_GT(object["visible_pixels"].get<int>(), 0) << object["name"];
     const int u = object["interior_pixel"]["u"];
+    const int v = object["interior_pixel"]["v"];
     EXPECT_GE(u, object["bbox"]["u_min"].get<int>());
     EXPECT_LE(u, object["bbox"]["u_max"].get<int>());
+    // The run-length mask holds exactly the visible pixels, the interior pixel among them.
+    const auto& runs = object["mask_rle"];
+    ASSERT_EQ(runs.size() % 2, 0U);
+    std::size_t pixels = 0;
+    bool interior_inside = false;
+    const auto interior = static_cast<std::size_t>(v * width + u);
+    for (std::size_t i = 0; i < runs.size(); i += 2) {
+      const auto start = runs[i].get<std::size_t>();
+      const auto length = runs[i + 1].get<std::size_t>();
+      pixels += length;
+      interior_inside = interior_inside || (interior >= start && interior < start + length);
+    }
+    EXPECT_EQ(pixels, object["visible_pixels"].get<std::size_t>()) << object["name"];
+    EXPECT_TRUE(interior_inside) << object["name"];
+    EXPECT_EQ(object["half_extents"].size(), 3U);
   }
-  EXPECT_FALSE(json["free_table_spots"].empty());
+  ASSERT_FALSE(first["free_table_spots"].empty());
+  // Free spots lie on the table top.
+  EXPECT_NEAR(first["free_table_spots"][0]["point_base"][2].get<double>(),
+              first["table_height"].get<double>(), 1e-9);
+  // A rewrite on request, later in simulated time, with the next number.
+  ASSERT_EQ(kill(sim.pid(), SIGUSR1), 0);
+  ASSERT_TRUE(sim.waitForLine("pats-sim: truth 1 written to " + truth.string(), 60s));
+  const auto second = readJson(truth);
+  EXPECT_EQ(second["sequence"], 1);
+  EXPECT_GT(second["stamp_s"].get<double>(), first["stamp_s"].get<double>());
+  EXPECT_EQ(second["objects"].size(), 10U);
   EXPECT_FALSE(fs::exists(dir / "truth.json.partial"));
+  ASSERT_EQ(kill(sim.pid(), SIGTERM), 0);
+  EXPECT_EQ(sim.wait(30s), 0);
 }
 
 TEST(PatsSimCli, HelpDocumentsTheTruthFile) {

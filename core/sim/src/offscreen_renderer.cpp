@@ -20,7 +20,8 @@ void flipRows(const std::vector<T>& src, std::vector<T>& dst, int width, int hei
   const auto stride = static_cast<std::size_t>(width) * static_cast<std::size_t>(channels);
   dst.resize(src.size());
   for (int row = 0; row < height; ++row) {
-    const auto from = src.begin() + static_cast<std::ptrdiff_t>(static_cast<std::size_t>(height - 1 - row) * stride);
+    const auto from = src.begin() + static_cast<std::ptrdiff_t>(
+                                        static_cast<std::size_t>(height - 1 - row) * stride);
     std::copy(from, from + static_cast<std::ptrdiff_t>(stride),
               dst.begin() + static_cast<std::ptrdiff_t>(static_cast<std::size_t>(row) * stride));
   }
@@ -31,15 +32,17 @@ void flipRows(const std::vector<T>& src, std::vector<T>& dst, int width, int hei
 OffscreenRenderer::OffscreenRenderer(mjModel* model, int width, int height)
     : width_(width), height_(height) {
   if (model->vis.global.offwidth < width || model->vis.global.offheight < height) {
-    throw SimError("scene's off-screen buffer (visual/global offwidth, offheight) is smaller than " +
-                   std::to_string(width) + "x" + std::to_string(height));
+    throw SimError(
+        "scene's off-screen buffer (visual/global offwidth, offheight) is smaller than " +
+        std::to_string(width) + "x" + std::to_string(height));
   }
   // Multisampling would blend the id colours of neighbouring geoms at their edges into ids of
   // unrelated geoms; a depth camera does not anti-alias either.
   model->vis.quality.offsamples = 0;
   gl_context_ = OSMesaCreateContextExt(OSMESA_RGBA, kDepthBits, kStencilBits, 0, nullptr);
   if (gl_context_ == nullptr) throw SimError("OSMesa: cannot create a GL context");
-  gl_buffer_.resize(static_cast<std::size_t>(width) * static_cast<std::size_t>(height) * kChannelsRgba);
+  gl_buffer_.resize(static_cast<std::size_t>(width) * static_cast<std::size_t>(height) *
+                    kChannelsRgba);
   makeCurrent();
   mjv_defaultOption(&option_);
   mjv_defaultScene(&scene_);
@@ -80,23 +83,26 @@ void OffscreenRenderer::renderScene(const mjModel* model, mjData* data, int came
 }
 
 void OffscreenRenderer::renderColorDepth(const mjModel* model, mjData* data, int camera_id,
-                                         std::vector<std::uint8_t>& rgb, std::vector<float>& depth) {
+                                         std::vector<std::uint8_t>& rgb,
+                                         std::vector<float>& depth) {
   scene_.flags[mjRND_SEGMENT] = 0;
   scene_.flags[mjRND_IDCOLOR] = 0;
+  scene_.flags[mjRND_SHADOW] = shadows_ ? 1 : 0;
   renderScene(model, data, camera_id);
   const auto pixels = static_cast<std::size_t>(width_) * static_cast<std::size_t>(height_);
   scratch_rgb_.resize(pixels * kChannelsRgb);
-  std::vector<float> raw_depth(pixels);
+  scratch_depth_.resize(pixels);
   const mjrRect viewport{0, 0, width_, height_};
-  mjr_readPixels(scratch_rgb_.data(), raw_depth.data(), viewport, &context_);
+  mjr_readPixels(scratch_rgb_.data(), scratch_depth_.data(), viewport, &context_);
   flipRows(scratch_rgb_, rgb, width_, height_, kChannelsRgb);
-  flipRows(raw_depth, depth, width_, height_, 1);
+  flipRows(scratch_depth_, depth, width_, height_, 1);
 }
 
 void OffscreenRenderer::renderGeomIds(const mjModel* model, mjData* data, int camera_id,
                                       std::vector<int>& geom_ids) {
   scene_.flags[mjRND_SEGMENT] = 1;
   scene_.flags[mjRND_IDCOLOR] = 1;
+  scene_.flags[mjRND_SHADOW] = 0;  // ids only: shading is not read
   renderScene(model, data, camera_id);
   scene_.flags[mjRND_SEGMENT] = 0;
   scene_.flags[mjRND_IDCOLOR] = 0;
@@ -115,15 +121,17 @@ void OffscreenRenderer::renderGeomIds(const mjModel* model, mjData* data, int ca
   geom_ids.assign(pixels, -1);
   for (int row = 0; row < height_; ++row) {
     for (int col = 0; col < width_; ++col) {
-      const auto src = (static_cast<std::size_t>(height_ - 1 - row) * static_cast<std::size_t>(width_) +
-                        static_cast<std::size_t>(col)) * kChannelsRgb;
+      const auto src =
+          (static_cast<std::size_t>(height_ - 1 - row) * static_cast<std::size_t>(width_) +
+           static_cast<std::size_t>(col)) *
+          kChannelsRgb;
       // IDCOLOR encodes segid + 1 in the colour; 0 is the background.
       const int id = scratch_rgb_[src] | (scratch_rgb_[src + 1] << kByteBits) |
                      (scratch_rgb_[src + 2] << (2 * kByteBits));
       const int segid = id - 1;
       if (segid < 0 || segid >= scene_.ngeom) continue;
-      geom_ids[static_cast<std::size_t>(row) * static_cast<std::size_t>(width_) + static_cast<std::size_t>(col)] =
-          segment_geom[static_cast<std::size_t>(segid)];
+      geom_ids[static_cast<std::size_t>(row) * static_cast<std::size_t>(width_) +
+               static_cast<std::size_t>(col)] = segment_geom[static_cast<std::size_t>(segid)];
     }
   }
 }

@@ -26,11 +26,14 @@ class OffscreenRenderer {
 
   /// \brief Renders from fixed camera `camera_id`: RGB (3 bytes per pixel) and raw depth buffer
   /// values (0..1), both row-major with the top row first.
-  void renderColorDepth(const mjModel* model, mjData* data, int camera_id, std::vector<std::uint8_t>& rgb,
-                        std::vector<float>& depth);
+  void renderColorDepth(const mjModel* model, mjData* data, int camera_id,
+                        std::vector<std::uint8_t>& rgb, std::vector<float>& depth);
   /// \brief Renders from camera `camera_id` the id of the model geom seen in each pixel
   /// (-1 for none), row-major with the top row first.
   void renderGeomIds(const mjModel* model, mjData* data, int camera_id, std::vector<int>& geom_ids);
+  /// \brief Whether colour renders cast the model's light shadows (on by default). The shadow
+  /// pass renders the scene once more from the light: about half of a software-rendered frame.
+  void setShadows(bool on) { shadows_ = on; }
 
  private:
   void makeCurrent();
@@ -45,6 +48,8 @@ class OffscreenRenderer {
   mjvOption option_{};
   mjvCamera camera_{};
   std::vector<std::uint8_t> scratch_rgb_;
+  std::vector<float> scratch_depth_;
+  bool shadows_ = true;
 };
 
 }  // namespace pats::sim

@@ -13,6 +13,7 @@ namespace pats::sim {
 namespace {
 
 constexpr double kInfinity = std::numeric_limits<double>::infinity();
+constexpr std::uint8_t kMaskOn = 255;  // as SegmentationImage::mask()
 
 // Felzenszwalb & Huttenlocher's 1D squared Euclidean distance transform of `f` (0 at outside
 // samples, +inf inside) into `d`, with scratch buffers `v` (parabola sites) and `z` (bounds).
@@ -201,7 +202,17 @@ SceneTruth captureSceneTruth(Simulator& simulator, const FreeSpotOptions& option
     visible.name = object.name;
     visible.position_base = object.base_from_object.translation();
     visible.upright = object.upright;
+    visible.half_extents = object.half_extents;
     const auto mask = labels.mask(object.name);
+    for (std::size_t i = 0; i < mask.size();) {
+      if (mask[i] == 0) {
+        ++i;
+        continue;
+      }
+      const std::size_t first = i;
+      while (i < mask.size() && mask[i] != 0) ++i;
+      visible.mask_runs.emplace_back(first, i - first);
+    }
     visible.box = PixelBox{labels.width, labels.height, -1, -1};
     for (int v = 0; v < labels.height; ++v) {
       for (int u = 0; u < labels.width; ++u) {
@@ -224,12 +235,31 @@ SceneTruth captureSceneTruth(Simulator& simulator, const FreeSpotOptions& option
     truth.objects.push_back(std::move(visible));
   }
   truth.free_spots = candidateSpots(simulator, frame, labels, objects, options);
+  truth.table_height = simulator.surfaceHeight(kPlaceTableGeom);
+  truth.held_object = simulator.heldObject();
   return truth;
+}
+
+std::vector<std::uint8_t> maskFromRuns(const std::vector<std::pair<std::size_t, std::size_t>>& runs,
+                                       int width, int height) {
+  if (width <= 0 || height <= 0) throw SimError("mask runs: image size must be positive");
+  const auto pixels = static_cast<std::size_t>(width) * static_cast<std::size_t>(height);
+  std::vector<std::uint8_t> mask(pixels, 0);
+  for (const auto& [first, length] : runs) {
+    if (first >= pixels || length > pixels - first) {
+      throw SimError("mask run " + std::to_string(first) + "+" + std::to_string(length) +
+                     " leaves the " + std::to_string(width) + "x" + std::to_string(height) +
+                     " image");
+    }
+    std::fill_n(mask.begin() + static_cast<std::ptrdiff_t>(first), length, kMaskOn);
+  }
+  return mask;
 }
 
 std::string toJson(const SceneTruth& truth) {
   nlohmann::ordered_json out;
   out["scene"] = truth.scene;
+  out["sequence"] = truth.sequence;
   out["stamp_s"] = truth.stamp;
   out["image"] = {{"width", truth.width}, {"height", truth.height}};
   out["frame"] = kBaseFrame;
@@ -247,9 +277,18 @@ std::string toJson(const SceneTruth& truth) {
                            {"distance_px", object.interior.distance_px}};
     o["position_base"] = {object.position_base.x(), object.position_base.y(),
                           object.position_base.z()};
+    o["half_extents"] = {object.half_extents.x(), object.half_extents.y(), object.half_extents.z()};
     o["upright"] = object.upright;
+    auto& runs = o["mask_rle"] = nlohmann::ordered_json::array();
+    for (const auto& [first, length] : object.mask_runs) {
+      runs.push_back(first);
+      runs.push_back(length);
+    }
     objects.push_back(std::move(o));
   }
+  out["table_height"] = truth.table_height;
+  out["held_object"] =
+      truth.held_object ? nlohmann::ordered_json(*truth.held_object) : nlohmann::ordered_json();
   auto& spots = out["free_table_spots"] = nlohmann::ordered_json::array();
   for (const auto& spot : truth.free_spots) {
     spots.push_back(

@@ -355,6 +355,7 @@ Simulator::Simulator(const std::filesystem::path& scene_file, const SimulatorOpt
   s.setGripperForce(kGripperDefaultForce);
   s.placeArm(initial);
   s.renderer = std::make_unique<OffscreenRenderer>(s.model, kImageWidth, kImageHeight);
+  s.renderer->setShadows(options.camera_shadows);
   const auto settle_steps = static_cast<long>(std::lround(options.settle_time_s / s.model->opt.timestep));
   for (long i = 0; i < settle_steps; ++i) s.controlledStep();
 }

@@ -12,6 +12,7 @@
 #include <cstdint>
 #include <optional>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include <Eigen/Geometry>
@@ -50,7 +51,11 @@ struct VisibleObject {
   PixelBox box;                    ///< bounding box of the visible pixels
   InteriorPixel interior;          ///< farthest-from-border pixel of the visible mask
   Eigen::Vector3d position_base = Eigen::Vector3d::Zero();  ///< body origin in base (m)
+  Eigen::Vector3d half_extents = Eigen::Vector3d::Zero();   ///< of its box, own frame (m)
   bool upright = false;
+  /// The visible mask run-length coded over the row-major pixel index (index = v · width + u):
+  /// pairs (first index, run length), ascending, non-overlapping, non-adjacent.
+  std::vector<std::pair<std::size_t, std::size_t>> mask_runs;
 };
 
 /// \brief A spot on the place table the hand can put an object on.
@@ -81,9 +86,17 @@ struct SceneTruth {
   double stamp = 0.0;  ///< simulation time (s) of the renders
   int width = 0;
   int height = 0;
-  std::vector<VisibleObject> objects;  ///< every movable object, model order
-  std::vector<FreeSpot> free_spots;    ///< best first; may be empty when the table is full
+  std::vector<VisibleObject> objects;      ///< every movable object, model order
+  std::vector<FreeSpot> free_spots;        ///< best first; may be empty when the table is full
+  double table_height = 0.0;               ///< top of the place table, base z (m)
+  std::optional<std::string> held_object;  ///< touched by both finger pads (Simulator::heldObject)
+  std::uint64_t sequence = 0;  ///< set by the caller: which capture this is (0 = the first)
 };
+
+/// \brief The mask (width · height bytes, non-zero = inside) of `runs` (VisibleObject::mask_runs).
+/// \throws SimError when a run leaves the image.
+std::vector<std::uint8_t> maskFromRuns(const std::vector<std::pair<std::size_t, std::size_t>>& runs,
+                                       int width, int height);
 
 /// \brief Renders the current state and computes its truth. Thread-safe like the Simulator's
 /// render calls. \throws SimError for invalid options (non-positive step, negative margins).

@@ -55,6 +55,9 @@ struct SimulatorOptions {
   std::array<double, kArmJointCount> initial_arm_positions = kHomeArmPositions;  ///< rad
   double settle_time_s = 0.3;       ///< physics run at load so objects come to rest
   TrajectoryTolerances tolerances;  ///< for followTrajectory()
+  /// Colour renders with the lights' shadows. Off roughly halves the time of a software-rendered
+  /// RGB-D frame (core/sim/README.md, "Camera rate"); depth and segmentation are unaffected.
+  bool camera_shadows = true;
 };
 
 /// \brief The simulated robot and its world: a MuJoCo scene with the Panda (7 DOF + hand on
