@@ -97,6 +97,26 @@ TEST_F(CloudViewMosd, SelectionProposalAndPlaceTargetMatchGolden) {
                             GoldenOptions{.channelTolerance = 24, .allowedFraction = 0.01}));
 }
 
+TEST_F(CloudViewMosd, WithoutViewpointLooksFromTheRobotsSide) {
+  // No camera pose known (no /tf_static yet): the default eye is above the base origin, looking
+  // down at 45° or more, at the main window's side-panel size (300 × 250).
+  const MosdPreview& p = *preview_;
+  CloudView view;
+  view.setCloud(p.cloud);
+  view.setHighlight(p.scene.objectMask(kObject));
+  view.showProposal(topGraspProposal(p, kObject));
+  ASSERT_TRUE(showExposed(view, QSize(300, 250)));
+  const auto eye = view.cameraPosition();
+  const auto focal = view.cameraFocalPoint();
+  const double horizontal = std::hypot(eye[0] - focal[0], eye[1] - focal[1]);
+  EXPECT_GE(eye[2] - focal[2], horizontal * 0.999) << "looks down at 45 degrees or more";
+  // The eye is on the base origin's side of the cloud: closer to the origin than the focus is.
+  EXPECT_LT(std::hypot(eye[0], eye[1]), std::hypot(focal[0], focal[1]) + horizontal);
+  const QImage image = renderNow(view);
+  EXPECT_TRUE(matchesGolden(image, "cloud_view_mosd_robot_side",
+                            GoldenOptions{.channelTolerance = 24, .allowedFraction = 0.01}));
+}
+
 TEST_F(CloudViewMosd, InfeasibleProposalAndClearedTargetDrawNothing) {
   const MosdPreview& p = *preview_;
   CloudView view;

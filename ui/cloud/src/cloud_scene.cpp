@@ -266,7 +266,20 @@ void CloudScene::rebuildGrid() {
   grid_->VisibilityOn();
 }
 
+namespace {
+bool sameGhost(const std::optional<session::Proposal>& a, const std::optional<session::Proposal>& b) {
+  if (a.has_value() != b.has_value()) return false;
+  if (!a) return true;
+  return a->feasible == b->feasible && a->gripperWidth == b->gripperWidth &&
+         a->pose.position == b->pose.position && a->pose.orientation == b->pose.orientation &&
+         a->approach == b->approach && a->approachLength == b->approachLength;
+}
+}  // namespace
+
 void CloudScene::showProposal(const std::optional<session::Proposal>& proposal) {
+  // The main window calls this on every state change: rebuild the ghost only when it changes.
+  if (ghostShown_ && sameGhost(proposal, *ghostShown_)) return;
+  ghostShown_ = proposal;
   ghost_->VisibilityOff();
   approach_->VisibilityOff();
   if (!proposal || !proposal->feasible) return;
@@ -341,6 +354,8 @@ void CloudScene::showProposal(const std::optional<session::Proposal>& proposal) 
 }
 
 void CloudScene::setPlaceTarget(std::optional<Vec3> point) {
+  if (placeShown_ && *placeShown_ == point) return;
+  placeShown_ = point;
   placeMarker_->VisibilityOff();
   if (!point) return;
   for (double v : *point)

@@ -80,6 +80,9 @@ class CloudScene {
   std::size_t highlighted_ = 0;
   std::optional<Vec3> viewpoint_;
   bool defaultView_ = true;
+  /// What the ghost and the place marker show now (outer nullopt: never set).
+  std::optional<std::optional<session::Proposal>> ghostShown_;
+  std::optional<std::optional<Vec3>> placeShown_;
 };
 
 }  // namespace pats::ui::detail
