@@ -20,3 +20,9 @@ target_link_libraries(pats-bench-cloud-view PRIVATE pats::ui_cloud pats_ui_cloud
                                                pats_ui_test_support)
 set_target_properties(pats-bench-cloud-view PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bin)
 pats_warnings(pats-bench-cloud-view)
+
+# Layering (ARCHITECTURE.md): the GUI links no Qt 5 (VTK's Qt module), PCL, OMPL or MuJoCo.
+add_test(NAME ui_cloud_links_no_qt5_pcl_ompl_mujoco
+         COMMAND sh -c "ldd \"$1\" | grep -E 'libQt5|libpcl_|libompl|libmujoco' && exit 1 || exit 0"
+                 sh $<TARGET_FILE:ui_cloud_view_test>)
+set_tests_properties(ui_cloud_links_no_qt5_pcl_ompl_mujoco PROPERTIES LABELS "ui;unit")
