@@ -46,6 +46,7 @@ constexpr const char* kTruthHelp =
     "JSON to FILE (sequence 0, 1, ...; the line 'pats-sim: truth N written to FILE' follows): per "
     "object its name, visible_pixels, bbox (u_min, v_min, u_max, v_max; inclusive), "
     "interior_pixel (u, v, distance_px: the visible mask's pixel farthest from its border), "
+    "front_face_pixel (the same on the side facing the camera at the centre height, or null), "
     "position_base and half_extents (m), upright, mask_rle; table_height, held_object; "
     "free_table_spots (pixel u, v; point_base on the place table; clearance_m), each visible in "
     "the camera and clear of objects, best first (core/sim/README.md)";

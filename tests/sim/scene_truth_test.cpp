@@ -54,6 +54,17 @@ TEST_P(SceneTruthOf, TapsLandOnTheObjectsAndSpotsOnTheFreeTable) {
     const Eigen::Vector3d local = object.base_from_object.inverse() * in_base;
     EXPECT_TRUE((local.cwiseAbs().array() <= object.half_extents.array() + kPointSlack).all())
         << object.name << ": " << local.transpose();
+    // The front-face tap shows the object too, at its centre height.
+    ASSERT_TRUE(seen.front_face.has_value()) << object.name;
+    const auto front =
+        static_cast<std::size_t>(seen.front_face->v * truth.width + seen.front_face->u);
+    EXPECT_EQ(segmentation.object_names[static_cast<std::size_t>(segmentation.labels[front])],
+              object.name);
+    const auto& f = frame.cloud[front];
+    ASSERT_TRUE(std::isfinite(f.z));
+    const Eigen::Vector3d front_base = frame.info.base_from_camera * Eigen::Vector3d(f.x, f.y, f.z);
+    EXPECT_LE(std::abs(front_base.z() - object.base_from_object.translation().z()), kFrontBandM)
+        << object.name;
   }
   ASSERT_FALSE(truth.free_spots.empty());
   const double table = sim->surfaceHeight(kPlaceTableGeom);

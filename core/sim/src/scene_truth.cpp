@@ -229,6 +229,16 @@ SceneTruth captureSceneTruth(Simulator& simulator, const FreeSpotOptions& option
     }
     if (const auto interior = farthestInteriorPixel(mask, labels.width, labels.height)) {
       visible.interior = *interior;
+      // The side facing the camera: visible surface at the object's centre height.
+      std::vector<std::uint8_t> band(mask.size(), 0);
+      for (std::size_t i = 0; i < mask.size(); ++i) {
+        const auto& p = frame.cloud[i];
+        if (mask[i] == 0 || !std::isfinite(p.z)) continue;
+        const Eigen::Vector3d in_base =
+            frame.info.base_from_camera * Eigen::Vector3d(p.x, p.y, p.z);
+        if (std::abs(in_base.z() - visible.position_base.z()) <= kFrontBandM) band[i] = kMaskOn;
+      }
+      visible.front_face = farthestInteriorPixel(band, labels.width, labels.height);
     } else {
       visible.box = PixelBox{};
     }
@@ -272,6 +282,11 @@ std::string toJson(const SceneTruth& truth) {
                  {"v_min", object.box.v_min},
                  {"u_max", object.box.u_max},
                  {"v_max", object.box.v_max}};
+    o["front_face_pixel"] =
+        object.front_face ? nlohmann::ordered_json{{"u", object.front_face->u},
+                                                   {"v", object.front_face->v},
+                                                   {"distance_px", object.front_face->distance_px}}
+                          : nlohmann::ordered_json();
     o["interior_pixel"] = {{"u", object.interior.u},
                            {"v", object.interior.v},
                            {"distance_px", object.interior.distance_px}};

@@ -44,12 +44,19 @@ struct InteriorPixel {
 std::optional<InteriorPixel> farthestInteriorPixel(const std::vector<std::uint8_t>& mask, int width,
                                                    int height);
 
+/// \brief Half height (m) of the band around an object's centre height that front_face uses.
+inline constexpr double kFrontBandM = 0.012;
+
 /// \brief One movable object as the camera sees it.
 struct VisibleObject {
   std::string name;
   std::size_t visible_pixels = 0;  ///< 0: hidden (then box and interior are meaningless)
   PixelBox box;                    ///< bounding box of the visible pixels
   InteriorPixel interior;          ///< farthest-from-border pixel of the visible mask
+  /// Where an operator taps for a side grasp: the farthest-from-border pixel of the visible
+  /// mask's part whose surface lies within kFrontBandM of the object's centre height (the side
+  /// facing the camera); nullopt when the camera sees no such part (e.g. only the top).
+  std::optional<InteriorPixel> front_face;
   Eigen::Vector3d position_base = Eigen::Vector3d::Zero();  ///< body origin in base (m)
   Eigen::Vector3d half_extents = Eigen::Vector3d::Zero();   ///< of its box, own frame (m)
   bool upright = false;
