@@ -117,6 +117,41 @@ TEST_F(CloudViewMosd, WithoutViewpointLooksFromTheRobotsSide) {
                             GoldenOptions{.channelTolerance = 24, .allowedFraction = 0.01}));
 }
 
+TEST_F(CloudViewMosd, AutoFrameFocusesTheSelectionAndProposal) {
+  // The side-panel view with auto-frame: the selected can, its ghost and the place target fill
+  // the view; without a selection, or after the operator moved the camera, it does not follow.
+  const MosdPreview& p = *preview_;
+  CloudView view;
+  view.setAutoFrame(true);
+  view.setCloud(p.cloud);
+  ASSERT_TRUE(showExposed(view, QSize(300, 250)));
+  const double wholeDistance = distance(view.cameraPosition(), view.cameraFocalPoint());
+  view.setHighlight(p.scene.objectMask(kObject));
+  const auto proposal = topGraspProposal(p, kObject);
+  view.showProposal(proposal);
+  view.setPlaceTarget(tablePointNear(p, kObject, {-0.05, 0.15}));
+  const double focusDistance = distance(view.cameraPosition(), view.cameraFocalPoint());
+  EXPECT_LT(focusDistance, 0.7 * wholeDistance);
+  // The focus is near the can (within 15 cm of the grasp point, horizontally).
+  const auto focal = view.cameraFocalPoint();
+  EXPECT_LT(std::hypot(focal[0] - proposal.pose.position[0], focal[1] - proposal.pose.position[1]),
+            0.15);
+  const QImage image = renderNow(view);
+  EXPECT_TRUE(matchesGolden(image, "cloud_view_mosd_auto_frame",
+                            GoldenOptions{.channelTolerance = 24, .allowedFraction = 0.01}));
+  // Cleared selection: the whole cloud again.
+  view.setHighlight(cv::Mat1b());
+  view.clearProposal();
+  view.clearPlaceTarget();
+  EXPECT_NEAR(distance(view.cameraPosition(), view.cameraFocalPoint()), wholeDistance,
+              1e-6 * wholeDistance);
+  // Once the operator moves the camera, a new selection leaves it where it is.
+  view.orbit(30, 0);
+  const auto eye = view.cameraPosition();
+  view.setHighlight(p.scene.objectMask(kObject));
+  EXPECT_LT(distance(view.cameraPosition(), eye), 1e-9);
+}
+
 TEST_F(CloudViewMosd, InfeasibleProposalAndClearedTargetDrawNothing) {
   const MosdPreview& p = *preview_;
   CloudView view;

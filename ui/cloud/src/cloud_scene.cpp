@@ -33,6 +33,11 @@ constexpr std::uint8_t kHighlight[3] = {255, 176, 0};
 constexpr double kGhostColour[3] = {0.25, 0.90, 0.55};
 constexpr double kPlaceColour[3] = {0.95, 0.25, 0.85};
 constexpr std::uint8_t kNoColourGrey = 170;
+// Auto-frame: a selection needs this many points to be framed on its own; the framed view is at
+// least this tall (m) at the focus; the ghost's extent behind its tips (fingers, palm, wrist).
+constexpr std::size_t kMinFocusPoints = 20;
+constexpr double kMinFocusSpan = 0.35;
+constexpr double kHandLength = 0.135;
 
 vtkSmartPointer<vtkActor> actorFor(vtkAlgorithm* source) {
   auto mapper = vtkSmartPointer<vtkPolyDataMapper>::New();
@@ -140,13 +145,27 @@ bool CloudScene::setCloud(std::shared_ptr<const session::PreviewCloud> cloud) {
   rebuildPoints();
   rebuildHighlight();
   rebuildGrid();
-  if (first) resetView();
+  if (first) {
+    resetView();
+  } else {
+    reframeIfAuto();
+  }
   return ok;
 }
 
 void CloudScene::setHighlight(const cv::Mat1b& mask) {
   mask_ = mask.empty() ? cv::Mat1b() : mask.clone();
   rebuildHighlight();
+  reframeIfAuto();
+}
+
+void CloudScene::setAutoFrame(bool on) {
+  autoFrame_ = on;
+  reframeIfAuto();
+}
+
+void CloudScene::reframeIfAuto() {
+  if (autoFrame_ && defaultView_ && hasCloud()) resetView();
 }
 
 void CloudScene::rebuildPoints() {
@@ -192,6 +211,7 @@ void CloudScene::rebuildHighlight() {
   // Selected points are recoloured in place (drawing them again on top would need polygon
   // offsets, which VTK sets globally and which would push the markers into the table).
   highlighted_ = 0;
+  highlightIndex_.clear();
   if (!cloud_ || !colours_ || visibleIndex_.empty()) return;
   const auto& c = *cloud_;
   const bool masked = !mask_.empty();
@@ -208,6 +228,7 @@ void CloudScene::rebuildHighlight() {
       const int my = static_cast<int>(static_cast<long long>(row) * mask_.rows / c.height);
       if (mask_(my, mx) != 0) {
         ++highlighted_;
+        highlightIndex_.push_back(i);
         // Amber, shaded by the point's own brightness so the object's texture stays legible.
         const double shade = 0.45 + 0.55 * (rgb[0] + rgb[1] + rgb[2]) / (3.0 * 255.0);
         for (int a = 0; a < 3; ++a) rgb[a] = kHighlight[a] * shade;
@@ -276,7 +297,7 @@ bool sameGhost(const std::optional<session::Proposal>& a, const std::optional<se
 }
 }  // namespace
 
-void CloudScene::showProposal(const std::optional<session::Proposal>& proposal) {
+void CloudScene::updateGhost(const std::optional<session::Proposal>& proposal) {
   // The main window calls this on every state change: rebuild the ghost only when it changes.
   if (ghostShown_ && sameGhost(proposal, *ghostShown_)) return;
   ghostShown_ = proposal;
@@ -353,7 +374,7 @@ void CloudScene::showProposal(const std::optional<session::Proposal>& proposal) 
   }
 }
 
-void CloudScene::setPlaceTarget(std::optional<Vec3> point) {
+void CloudScene::updatePlaceMarker(std::optional<Vec3> point) {
   if (placeShown_ && *placeShown_ == point) return;
   placeShown_ = point;
   placeMarker_->VisibilityOff();
@@ -401,6 +422,16 @@ void CloudScene::setPlaceTarget(std::optional<Vec3> point) {
   placeMarker_->VisibilityOn();
 }
 
+void CloudScene::showProposal(const std::optional<session::Proposal>& proposal) {
+  updateGhost(proposal);
+  reframeIfAuto();
+}
+
+void CloudScene::setPlaceTarget(std::optional<Vec3> point) {
+  updatePlaceMarker(point);
+  reframeIfAuto();
+}
+
 void CloudScene::resetView() {
   defaultView_ = true;
   auto camera = renderer_->GetActiveCamera();
@@ -411,13 +442,36 @@ void CloudScene::resetView() {
     renderer_->ResetCameraClippingRange();
     return;
   }
-  // Start at the median point (robust to stray far points); up to 20,000 points sampled.
+  // What to frame: the whole cloud, or (auto-frame with a selection) the selected points, the
+  // ghost gripper and the place target. Start at the median point (robust to stray far points);
+  // up to 20,000 points sampled.
   const auto& c = *cloud_;
-  const std::size_t stride = std::max<std::size_t>(1, visibleIndex_.size() / 20000);
+  const bool focus = autoFrame_ && highlightIndex_.size() >= kMinFocusPoints;
+  const std::vector<std::size_t>& framed = focus ? highlightIndex_ : visibleIndex_;
+  const std::size_t stride = std::max<std::size_t>(1, framed.size() / 20000);
   std::vector<Vec3> sample;
-  for (std::size_t k = 0; k < visibleIndex_.size(); k += stride) {
-    const std::size_t i = visibleIndex_[k];
+  for (std::size_t k = 0; k < framed.size(); k += stride) {
+    const std::size_t i = framed[k];
     sample.push_back({c.xyz[3 * i], c.xyz[3 * i + 1], c.xyz[3 * i + 2]});
+  }
+  if (focus) {
+    // The ghost: its tips and the top of its wrist; the place target and the pin's ball.
+    if (ghost_->GetVisibility() && ghostShown_ && *ghostShown_) {
+      const auto& p = **ghostShown_;
+      sample.push_back(p.pose.position);
+      Vec3 a = p.approach;
+      const double an = std::sqrt(a[0] * a[0] + a[1] * a[1] + a[2] * a[2]);
+      if (an > 1e-9)
+        sample.push_back({p.pose.position[0] - a[0] / an * kHandLength,
+                          p.pose.position[1] - a[1] / an * kHandLength,
+                          p.pose.position[2] - a[2] / an * kHandLength});
+    }
+    if (placeMarker_->GetVisibility() && placeShown_ && *placeShown_) {
+      const Vec3 t = **placeShown_;
+      sample.push_back({t[0], t[1], t[2] + 0.1});  // the ball, and the ring's rim
+      for (const auto& [dx, dy] : {std::pair{1, 0}, std::pair{-1, 0}, std::pair{0, 1}, std::pair{0, -1}})
+        sample.push_back({t[0] + 0.05 * dx, t[1] + 0.05 * dy, t[2]});
+    }
   }
   std::vector<double> values(sample.size());
   const auto percentile = [&values](double q) {
@@ -465,7 +519,9 @@ void CloudScene::resetView() {
       const Vec3 r{sample[k][0] - centre[0], sample[k][1] - centre[1], sample[k][2] - centre[2]};
       values[k] = dot(r, d) + std::max(std::abs(dot(r, right)) / tanH, std::abs(dot(r, trueUp)) / tanV);
     }
-    distance = std::max(0.1, percentile(0.995));
+    distance = std::max(0.1, percentile(focus ? 1.0 : 0.995));
+    // A focused view still shows the surroundings: at least kMinFocusSpan across vertically.
+    if (focus) distance = std::max(distance, kMinFocusSpan / 2 / tanV);
     if (pass == 2) break;
     // Angular extent of the points seen from there, per screen axis.
     std::array<double, 2> mid{};

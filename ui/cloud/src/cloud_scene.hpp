@@ -42,6 +42,9 @@ class CloudScene {
   void showProposal(const std::optional<session::Proposal>& proposal);
   void setPlaceTarget(std::optional<Vec3> point);
   void setViewpoint(std::optional<Vec3> eye) { viewpoint_ = eye; }
+  /// See CloudView::setAutoFrame.
+  void setAutoFrame(bool on);
+  bool autoFrame() const { return autoFrame_; }
   void resetView();
   /// True until the camera is moved after the last resetView (a resize then re-frames).
   bool defaultView() const { return defaultView_; }
@@ -61,6 +64,9 @@ class CloudScene {
   void rebuildPoints();
   void rebuildHighlight();
   void rebuildGrid();
+  void updateGhost(const std::optional<session::Proposal>& proposal);
+  void updatePlaceMarker(std::optional<Vec3> point);
+  void reframeIfAuto();
 
   vtkSmartPointer<vtkGenericOpenGLRenderWindow> window_;
   vtkSmartPointer<vtkRenderer> renderer_;
@@ -78,6 +84,9 @@ class CloudScene {
   /// Cloud index of every finite point, in drawing order.
   std::vector<std::size_t> visibleIndex_;
   std::size_t highlighted_ = 0;
+  /// Cloud index of every highlighted point.
+  std::vector<std::size_t> highlightIndex_;
+  bool autoFrame_ = false;
   std::optional<Vec3> viewpoint_;
   bool defaultView_ = true;
   /// What the ghost and the place marker show now (outer nullopt: never set).

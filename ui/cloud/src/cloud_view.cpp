@@ -196,6 +196,13 @@ void CloudView::setViewpoint(std::optional<std::array<double, 3>> eye) {
   if (scene_->defaultView()) resetView();
 }
 
+void CloudView::setAutoFrame(bool on) {
+  scene_->setAutoFrame(on);
+  update();
+}
+
+bool CloudView::autoFrame() const { return scene_->autoFrame(); }
+
 void CloudView::resetView() {
   scene_->resetView();
   update();

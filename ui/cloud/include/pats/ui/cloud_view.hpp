@@ -72,6 +72,13 @@ class CloudView : public QOpenGLWidget {
   /// Re-frames at once unless the operator has moved the camera since the last reset.
   void setViewpoint(std::optional<std::array<double, 3>> eye);
 
+  /// Auto-frame (off by default): while the operator has not moved the camera since the last
+  /// reset, the default view frames the selection (20 points or more), the ghost gripper and the
+  /// place target — at least 0.35 m tall at the focus — instead of the whole cloud, and follows
+  /// them as they change. Without a selection the whole cloud is framed as usual.
+  void setAutoFrame(bool on);
+  bool autoFrame() const;
+
   /// Camera back to the default: from the viewpoint's direction, 99.5 % of the points in view,
   /// centred. A resize re-frames while the camera has not been moved since.
   void resetView();
