@@ -22,7 +22,8 @@ QLabel* sectionTitle(const QString& text) {
   return l;
 }
 
-constexpr int kInfoHeight = 70;  ///< three short lines under the robot buttons
+constexpr int kInfoHeight = 74;  ///< two lines of plan, two of reason, under the robot buttons
+constexpr int kTwoLines = 34;
 
 QString seconds(double s) { return QString("%1 s").arg(s, 0, 'f', s < 10 ? 2 : 1); }
 
@@ -99,8 +100,11 @@ ControlPanel::ControlPanel(OperatorController& controller, OperatorActions& acti
   infoLayout->addWidget(reason_);
   infoLayout->addWidget(message_);
   infoLayout->addStretch(1);
-  for (QLabel* l : {plan_, reason_, message_})
-    l->setSizePolicy(QSizePolicy::Ignored, QSizePolicy::Preferred);
+  for (QLabel* l : {plan_, reason_, message_}) {
+    l->setSizePolicy(QSizePolicy::Ignored, QSizePolicy::Fixed);
+    l->setFixedHeight(kTwoLines);
+    l->setAlignment(Qt::AlignLeft | Qt::AlignTop);
+  }
   layout->addLayout(robot);
   layout->addWidget(info);
   layout->addStretch(1);

@@ -101,6 +101,7 @@ void StatusStrip::refresh() {
                                 : chipStyle("#232F3E", "#C9D4E0", "#33414F"));
     chip->setToolTip(t.stale ? "stale: no recent data on this topic" : "receiving");
     topics_->addWidget(chip);
+    chip->show();  // a child added to a visible parent stays hidden until shown
   }
   roundTrip_->setText(h.roundTripMs ? QString("RTT %1 ms").arg(*h.roundTripMs, 0, 'f', 1)
                                     : QString("RTT –"));

@@ -1,0 +1,314 @@
+#include "demo_script.hpp"
+
+#include <QAction>
+#include <QApplication>
+#include <QDir>
+#include <QMouseEvent>
+#include <QToolButton>
+#include <algorithm>
+#include <cmath>
+#include <csignal>
+#include <cstdio>
+
+#include "child_process.hpp"
+#include "operator_app.hpp"
+#include "pats/ui/control_panel.hpp"
+#include "pats/ui/operator_actions.hpp"
+#include "pats/ui/scene_view.hpp"
+
+namespace pats::operator_app {
+
+using session::WorkflowState;
+
+namespace {
+constexpr int kTickMs = 50;
+constexpr long kMinVisiblePixels = 400;
+constexpr double kPlaceToleranceM = 0.06;
+constexpr int kMaxRefinements = 8;
+}  // namespace
+
+DemoScript::DemoScript(OperatorApp& app, DemoOptions options, QObject* parent)
+    : QObject(parent), app_(app), options_(std::move(options)) {
+  timer_.setInterval(kTickMs);
+  connect(&timer_, &QTimer::timeout, this, &DemoScript::tick);
+}
+
+void DemoScript::start() {
+  QDir().mkpath(options_.outDir);
+  totalClock_.start();
+  go(Step::kWaitReady, "waiting for the camera, the executor and the scene truth");
+  timer_.start();
+}
+
+void DemoScript::go(Step next, const QString& line) {
+  step_ = next;
+  stepClock_.start();
+  std::printf("demo [%6.1f s] %s\n", static_cast<double>(totalClock_.elapsed()) / 1000.0,
+              qPrintable(line));
+  std::fflush(stdout);
+}
+
+bool DemoScript::timedOut(double seconds) const {
+  return static_cast<double>(stepClock_.elapsed()) > seconds * 1000.0;
+}
+
+void DemoScript::fail(const QString& why) {
+  timer_.stop();
+  failure_ = why;
+  ok_ = false;
+  step_ = Step::kFinished;
+  screenshot("99_failure");
+  std::printf("demo FAILED: %s\n", qPrintable(why));
+  std::fflush(stdout);
+  emit finished(false);
+}
+
+void DemoScript::succeed() {
+  timer_.stop();
+  ok_ = true;
+  step_ = Step::kFinished;
+  std::printf("demo [%6.1f s] SUCCESS: %s picked and placed\n",
+              static_cast<double>(totalClock_.elapsed()) / 1000.0, pickedName_.c_str());
+  std::fflush(stdout);
+  emit finished(true);
+}
+
+void DemoScript::screenshot(const QString& name) {
+  QWidget& w = app_.window();
+  const QString path = options_.outDir + "/" + name + ".png";
+  if (w.grab().toImage().save(path)) {
+    shots_.push_back(path);
+    std::printf("demo screenshot %s\n", qPrintable(path));
+  } else {
+    std::printf("demo screenshot %s could not be written\n", qPrintable(path));
+  }
+  std::fflush(stdout);
+}
+
+void DemoScript::tapImage(cv::Point px) {
+  ui::SceneView& view = app_.window().sceneView();
+  const QPointF local = view.widgetPointOf(px);
+  const QPointF global = view.mapToGlobal(local);
+  QMouseEvent press(QEvent::MouseButtonPress, local, global, Qt::LeftButton, Qt::LeftButton,
+                    Qt::NoModifier);
+  QApplication::sendEvent(&view, &press);
+  QMouseEvent release(QEvent::MouseButtonRelease, local, global, Qt::LeftButton, Qt::NoButton,
+                      Qt::NoModifier);
+  QApplication::sendEvent(&view, &release);
+}
+
+void DemoScript::clickAction(QAction* action) {
+  if (QToolButton* b = app_.window().controlPanel().buttonFor(action)) {
+    b->click();
+  } else {
+    action->trigger();
+  }
+}
+
+bool DemoScript::nextObject() {
+  while (candidate_ < candidates_.size()) {
+    const TruthObject* o = candidates_[candidate_++];
+    pickedName_ = o->name;
+    pickPixel_ = o->interior;
+    return true;
+  }
+  return false;
+}
+
+void DemoScript::tick() {
+  auto& c = app_.controller();
+  const WorkflowState s = c.state();
+  switch (step_) {
+    case Step::kWaitReady: {
+      if (!truth_) truth_ = readTruthFile(options_.truthJson.toStdString());
+      const bool ready = truth_ && c.liveFrame() && c.previewCloud() && app_.link().executorAlive();
+      if (!ready) {
+        if (timedOut(options_.readyTimeoutS))
+          fail(QString("not ready after %1 s (camera %2, cloud %3, executor %4, truth %5)")
+                   .arg(options_.readyTimeoutS)
+                   .arg(c.liveFrame() ? "yes" : "no")
+                   .arg(c.previewCloud() ? "yes" : "no")
+                   .arg(app_.link().executorAlive() ? "alive" : "silent")
+                   .arg(truth_ ? "read" : "missing"));
+        return;
+      }
+      for (const auto& o : truth_->objects)
+        if (o.visiblePixels >= kMinVisiblePixels) candidates_.push_back(&o);
+      std::stable_sort(candidates_.begin(), candidates_.end(), [](auto* a, auto* b) {
+        if (a->upright != b->upright) return a->upright;
+        return a->interiorDistancePx > b->interiorDistancePx;
+      });
+      if (candidates_.empty() || truth_->freeSpots.empty()) {
+        fail("the scene truth has no visible object or no free table spot");
+        return;
+      }
+      screenshot("01_live");
+      nextObject();
+      app_.stalls().reset();  // the figure covers the pick-and-place, not the start-up
+      go(Step::kSelect, QString("ready: %1 objects visible, %2 free spots")
+                            .arg(candidates_.size())
+                            .arg(truth_->freeSpots.size()));
+      return;
+    }
+    case Step::kSelect:
+      tapImage(pickPixel_);
+      go(Step::kWaitSelection, QString("tap %1 at pixel (%2, %3): segmenting the snapshot")
+                                   .arg(QString::fromStdString(pickedName_))
+                                   .arg(pickPixel_.x)
+                                   .arg(pickPixel_.y));
+      return;
+    case Step::kWaitSelection: {
+      if (s != WorkflowState::kSelecting) {
+        if (timedOut(options_.stepTimeoutS)) fail("no selection after the tap");
+        return;
+      }
+      // Refine like an operator: coarser when the selection is much smaller than the object,
+      // finer when it spills far over it.
+      const auto* sel = c.workflow().selection();
+      const TruthObject* o = truth_->object(pickedName_);
+      for (int i = 0; i < kMaxRefinements && o != nullptr; ++i) {
+        const double ratio = sel->area() / static_cast<double>(o->visiblePixels);
+        if (ratio > 2.0 && app_.window().actions().down->isEnabled()) {
+          clickAction(app_.window().actions().down);
+        } else if (ratio < 0.4 && app_.window().actions().up->isEnabled()) {
+          clickAction(app_.window().actions().up);
+        } else {
+          break;
+        }
+      }
+      const double ratio = o ? sel->area() / static_cast<double>(o->visiblePixels) : 0;
+      screenshot("02_selection");
+      go(Step::kGraspPoint, QString("selected %1 px (%2 × the object's visible pixels)")
+                                .arg(sel->area())
+                                .arg(ratio, 0, 'f', 2));
+      return;
+    }
+    case Step::kGraspPoint:
+      clickAction(app_.window().actions().graspPoint);
+      tapImage(pickPixel_);
+      go(Step::kWaitGraspProposal, "grasp point tapped: waiting for the robot's proposal");
+      return;
+    case Step::kWaitGraspProposal:
+      if (s == WorkflowState::kGraspProposalShown) {
+        const auto& p = *c.workflow().proposal();
+        screenshot("03_grasp_proposal");
+        go(Step::kConfirmGrasp, QString("proposal: %1 grasp, opening %2 mm, planned in %3 s")
+                                    .arg(session::toString(p.graspType))
+                                    .arg(p.gripperWidth * 1000, 0, 'f', 0)
+                                    .arg(p.planningTime, 0, 'f', 2));
+      } else if (s == WorkflowState::kGraspRejected) {
+        const QString reason = QString::fromStdString(c.workflow().reason());
+        screenshot(QString("03_grasp_rejected_%1").arg(candidate_));
+        c.back();  // → selecting
+        c.back();  // → live
+        if (!nextObject()) {
+          fail("every object's grasp was rejected; last: " + reason);
+          return;
+        }
+        go(Step::kSelect, "rejected (" + reason + "): trying " + QString::fromStdString(pickedName_));
+      } else if (timedOut(options_.stepTimeoutS)) {
+        fail("no grasp proposal");
+      }
+      return;
+    case Step::kConfirmGrasp:
+      clickAction(app_.window().actions().confirm);
+      go(Step::kWaitHolding, "confirmed: the robot picks");
+      return;
+    case Step::kWaitHolding: {
+      const auto& st = c.workflow().taskStatus();
+      if (!shotExecuting_ && s == WorkflowState::kExecuting && st &&
+          st->phase >= session::Phase::kApproaching) {
+        shotExecuting_ = true;
+        screenshot("04_executing");
+      }
+      if (s == WorkflowState::kHolding) {
+        screenshot("05_holding");
+        go(Step::kPlaceTap, "holding the object");
+      } else if (s == WorkflowState::kFailed || s == WorkflowState::kStopped) {
+        fail("the pick ended " + QString(session::toString(s)) + ": " +
+             QString::fromStdString(c.workflow().reason()));
+      } else if (timedOut(options_.motionTimeoutS)) {
+        fail("the pick did not finish");
+      }
+      return;
+    }
+    case Step::kPlaceTap: {
+      const TruthSpot& spot = truth_->freeSpots[spot_];
+      tapImage(spot.pixel);
+      go(Step::kWaitPlaceProposal, QString("place target tapped at pixel (%1, %2)")
+                                       .arg(spot.pixel.x)
+                                       .arg(spot.pixel.y));
+      return;
+    }
+    case Step::kWaitPlaceProposal:
+      if (s == WorkflowState::kPlaceProposalShown) {
+        screenshot("06_place_proposal");
+        go(Step::kConfirmPlace, QString("place proposal, planned in %1 s")
+                                    .arg(c.workflow().proposal()->planningTime, 0, 'f', 2));
+      } else if (s == WorkflowState::kPlaceRejected) {
+        const QString reason = QString::fromStdString(c.workflow().reason());
+        if (++spot_ >= truth_->freeSpots.size()) {
+          fail("every place target was rejected; last: " + reason);
+          return;
+        }
+        go(Step::kPlaceTap, "place rejected (" + reason + "): trying the next free spot");
+      } else if (timedOut(options_.stepTimeoutS)) {
+        fail("no place proposal");
+      }
+      return;
+    case Step::kConfirmPlace:
+      clickAction(app_.window().actions().confirm);
+      go(Step::kWaitDone, "confirmed: the robot places");
+      return;
+    case Step::kWaitDone:
+      if (!shotPlacing_ && s == WorkflowState::kPlacing && c.workflow().taskStatus() &&
+          c.workflow().taskStatus()->phase >= session::Phase::kPlacing) {
+        shotPlacing_ = true;
+        screenshot("07_placing");
+      }
+      if (s == WorkflowState::kDone) {
+        screenshot("08_done");
+        truthSequenceAsked_ = truth_->sequence;
+        if (ChildProcess* sim = app_.child("pats-sim"); sim && sim->running())
+          ::kill(static_cast<pid_t>(sim->pid()), SIGUSR1);
+        go(Step::kWaitTruth, "done: asking the simulator where the object is");
+      } else if (s == WorkflowState::kFailed || s == WorkflowState::kStopped) {
+        fail("the place ended " + QString(session::toString(s)) + ": " +
+             QString::fromStdString(c.workflow().reason()));
+      } else if (timedOut(options_.motionTimeoutS)) {
+        fail("the place did not finish");
+      }
+      return;
+    case Step::kWaitTruth: {
+      auto now = readTruthFile(options_.truthJson.toStdString());
+      if (!now || now->sequence <= truthSequenceAsked_) {
+        if (timedOut(20)) fail("the simulator wrote no new truth");
+        return;
+      }
+      const TruthObject* o = now->object(pickedName_);
+      const TruthSpot& spot = truth_->freeSpots[spot_];
+      if (o == nullptr) {
+        fail("the picked object is not in the truth any more");
+        return;
+      }
+      const double dx = o->positionBase[0] - spot.pointBase[0];
+      const double dy = o->positionBase[1] - spot.pointBase[1];
+      const double off = std::hypot(dx, dy);
+      std::printf("demo truth: %s at (%.3f, %.3f, %.3f) m, %.3f m from the target; held: %s\n",
+                  pickedName_.c_str(), o->positionBase[0], o->positionBase[1], o->positionBase[2],
+                  off, now->heldObject ? now->heldObject->c_str() : "nothing");
+      if (now->heldObject) {
+        fail("the gripper still holds " + QString::fromStdString(*now->heldObject));
+      } else if (off > kPlaceToleranceM) {
+        fail(QString("the object is %1 m from the place target").arg(off, 0, 'f', 3));
+      } else {
+        succeed();
+      }
+      return;
+    }
+    case Step::kFinished:
+      return;
+  }
+}
+
+}  // namespace pats::operator_app

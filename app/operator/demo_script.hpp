@@ -1,0 +1,80 @@
+#pragma once
+/// \file
+/// \brief The scripted demo (`pats-operator --demo --out DIR`): one whole pick-and-place on the
+/// embedded simulated robot, performed through the operator window like a user would — taps on
+/// the scene view (synthesised mouse events), clicks on the panel's buttons — at the pixels an
+/// operator who sees the scene would choose (pats-sim's ground truth: an object's interior
+/// pixel, a free table spot). Progress on stdout, screenshots in DIR, the outcome checked on the
+/// simulator's truth afterwards. Runs on the GUI thread from a timer: never blocks it.
+
+#include <QAction>
+#include <QElapsedTimer>
+#include <QObject>
+#include <QString>
+#include <QTimer>
+#include <functional>
+#include <optional>
+
+#include <opencv2/core.hpp>
+
+#include "scene_truth_file.hpp"
+
+namespace pats::operator_app {
+
+class OperatorApp;
+
+struct DemoOptions {
+  QString outDir;     ///< screenshots go here (created)
+  QString truthJson;  ///< the file pats-sim writes (--truth-json)
+  double readyTimeoutS = 120;   ///< camera, executor and truth
+  double stepTimeoutS = 90;     ///< each proposal / segmentation
+  double motionTimeoutS = 240;  ///< each execution (grasp, place)
+};
+
+class DemoScript : public QObject {
+  Q_OBJECT
+
+ public:
+  DemoScript(OperatorApp& app, DemoOptions options, QObject* parent = nullptr);
+  void start();
+  bool succeeded() const { return ok_; }
+  const QString& failure() const { return failure_; }
+  const std::vector<QString>& screenshots() const { return shots_; }
+
+ signals:
+  void finished(bool ok);
+
+ private:
+  enum class Step {
+    kWaitReady, kSelect, kWaitSelection, kGraspPoint, kWaitGraspProposal, kConfirmGrasp,
+    kWaitHolding, kPlaceTap, kWaitPlaceProposal, kConfirmPlace, kWaitDone, kWaitTruth, kFinished
+  };
+  void tick();
+  void go(Step next, const QString& line);
+  void fail(const QString& why);
+  void succeed();
+  bool timedOut(double seconds) const;
+  void tapImage(cv::Point px);
+  void clickAction(QAction* action);
+  void screenshot(const QString& name);
+  bool nextObject();
+
+  OperatorApp& app_;
+  DemoOptions options_;
+  QTimer timer_;
+  QElapsedTimer stepClock_, totalClock_;
+  Step step_ = Step::kWaitReady;
+  std::optional<SceneTruthFile> truth_;
+  std::vector<const TruthObject*> candidates_;
+  std::size_t candidate_ = 0;
+  std::size_t spot_ = 0;
+  std::string pickedName_;
+  cv::Point pickPixel_;
+  long truthSequenceAsked_ = -1;
+  bool shotExecuting_ = false, shotPlacing_ = false;
+  bool ok_ = false;
+  QString failure_;
+  std::vector<QString> shots_;
+};
+
+}  // namespace pats::operator_app

@@ -1,0 +1,140 @@
+// pats-operator: the operator station. With no arguments, the embedded default: pats-sim and
+// pats-executor as child processes on a private loopback DDS domain. --robot joins a robot's
+// domain instead. --demo --out DIR performs one scripted pick-and-place and exits.
+#include <QApplication>
+#include <QDir>
+#include <QTimer>
+#include <algorithm>
+#include <atomic>
+#include <csignal>
+#include <cstdio>
+#include <numeric>
+#include <optional>
+#include <vector>
+
+#include <CLI/CLI.hpp>
+
+#include "demo_script.hpp"
+#include "operator_app.hpp"
+#include "pats/ui/theme.hpp"
+#ifdef PATS_UI_HAS_CLOUD
+#include "pats/ui/cloud_view.hpp"
+#endif
+
+namespace {
+
+std::atomic<int> g_signal{0};
+void onSignal(int sig) { g_signal = sig; }
+
+double median(std::vector<double> v) {
+  if (v.empty()) return 0;
+  std::sort(v.begin(), v.end());
+  const std::size_t n = v.size();
+  return n % 2 == 1 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
+}
+
+void printFigures(pats::operator_app::OperatorApp& app) {
+  std::vector<double> segmented, edits;
+  for (const auto& t : app.controller().tapLatencies())
+    (t.segmented ? segmented : edits).push_back(t.milliseconds);
+  auto line = [](const char* what, const std::vector<double>& v) {
+    if (v.empty()) {
+      std::printf("figure: %s: none\n", what);
+      return;
+    }
+    std::printf("figure: %s: %zu taps, median %.1f ms, max %.1f ms\n", what, v.size(), median(v),
+                *std::max_element(v.begin(), v.end()));
+  };
+  line("tap -> highlighted selection on screen, live tap (includes segmenting the snapshot)",
+       segmented);
+  line("tap -> highlighted result on screen, tap on the frozen snapshot (edits, grasp / place)",
+       edits);
+  std::printf("figure: longest GUI event-loop stall during the pick-and-place: %.1f ms\n",
+              app.stalls().maxStallMs());
+  std::fflush(stdout);
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App cli{"pats-operator: the operator station of pats (assisted pick-and-place)"};
+  pats::operator_app::AppOptions options;
+  bool demo = false;
+  std::string out = "out/demo";
+  std::string binDir;
+  std::optional<int> domain;
+  cli.add_flag("--robot", options.joinRobot,
+               "join a robot's DDS domain (--domain, else ROS_DOMAIN_ID, else 0) instead of "
+               "starting the embedded simulated robot");
+  cli.add_option("--domain", domain, "DDS domain id (embedded default: a private one)");
+  cli.add_option("--namespace", options.robotNamespace, "robot namespace of pats' topics")
+      ->capture_default_str();
+  cli.add_option("--scene", options.scene, "embedded simulator's scene: cabinet1, cabinet2, tabletop")
+      ->capture_default_str();
+  cli.add_option("--seed", options.seed, "embedded simulator's seed")->capture_default_str();
+  cli.add_option("--speed", options.simSpeed, "embedded simulator's speed (simulated s per s)")
+      ->capture_default_str();
+  cli.add_option("--bin-dir", binDir, "folder of pats-sim and pats-executor (default: this one's)");
+  cli.add_flag("--demo", demo, "perform one scripted pick-and-place on the embedded robot, exit");
+  cli.add_option("--out", out, "--demo: folder for the screenshots")->capture_default_str();
+  cli.add_flag("--verbose-children", options.verboseChildren, "the executor logs on stderr");
+  CLI11_PARSE(cli, argc, argv);
+  if (demo && options.joinRobot) {
+    std::fprintf(stderr, "pats-operator: --demo runs on the embedded robot; drop --robot\n");
+    return 2;
+  }
+  options.domain = domain;
+  options.binDir = QString::fromStdString(binDir);
+  if (demo) {
+    QDir().mkpath(QString::fromStdString(out));
+    options.truthJson = QDir(QString::fromStdString(out)).absoluteFilePath("truth.json");
+    QFile::remove(options.truthJson);
+  }
+
+#ifdef PATS_UI_HAS_CLOUD
+  pats::ui::configureDefaultSurfaceFormat();  // before the QApplication (OPERATOR_UI.md)
+#endif
+  QApplication qapp(argc, argv);
+  QApplication::setApplicationName("pats-operator");
+  if (!pats::ui::applyTheme(qapp))
+    std::fprintf(stderr, "pats-operator: theme resources missing, using Qt's defaults\n");
+
+  std::signal(SIGINT, onSignal);
+  std::signal(SIGTERM, onSignal);
+  QTimer signalPoll;
+  QObject::connect(&signalPoll, &QTimer::timeout, [] {
+    if (g_signal != 0) QApplication::quit();
+  });
+  signalPoll.start(100);
+
+  int code = 0;
+  try {
+    pats::operator_app::OperatorApp app(options);
+    app.window().resize(pats::ui::MainWindow::kDefaultWidth, pats::ui::MainWindow::kDefaultHeight);
+    app.window().show();
+    std::optional<pats::operator_app::DemoScript> script;
+    if (demo) {
+      script.emplace(app, pats::operator_app::DemoOptions{QString::fromStdString(out),
+                                                          options.truthJson});
+      QObject::connect(&*script, &pats::operator_app::DemoScript::finished,
+                       [](bool ok) { QApplication::exit(ok ? 0 : 1); });
+      script->start();
+    }
+    code = QApplication::exec();
+    if (g_signal != 0) {
+      std::printf("pats-operator: signal %d, stopping\n", g_signal.load());
+      code = demo ? 1 : 0;
+    }
+    if (demo) {
+      printFigures(app);
+      std::printf("demo: %zu screenshots in %s\n", script->screenshots().size(), out.c_str());
+      if (code == 0 && script->screenshots().size() < 3) code = 1;
+    }
+    app.stopChildren();
+    std::printf("pats-operator: children stopped, bye\n");
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "pats-operator: %s\n", e.what());
+    return 1;
+  }
+  return code;
+}

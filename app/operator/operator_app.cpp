@@ -1,0 +1,185 @@
+#include "operator_app.hpp"
+
+#include <QCoreApplication>
+#include <QFileInfo>
+#include <cmath>
+#include <cstdio>
+#include <stdexcept>
+#include <unistd.h>
+
+#include "child_process.hpp"
+#include "pats/comms/dds_environment.hpp"
+#include "pats/ui/status_strip.hpp"
+
+namespace pats::operator_app {
+
+namespace {
+
+constexpr int kHealthPeriodMs = 250;
+constexpr int kStallTickMs = 5;
+/// Private domains of the embedded default: 100 … 199 by process id, away from the usual 0.
+constexpr int kPrivateDomainBase = 100;
+constexpr int kPrivateDomainCount = 100;
+
+/// Short labels of OperatorFeeds::health(), in its order.
+const char* const kTopicLabels[] = {"camera", "info", "joints", "cloud", "status"};
+
+QString programIn(const QString& dir, const char* name) {
+  const QString path = dir + "/" + name;
+  if (!QFileInfo(path).isExecutable())
+    throw std::runtime_error(std::string(name) + " not found at " + path.toStdString() +
+                             " (build it, or give --bin-dir)");
+  return path;
+}
+
+}  // namespace
+
+// --- stall monitor ---
+
+StallMonitor::StallMonitor(QObject* parent) : QObject(parent) {
+  timer_.setTimerType(Qt::PreciseTimer);
+  timer_.setInterval(kStallTickMs);
+  connect(&timer_, &QTimer::timeout, this, &StallMonitor::onTick);
+  clock_.start();
+  timer_.start();
+}
+
+void StallMonitor::reset() {
+  lastNs_ = -1;
+  maxStallMs_ = totalMs_ = 0;
+  ticks_ = 0;
+}
+
+void StallMonitor::onTick() {
+  const qint64 now = clock_.nsecsElapsed();
+  if (lastNs_ >= 0) {
+    const double gapMs = static_cast<double>(now - lastNs_) * 1e-6;
+    maxStallMs_ = std::max(maxStallMs_, gapMs - kStallTickMs);
+    totalMs_ += gapMs;
+    ++ticks_;
+  }
+  lastNs_ = now;
+}
+
+// --- app ---
+
+OperatorApp::OperatorApp(AppOptions options, QObject* parent)
+    : QObject(parent), options_(std::move(options)) {
+  const bool embedded = !options_.joinRobot;
+  if (embedded) {
+    comms::useLoopbackConfigUnlessUserSet();  // children inherit it
+    domain_ = options_.domain ? comms::resolveDomainId(options_.domain)
+                              : kPrivateDomainBase + static_cast<int>(getpid() % kPrivateDomainCount);
+  } else {
+    domain_ = comms::resolveDomainId(options_.domain);
+  }
+  std::printf("pats-operator: %s, DDS domain %d (%s), namespace %s\n",
+              embedded ? "embedded simulated robot" : "joining a robot", domain_,
+              comms::describeDdsConfig().c_str(), options_.robotNamespace.c_str());
+  std::fflush(stdout);
+  participant_ = std::make_unique<comms::Participant>(domain_);
+  topics_ = std::make_unique<comms::TopicCatalog>(options_.robotNamespace);
+  link_ = std::make_unique<comms::DdsRobotLink>(*participant_, *topics_);
+  feeds_ = std::make_unique<comms::OperatorFeeds>(*participant_, *topics_);
+
+  controller_ = std::make_unique<ui::OperatorController>(*link_, clock_);
+  window_ = std::make_unique<ui::MainWindow>(*controller_);
+  connect(&window_->statusStrip(), &ui::StatusStrip::restartRequested, this,
+          &OperatorApp::restartChild);
+
+  feedWakeup_ = std::make_unique<ui::QueuedWakeup>(this, [this] { pullFeeds(); });
+  feeds_->setWakeup(feedWakeup_->callback());
+  healthTimer_.setInterval(kHealthPeriodMs);
+  connect(&healthTimer_, &QTimer::timeout, this, &OperatorApp::refreshHealth);
+  healthTimer_.start();
+
+  if (embedded) {
+    const QString dir =
+        options_.binDir.isEmpty() ? QCoreApplication::applicationDirPath() : options_.binDir;
+    const QString domainArg = QString::number(domain_);
+    const QString ns = QString::fromStdString(options_.robotNamespace);
+    QStringList simArgs{"--scene",     QString::fromStdString(options_.scene),
+                        "--seed",      QString::number(options_.seed),
+                        "--speed",     QString::number(options_.simSpeed),
+                        "--domain",    domainArg,
+                        "--namespace", ns,
+                        "--loopback"};
+    if (!options_.truthJson.isEmpty()) simArgs << "--truth-json" << options_.truthJson;
+    QStringList execArgs{"--domain", domainArg, "--namespace", ns, "--loopback"};
+    if (options_.verboseChildren) execArgs << "--verbose";
+    children_.push_back(new ChildProcess("pats-sim", programIn(dir, "pats-sim"), simArgs, this));
+    children_.push_back(
+        new ChildProcess("pats-executor", programIn(dir, "pats-executor"), execArgs, this));
+    for (ChildProcess* c : children_) {
+      connect(c, &ChildProcess::failed, this, [this] { refreshHealth(); });
+      if (!c->start()) throw std::runtime_error(c->problem()->toStdString());
+    }
+  }
+  refreshHealth();
+}
+
+OperatorApp::~OperatorApp() {
+  feeds_->setWakeup({});
+  feedWakeup_->disarm();
+  stopChildren();
+  // The window and controller go before the link they use.
+  window_.reset();
+  controller_.reset();
+}
+
+ChildProcess* OperatorApp::child(const QString& name) const {
+  for (ChildProcess* c : children_)
+    if (c->name() == name) return c;
+  return nullptr;
+}
+
+void OperatorApp::stopChildren() {
+  // The executor first: it stops commanding the (simulated) arm before the driver goes.
+  for (auto it = children_.rbegin(); it != children_.rend(); ++it) (*it)->stop();
+}
+
+void OperatorApp::restartChild(const QString& name) {
+  if (ChildProcess* c = child(name)) {
+    std::printf("pats-operator: restarting %s\n", qPrintable(name));
+    std::fflush(stdout);
+    c->start();
+    refreshHealth();
+  }
+}
+
+void OperatorApp::pullFeeds() {
+  if (auto color = feeds_->latestColor(); color && color->stamp != lastColorStamp_) {
+    lastColorStamp_ = color->stamp;
+    controller_->setLiveFrame({color->stamp, color->frameId, color->image});
+  }
+  if (auto cloud = feeds_->latestCloud(); cloud && cloud.get() != lastCloud_) {
+    lastCloud_ = cloud.get();
+    controller_->setPreviewCloud(std::move(cloud));
+  }
+}
+
+void OperatorApp::refreshHealth() {
+  ui::LinkHealth h;
+  h.executorAlive = link_->executorAlive();
+  everAlive_ = everAlive_ || h.executorAlive;
+  h.everConnected = everAlive_;
+  h.roundTripMs = link_->lastRoundTripMs();
+  h.simulatedRobot = !options_.joinRobot;
+  const auto topics = feeds_->health();
+  for (std::size_t i = 0; i < topics.size(); ++i) {
+    if (i == 1) continue;  // camera info: latched once, its rate means nothing
+    const auto& t = topics[i];
+    ui::TopicHealthView v;
+    v.name = i < std::size(kTopicLabels) ? kTopicLabels[i] : t.topic;
+    v.rateHz = t.rateHz;
+    v.ageSeconds = std::isfinite(t.ageSeconds) ? t.ageSeconds : -1;
+    v.stale = t.stale;
+    h.topics.push_back(v);
+  }
+  for (ChildProcess* c : children_)
+    if (!c->running() && c->problem())
+      h.children.push_back({c->name().toStdString(), c->problem()->toStdString()});
+  controller_->setLinkHealth(std::move(h));
+}
+
+}  // namespace pats::operator_app
