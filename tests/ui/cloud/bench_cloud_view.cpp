@@ -1,6 +1,7 @@
 // Frame time of the cloud view: an mOSD scene (test31) as the preview cloud (every 2nd row and
 // column, 76,800 points, as the executor publishes it) and at full resolution (307,200), with a
-// selection, a ghost gripper and a place target, at 800×600; the camera orbits 1° per frame so
+// selection, a ghost gripper and a place target, at 800×600 and (preview) at the main window's
+// side-panel size 300×250; the camera orbits 1° per frame so
 // every frame is a full render. Prints the median and 90th percentile of CloudView::lastFrameMs
 // (paintGL: VTK render + blit + glFinish). Run under the test X server:
 //   tests/ui/support/xvfb-run-test.sh build/bin/pats-bench-cloud-view [--frames N] [--json]
@@ -20,11 +21,12 @@ namespace {
 
 struct Figures {
   int step = 1;
+  QSize size;
   std::size_t points = 0;
   double medianMs = 0, p90Ms = 0, minMs = 0;
 };
 
-Figures measure(const std::string& file, int step, int frames) {
+Figures measure(const std::string& file, int step, QSize size, int frames) {
   using namespace pats::ui;
   const auto preview = test::loadMosdPreview(file, step);
   CloudView view;
@@ -33,14 +35,14 @@ Figures measure(const std::string& file, int step, int frames) {
   view.setHighlight(preview.scene.objectMask(2));
   view.showProposal(test::topGraspProposal(preview, 2));
   view.setPlaceTarget(test::tablePointNear(preview, 2, {-0.05, 0.15}));
-  if (!test::showExposed(view, QSize(800, 600))) {
+  if (!test::showExposed(view, size)) {
     std::fprintf(stderr, "pats-bench-cloud-view: window not exposed\n");
     std::exit(1);
   }
   std::vector<double> ms;
   for (int i = 0; i < frames + 3; ++i) {
     const auto before = view.framesRendered();
-    view.orbit(800.0 / 180.0 * 600.0 / 800.0, 0);  // 1° (a drag of height/180 px)
+    view.orbit(size.height() / 180.0, 0);  // 1° (a drag of height/180 px)
     for (int k = 0; k < 1000 && view.framesRendered() == before; ++k)
       QCoreApplication::processEvents(QEventLoop::AllEvents, 5);
     if (i >= 3) ms.push_back(view.lastFrameMs());  // first frames upload the buffers
@@ -48,6 +50,7 @@ Figures measure(const std::string& file, int step, int frames) {
   std::sort(ms.begin(), ms.end());
   Figures f;
   f.step = step;
+  f.size = size;
   f.points = view.visiblePoints();
   f.medianMs = ms[ms.size() / 2];
   f.p90Ms = ms[ms.size() * 9 / 10];
@@ -73,20 +76,24 @@ int main(int argc, char** argv) {
   pats::ui::configureDefaultSurfaceFormat();
   QApplication app(argc, argv);
   std::vector<Figures> all;
-  for (int step : {2, 1}) all.push_back(measure("test31.pcd", step, frames));
+  all.push_back(measure("test31.pcd", 2, QSize(800, 600), frames));
+  all.push_back(measure("test31.pcd", 1, QSize(800, 600), frames));
+  all.push_back(measure("test31.pcd", 2, QSize(300, 250), frames));  // main window side panel
   if (json) {
     std::printf("[");
     for (std::size_t i = 0; i < all.size(); ++i)
-      std::printf("%s{\"step\":%d,\"points\":%zu,\"median_ms\":%.2f,\"p90_ms\":%.2f,\"min_ms\":%.2f}",
-                  i ? "," : "", all[i].step, all[i].points, all[i].medianMs, all[i].p90Ms,
-                  all[i].minMs);
+      std::printf("%s{\"step\":%d,\"width\":%d,\"height\":%d,\"points\":%zu,\"median_ms\":%.2f,"
+                  "\"p90_ms\":%.2f,\"min_ms\":%.2f}",
+                  i ? "," : "", all[i].step, all[i].size.width(), all[i].size.height(),
+                  all[i].points, all[i].medianMs, all[i].p90Ms, all[i].minMs);
     std::printf("]\n");
   } else {
-    std::printf("cloud view frame time, mOSD test31, 800x600, %d frames each\n", frames);
+    std::printf("cloud view frame time, mOSD test31, %d frames each\n", frames);
     for (const auto& f : all)
-      std::printf("  %-22s %7zu points: median %6.1f ms (%5.1f fps), p90 %6.1f ms, min %6.1f ms\n",
-                  f.step == 2 ? "preview (every 2nd)" : "full resolution", f.points, f.medianMs,
-                  1000.0 / f.medianMs, f.p90Ms, f.minMs);
+      std::printf("  %-20s %4dx%-4d %7zu points: median %6.1f ms (%5.1f fps), p90 %6.1f ms, "
+                  "min %6.1f ms\n",
+                  f.step == 2 ? "preview (every 2nd)" : "full resolution", f.size.width(),
+                  f.size.height(), f.points, f.medianMs, 1000.0 / f.medianMs, f.p90Ms, f.minMs);
   }
   return 0;
 }
