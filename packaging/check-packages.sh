@@ -160,6 +160,25 @@ if dpkg -S /usr/bin/pats-executor >/dev/null 2>&1; then
     fi
   fi
 fi
+# pats-operator's embedded default from the installed programs: it starts the installed pats-sim
+# and pats-executor (same folder) on a private loopback domain; after 10 s under a private Xvfb
+# it gets SIGTERM and must stop its children and itself.
+xvfb_wrapper=$here/../tests/ui/support/xvfb-run-test.sh
+if dpkg -S /usr/bin/pats-operator >/dev/null 2>&1 && dpkg -S /usr/bin/pats-executor >/dev/null 2>&1 &&
+    [ -x "$xvfb_wrapper" ] && command -v Xvfb >/dev/null; then
+  step "pats-operator embedded default (installed pats-sim + pats-executor, Xvfb, 10 s)"
+  out=$(mktemp)
+  "$xvfb_wrapper" timeout -s TERM 10 /usr/bin/pats-operator >"$out" 2>&1
+  rc=$?
+  if [ "$rc" -eq 124 ] && grep -q "started pats-sim (pid [0-9]*): /usr/bin/pats-sim" "$out" &&
+      grep -q "pats-executor: .*ready" "$out" && grep -q "children stopped" "$out"; then
+    echo "   ok: pats-operator ran 10 s with /usr/bin/pats-sim and /usr/bin/pats-executor, stopped on SIGTERM"
+  else
+    fail "pats-operator embedded run (exit $rc):"
+    tail -20 "$out" | sed 's/^/     /'
+  fi
+  rm -f "$out"
+fi
 if [ -f /usr/share/applications/pats-operator.desktop ] && command -v desktop-file-validate >/dev/null; then
   run_checked "desktop-file-validate pats-operator.desktop" 10 \
     desktop-file-validate /usr/share/applications/pats-operator.desktop
