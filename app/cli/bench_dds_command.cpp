@@ -23,6 +23,7 @@ struct BenchDdsArgs {
   bool json = false;
   bool peer = false;
   bool reliable_sensors = false;
+  bool callbacks = false;
   double seconds = 20.0;
   double ramp_seconds = 3.0;
   double image_hz = 30.0;
@@ -40,7 +41,8 @@ std::string selfExecutable() {
 void printText(const comms::DdsBenchReport& r, const comms::DdsBenchOptions& o) {
   std::cout << "bench-dds: two processes over loopback (" << r.config << "), domain "
             << o.domain << ", main phase " << o.seconds << " s, image/cloud "
-            << (o.reliable_sensors ? "reliable" : "best effort") << "\n";
+            << (o.reliable_sensors ? "reliable" : "best effort") << ", subscriber "
+            << (o.callbacks ? "listener callbacks" : "wait-set takes") << "\n";
   std::cout << std::left << std::setw(36) << "topic" << std::right << std::setw(19) << "QoS"
             << std::setw(10) << "bytes" << std::setw(8) << "target" << std::setw(9) << "rate"
             << std::setw(7) << "sent" << std::setw(7) << "lost" << std::setw(9) << "p50 ms"
@@ -74,6 +76,7 @@ void printJson(const comms::DdsBenchReport& r, const comms::DdsBenchOptions& o) 
   j["domain"] = o.domain;
   j["seconds"] = o.seconds;
   j["reliable_sensors"] = o.reliable_sensors;
+  j["callbacks"] = o.callbacks;
   j["image_p99_ms"] = r.image_p99_ms;
   j["reliable_lost"] = r.reliable_lost;
   j["cloud_max_hz"] = r.cloud_max_hz;
@@ -113,6 +116,7 @@ void run(const BenchDdsArgs& args) {
   }
   options.seconds = args.seconds;
   options.reliable_sensors = args.reliable_sensors;
+  options.callbacks = args.callbacks;
   if (args.image_hz < 0 || args.cloud_hz < 0) throw std::invalid_argument("rates must be >= 0");
   options.image_hz = args.image_hz;
   options.cloud_hz = args.cloud_hz;
@@ -125,6 +129,7 @@ void run(const BenchDdsArgs& args) {
   std::vector<std::string> peer{selfExecutable(), "bench-dds", "--peer", "--domain",
                                 std::to_string(options.domain)};
   if (options.reliable_sensors) peer.emplace_back("--reliable-sensors");
+  if (options.callbacks) peer.emplace_back("--callbacks");
   const comms::DdsBenchReport report = comms::runDdsBench(options, peer);
   if (args.json) {
     printJson(report, options);
@@ -152,6 +157,9 @@ void addBenchDdsCommand(CLI::App& app) {
       ->capture_default_str();
   cmd->add_flag("--reliable-sensors", args->reliable_sensors,
                 "Send image and cloud reliable (keep last 1) instead of best effort");
+  cmd->add_flag("--callbacks", args->callbacks,
+                "The subscriber takes samples in listener callbacks on Cyclone's receive thread "
+                "(as the operator station does) instead of wait-set takes on its own threads");
   cmd->add_option("--domain", args->domain, "DDS domain id (default: ROS_DOMAIN_ID, else 0)");
   cmd->add_flag("--peer", args->peer, "Run as the subscribing peer process (internal)")
       ->group("");

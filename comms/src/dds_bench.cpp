@@ -258,9 +258,78 @@ std::thread consume(Reader<T>& reader, Recorder& recorder, const std::atomic<boo
   });
 }
 
+/// The latency of `message` as the subscriber holds it, ms.
+template <class T>
+double latencyMs(const T& message) {
+  return std::chrono::duration<double, std::milli>(Clock::now() -
+                                                   toTimePoint(message.header_.stamp_))
+      .count();
+}
+
+/// A reader that records each sample's latency from its listener callback (Cyclone's thread).
+template <class T, class PhaseOf>
+Reader<T> recordingReader(const Participant& participant, const std::string& topic,
+                          const Qos& qos, Recorder& recorder, PhaseOf phase_of) {
+  return Reader<T>(participant, topic, qos, [&recorder, phase_of](const T& m, const SampleMeta&) {
+    recorder.add(phase_of(m), latencyMs(m));
+  });
+}
+
+std::uint32_t imagePhase(const msg::Image& m) { return payloadPhase(m.data_._buffer, m.data_._length); }
+std::uint32_t cloudPhase(const msg::PointCloud2& m) {
+  return payloadPhase(m.data_._buffer, m.data_._length);
+}
+std::uint32_t requestPhase(const msg::GraspRequest& m) {
+  return payloadPhase(m.mask_.data_._buffer, m.mask_.data_._length);
+}
+std::uint32_t commandPhase(const msg::Command& m) {
+  return static_cast<std::uint32_t>(std::strtoul(m.request_id_ ? m.request_id_ : "0", nullptr, 10));
+}
+
+/// Returns once "report" (or the end of input) arrives on `in`.
+void waitForReportRequest(std::istream& in) {
+  std::string line;
+  while (std::getline(in, line) && line != "report") {
+  }
+}
+
+/// Prints the recorders' statistics on `out` (one "stat" line per stream and phase, then "end").
+void printStats(Recorder (&recorders)[kStreamCount], std::ostream& out) {
+  for (int s = 0; s < kStreamCount; ++s) {
+    for (auto& [phase, lat] : recorders[s].take()) {
+      std::sort(lat.begin(), lat.end());
+      out << "stat " << kStreamNames[s] << ' ' << phase << ' ' << lat.size() << ' '
+          << percentile(lat, 0.50) << ' ' << percentile(lat, 0.99) << ' ' << lat.back() << '\n';
+    }
+  }
+  out << "end" << std::endl;
+}
+
+int runCallbackPeer(const DdsBenchOptions& options, std::istream& in, std::ostream& out) {
+  Participant participant(options.domain);
+  const Topics topics;
+  const Qos sensor = options.reliable_sensors ? reliableQos(1) : sensorQos();
+  Recorder recorders[kStreamCount];
+  {
+    auto images = recordingReader<msg::Image>(participant, topics.name(kImage), sensor,
+                                              recorders[kImage], imagePhase);
+    auto clouds = recordingReader<msg::PointCloud2>(participant, topics.name(kCloud), sensor,
+                                                    recorders[kCloud], cloudPhase);
+    auto requests = recordingReader<msg::GraspRequest>(
+        participant, topics.name(kRequest), commandQos(), recorders[kRequest], requestPhase);
+    auto commands = recordingReader<msg::Command>(participant, topics.name(kCommand),
+                                                  commandQos(), recorders[kCommand], commandPhase);
+    out << "ready" << std::endl;
+    waitForReportRequest(in);
+  }  // the readers are gone: no callback runs any more
+  printStats(recorders, out);
+  return 0;
+}
+
 }  // namespace
 
 int runDdsBenchPeer(const DdsBenchOptions& options, std::istream& in, std::ostream& out) {
+  if (options.callbacks) return runCallbackPeer(options, in, out);
   Participant participant(options.domain);
   const Topics topics;
   const Qos sensor = options.reliable_sensors ? reliableQos(1) : sensorQos();
@@ -271,33 +340,15 @@ int runDdsBenchPeer(const DdsBenchOptions& options, std::istream& in, std::ostre
   Recorder recorders[kStreamCount];
   std::atomic<bool> stop{false};
   std::vector<std::thread> threads;
-  threads.push_back(consume(images, recorders[kImage], stop, [](const msg::Image& m) {
-    return payloadPhase(m.data_._buffer, m.data_._length);
-  }));
-  threads.push_back(consume(clouds, recorders[kCloud], stop, [](const msg::PointCloud2& m) {
-    return payloadPhase(m.data_._buffer, m.data_._length);
-  }));
-  threads.push_back(consume(requests, recorders[kRequest], stop, [](const msg::GraspRequest& m) {
-    return payloadPhase(m.mask_.data_._buffer, m.mask_.data_._length);
-  }));
-  threads.push_back(consume(commands, recorders[kCommand], stop, [](const msg::Command& m) {
-    return static_cast<std::uint32_t>(std::strtoul(m.request_id_ ? m.request_id_ : "0",
-                                                   nullptr, 10));
-  }));
+  threads.push_back(consume(images, recorders[kImage], stop, imagePhase));
+  threads.push_back(consume(clouds, recorders[kCloud], stop, cloudPhase));
+  threads.push_back(consume(requests, recorders[kRequest], stop, requestPhase));
+  threads.push_back(consume(commands, recorders[kCommand], stop, commandPhase));
   out << "ready" << std::endl;
-  std::string line;
-  while (std::getline(in, line) && line != "report") {
-  }
+  waitForReportRequest(in);
   stop = true;
   for (auto& t : threads) t.join();
-  for (int s = 0; s < kStreamCount; ++s) {
-    for (auto& [phase, lat] : recorders[s].take()) {
-      std::sort(lat.begin(), lat.end());
-      out << "stat " << kStreamNames[s] << ' ' << phase << ' ' << lat.size() << ' '
-          << percentile(lat, 0.50) << ' ' << percentile(lat, 0.99) << ' ' << lat.back() << '\n';
-    }
-  }
-  out << "end" << std::endl;
+  printStats(recorders, out);
   return 0;
 }
 

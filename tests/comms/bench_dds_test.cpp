@@ -5,6 +5,7 @@
 #include <nlohmann/json.hpp>
 
 #include <string>
+#include <vector>
 
 #include "child_process.hpp"
 
@@ -13,9 +14,12 @@ namespace {
 
 using namespace std::chrono_literals;
 
-TEST(BenchDdsTest, ShortRunReportsEveryStream) {
-  testing::ChildProcess bench({PATS_BENCH_DDS_DRIVER, "bench-dds", "--json", "--seconds", "2",
-                               "--ramp-seconds", "1", "--domain", "46"});
+/// Runs a short bench-dds on `domain` (plus `extra` flags) and checks its JSON report.
+void checkShortRun(const std::string& domain, const std::string& extra, bool callbacks) {
+  std::vector<std::string> args{PATS_BENCH_DDS_DRIVER, "bench-dds", "--json", "--seconds", "2",
+                                "--ramp-seconds", "1", "--domain", domain};
+  if (!extra.empty()) args.push_back(extra);
+  testing::ChildProcess bench(args);
   std::string text;
   while (auto line = bench.readLine(90s)) text += *line + "\n";
   ASSERT_EQ(bench.wait(30s), 0) << text;
@@ -45,7 +49,13 @@ TEST(BenchDdsTest, ShortRunReportsEveryStream) {
   EXPECT_EQ(j["cloud_max_hz"].get<double>(), expected_max);
   // "loopback", or "loopback, realtime receive thread" where SCHED_FIFO is permitted.
   EXPECT_EQ(j["config"].get<std::string>().rfind("loopback", 0), 0u) << j["config"];
+  EXPECT_EQ(j["callbacks"].get<bool>(), callbacks);
 }
+
+TEST(BenchDdsTest, ShortRunReportsEveryStream) { checkShortRun("46", "", false); }
+
+// The subscriber taking samples in listener callbacks (Cyclone's receive thread) instead.
+TEST(BenchDdsTest, ShortRunWithListenerCallbacks) { checkShortRun("54", "--callbacks", true); }
 
 }  // namespace
 }  // namespace pats::comms

@@ -36,6 +36,9 @@ struct DdsBenchOptions {
   /// Image and cloud on reliable keep-last-1 instead of the sensor profile (best effort): lost
   /// fragments are then repaired, at the price of back-pressure on the writer.
   bool reliable_sensors = false;
+  /// The peer's readers deliver through a listener callback on Cyclone's receive thread (as
+  /// OperatorFeeds and DdsRobotLink do) instead of a wait-set take on a thread of their own.
+  bool callbacks = false;
   /// A ramp rate counts as sustained when this fraction of clouds arrived, the writer kept
   /// 95 % of the rate and p99 latency stayed below one period.
   double sustained_fraction = 0.98;
