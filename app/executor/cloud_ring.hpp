@@ -1,0 +1,64 @@
+#pragma once
+/// \file
+/// \brief The short ring of recent camera clouds, looked up by their exact header stamp.
+///
+/// An operator freezes one camera frame and may refine the selection for a while before the
+/// grasp request arrives, so the ring must find a cloud by a stamp that may be many frames
+/// old. While the scene is still (the usual case: nothing moves while the operator selects),
+/// consecutive clouds are nearly identical; the ring then keeps one cloud and records every
+/// stamp it stood for, so a still scene costs one cloud however long the operator takes.
+/// A changed cloud starts a new entry; beyond `capacity` entries the oldest is evicted (with
+/// all its stamps).
+
+#include <cstddef>
+#include <cstdint>
+#include <deque>
+#include <memory>
+#include <mutex>
+#include <optional>
+#include <utility>
+#include <vector>
+
+#include "camera_cloud.hpp"
+
+namespace pats::executor {
+
+/// \brief Ring settings.
+struct CloudRingParams {
+  std::size_t capacity = 6;              ///< distinct clouds kept
+  std::size_t maxStampsPerEntry = 36000; ///< stamps remembered per cloud (1 h at 10 Hz)
+  double duplicateTolerance = 0.003;     ///< m, see nearlyIdentical()
+  double duplicateFraction = 0.995;      ///< share of pixels that must agree
+};
+
+/// \brief Thread-safe: push from a DDS listener, find from a worker.
+class CloudRing {
+ public:
+  explicit CloudRing(CloudRingParams params = {});
+
+  /// \brief Adds a cloud (its stampNs is the key). Returns true when it became a new entry,
+  /// false when it was recorded as another stamp of the newest entry (nearly identical).
+  /// A null cloud is ignored (returns false).
+  bool push(std::shared_ptr<const CameraCloud> cloud);
+
+  /// \brief The cloud recorded under `stamp_ns`, or null.
+  std::shared_ptr<const CameraCloud> find(std::int64_t stamp_ns) const;
+  /// \brief The newest cloud (its own stamp), or null when empty.
+  std::shared_ptr<const CameraCloud> latest() const;
+  /// \brief Oldest and newest stamp held, nullopt when empty.
+  std::optional<std::pair<std::int64_t, std::int64_t>> stampRange() const;
+  /// \brief Number of distinct clouds held.
+  std::size_t size() const;
+
+ private:
+  struct Entry {
+    std::shared_ptr<const CameraCloud> cloud;
+    std::vector<std::int64_t> stamps;  ///< in arrival order
+  };
+  CloudRingParams params_;
+  mutable std::mutex mutex_;
+  std::deque<Entry> entries_;  ///< oldest first
+  std::shared_ptr<const CameraCloud> latest_;
+};
+
+}  // namespace pats::executor

@@ -1,0 +1,128 @@
+#include "driver_link.hpp"
+
+#include <unistd.h>
+
+#include "pats/comms/executor_protocol.hpp"
+#include "pats/comms/qos.hpp"
+#include "pats/comms/time_conversion.hpp"
+
+namespace pats::executor {
+
+DriverLink::DriverLink(const comms::Participant& participant, const comms::TopicCatalog& topics,
+                       std::vector<std::string> joint_names)
+    : joint_names_(std::move(joint_names)),
+      trajectories_(participant, topics.armTrajectory(), comms::reliableQos()),
+      gripper_commands_(participant, topics.gripperCommand(), comms::commandQos()) {}
+
+void DriverLink::onJointState(const comms::msg::JointState& message) {
+  auto state = armStateFromJointState(message, joint_names_);
+  if (!state) return;  // another arm's joints, or a malformed sample
+  {
+    const std::lock_guard<std::mutex> lock(mutex_);
+    if (!first_arm_) first_arm_ = *state;
+    arm_ = std::move(state);
+  }
+  changed_.notify_all();
+}
+
+void DriverLink::onGripperState(const comms::msg::GripperState& message) {
+  GripperReading reading;
+  reading.width = message.width_;
+  reading.moving = message.moving_;
+  reading.grasped = message.grasped_;
+  reading.lastRequestId = std::string(comms::viewString(message.last_request_id_));
+  reading.lastResult = message.last_result_;
+  {
+    const std::lock_guard<std::mutex> lock(mutex_);
+    gripper_ = std::move(reading);
+  }
+  changed_.notify_all();
+}
+
+void DriverLink::sendTrajectory(const motion::Trajectory& trajectory) {
+  trajectories_.write(
+      *toJointTrajectory(trajectory, joint_names_, comms::Clock::now(), comms::protocol::kBaseFrame));
+}
+
+void DriverLink::stopAll() {
+  trajectories_.write(*stopTrajectory(comms::Clock::now(), comms::protocol::kBaseFrame));
+  sendGripper(pats_msgs_msg_dds__GripperCommand_Constants_MODE_STOP_, 0.0, 0.0, 0.0);
+}
+
+std::string DriverLink::sendGripper(std::uint8_t mode, double width, double speed, double force,
+                                    std::chrono::milliseconds expiry_after) {
+  std::string id;
+  {
+    const std::lock_guard<std::mutex> lock(mutex_);
+    id = "executor-" + std::to_string(getpid()) + "-" + std::to_string(next_gripper_id_++);
+  }
+  comms::Message<comms::msg::GripperCommand> command;
+  const auto now = comms::Clock::now();
+  comms::setHeader(command->header_, now, "");
+  comms::assignString(command->request_id_, id);
+  command->expiry_ = comms::toTimeMsg(now + expiry_after);
+  command->mode_ = mode;
+  command->width_ = width;
+  command->speed_ = speed;
+  command->force_ = force;
+  gripper_commands_.write(*command);
+  return id;
+}
+
+std::optional<ArmState> DriverLink::arm() const {
+  const std::lock_guard<std::mutex> lock(mutex_);
+  return arm_;
+}
+
+std::optional<GripperReading> DriverLink::gripper() const {
+  const std::lock_guard<std::mutex> lock(mutex_);
+  return gripper_;
+}
+
+std::optional<ArmState> DriverLink::firstArm() const {
+  const std::lock_guard<std::mutex> lock(mutex_);
+  return first_arm_;
+}
+
+WaitResult DriverLink::waitForArrival(const Eigen::VectorXd& goal, const ArrivalTolerance& tolerance,
+                                      std::chrono::milliseconds timeout,
+                                      const std::function<bool()>& abort) {
+  const auto deadline = std::chrono::steady_clock::now() + timeout;
+  std::unique_lock<std::mutex> lock(mutex_);
+  for (;;) {
+    if (abort && abort()) return WaitResult::kAborted;
+    if (arm_ && hasArrived(*arm_, goal, tolerance)) return WaitResult::kDone;
+    if (changed_.wait_until(lock, deadline) == std::cv_status::timeout) {
+      if (arm_ && hasArrived(*arm_, goal, tolerance)) return WaitResult::kDone;
+      return WaitResult::kTimeout;
+    }
+  }
+}
+
+WaitResult DriverLink::waitForGripper(const std::string& id, std::chrono::milliseconds timeout,
+                                      const std::function<bool()>& abort, GripperReading* reading) {
+  const auto deadline = std::chrono::steady_clock::now() + timeout;
+  std::unique_lock<std::mutex> lock(mutex_);
+  for (;;) {
+    if (abort && abort()) return WaitResult::kAborted;
+    if (gripper_ && gripper_->lastRequestId == id &&
+        gripper_->lastResult != pats_msgs_msg_dds__GripperState_Constants_RESULT_NONE_) {
+      if (reading != nullptr) *reading = *gripper_;
+      return WaitResult::kDone;
+    }
+    if (changed_.wait_until(lock, deadline) == std::cv_status::timeout) return WaitResult::kTimeout;
+  }
+}
+
+std::optional<ArmState> DriverLink::waitForArm(std::chrono::milliseconds timeout) {
+  std::unique_lock<std::mutex> lock(mutex_);
+  changed_.wait_for(lock, timeout, [&] { return arm_.has_value(); });
+  return arm_;
+}
+
+void DriverLink::interrupt() {
+  { const std::lock_guard<std::mutex> lock(mutex_); }
+  changed_.notify_all();
+}
+
+}  // namespace pats::executor

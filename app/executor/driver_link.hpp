@@ -1,0 +1,93 @@
+#pragma once
+/// \file
+/// \brief The executor's side of the driver topics: sends trajectories and gripper commands,
+/// and keeps the latest joint and gripper states so the execution can wait on them.
+///
+/// Threading: on*() are called from DDS listener threads; send/stop from any thread (a STOP
+/// arrives on a listener thread while the execution thread waits); the wait functions block
+/// the calling thread on a condition variable that every new state and every interrupt()
+/// wakes.
+
+#include <chrono>
+#include <condition_variable>
+#include <cstdint>
+#include <functional>
+#include <mutex>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "pats/comms/participant.hpp"
+#include "pats/comms/topic_names.hpp"
+#include "pats/comms/writer.hpp"
+#include "pats/motion/time_parameterization.hpp"
+#include "trajectory_building.hpp"
+
+namespace pats::executor {
+
+/// \brief What /gripper/state last said.
+struct GripperReading {
+  double width = 0.0;  ///< m
+  bool moving = false;
+  bool grasped = false;
+  std::string lastRequestId;
+  std::uint8_t lastResult = 0;  ///< GripperState RESULT_*
+};
+
+/// \brief How a wait ended.
+enum class WaitResult { kDone, kTimeout, kAborted };
+
+class DriverLink {
+ public:
+  /// \param joint_names the arm joints, in the order of the trajectories sent.
+  DriverLink(const comms::Participant& participant, const comms::TopicCatalog& topics,
+             std::vector<std::string> joint_names);
+
+  // ---- inputs (listener threads) ----
+  void onJointState(const comms::msg::JointState& message);
+  void onGripperState(const comms::msg::GripperState& message);
+
+  // ---- commands ----
+  /// \brief Sends `trajectory` (from the arm's current position; see toJointTrajectory).
+  void sendTrajectory(const motion::Trajectory& trajectory);
+  /// \brief The empty trajectory (stop where you are) and gripper MODE_STOP.
+  void stopAll();
+  /// \brief Sends a gripper command; returns its request id. `expiry_after` from now.
+  std::string sendGripper(std::uint8_t mode, double width, double speed, double force,
+                          std::chrono::milliseconds expiry_after = std::chrono::seconds(5));
+
+  // ---- state ----
+  std::optional<ArmState> arm() const;
+  std::optional<GripperReading> gripper() const;
+  /// \brief The first arm state received (the configuration the driver started in).
+  std::optional<ArmState> firstArm() const;
+
+  /// \brief Waits until the arm arrives at `goal` (hasArrived), `timeout` passes, or `abort()`
+  /// returns true (checked at every wake-up).
+  WaitResult waitForArrival(const Eigen::VectorXd& goal, const ArrivalTolerance& tolerance,
+                            std::chrono::milliseconds timeout, const std::function<bool()>& abort);
+  /// \brief Waits for a gripper state reporting command `id` with a final result.
+  WaitResult waitForGripper(const std::string& id, std::chrono::milliseconds timeout,
+                            const std::function<bool()>& abort, GripperReading* reading);
+  /// \brief Waits for the first joint state (nullopt on timeout).
+  std::optional<ArmState> waitForArm(std::chrono::milliseconds timeout);
+  /// \brief Wakes every waiter (they re-check their abort predicate).
+  void interrupt();
+
+  const std::vector<std::string>& jointNames() const { return joint_names_; }
+
+ private:
+  std::vector<std::string> joint_names_;
+  comms::Writer<comms::msg::JointTrajectory> trajectories_;
+  comms::Writer<comms::msg::GripperCommand> gripper_commands_;
+  mutable std::mutex mutex_;
+  std::condition_variable changed_;
+  std::optional<ArmState> arm_;
+  std::optional<ArmState> first_arm_;
+  std::optional<GripperReading> gripper_;
+  std::uint64_t next_gripper_id_ = 1;
+};
+
+}  // namespace pats::executor

@@ -1,0 +1,94 @@
+#include "execution_steps.hpp"
+
+#include <algorithm>
+
+#include "pats/comms/executor_protocol.hpp"
+#include "pats/comms/messages.hpp"
+
+namespace pats::executor {
+
+namespace protocol = comms::protocol;
+
+namespace {
+
+constexpr double kGripperWeight = 1.0;  // s-equivalent of a hand motion in the progress bar
+constexpr double kMinimumWeight = 0.1;
+
+ExecutionStep motionStep(std::string_view phase, std::string what, const motion::Trajectory& t,
+                         bool must_still_hold = false) {
+  ExecutionStep step;
+  step.kind = ExecutionStep::Kind::kTrajectory;
+  step.phase = phase;
+  step.what = std::move(what);
+  step.trajectory = t;
+  step.mustStillHold = must_still_hold;
+  step.weight = std::max(t.duration(), kMinimumWeight);
+  return step;
+}
+
+ExecutionStep handStep(std::string_view phase, std::string what, std::uint8_t mode, double width,
+                       double speed, double force, bool must_grasp) {
+  ExecutionStep step;
+  step.kind = ExecutionStep::Kind::kGripper;
+  step.phase = phase;
+  step.what = std::move(what);
+  step.gripperMode = mode;
+  step.gripperWidth = width;
+  step.gripperSpeed = speed;
+  step.gripperForce = force;
+  step.mustGrasp = must_grasp;
+  step.weight = kGripperWeight;
+  return step;
+}
+
+}  // namespace
+
+std::vector<ExecutionStep> graspSteps(const PlannedGrasp& plan, const GripperSettings& gripper) {
+  std::vector<ExecutionStep> steps;
+  steps.push_back(handStep(protocol::kApproachingPhase, "opening the hand",
+                           pats_msgs_msg_dds__GripperCommand_Constants_MODE_MOVE_, gripper.aperture,
+                           gripper.speed, 0.0, false));
+  steps.push_back(motionStep(protocol::kApproachingPhase, "the move to the pre-grasp pose",
+                             plan.motion.transitTrajectory));
+  steps.push_back(motionStep(protocol::kApproachingPhase, "the straight approach",
+                             plan.motion.approachTrajectory));
+  steps.push_back(handStep(protocol::kGraspingPhase, "closing the hand",
+                           pats_msgs_msg_dds__GripperCommand_Constants_MODE_GRASP_, 0.0,
+                           gripper.speed, gripper.graspForce, true));
+  steps.push_back(motionStep(protocol::kLiftingPhase, "the lift", plan.motion.liftTrajectory, true));
+  if (!plan.withdraw.positions.empty()) {
+    steps.push_back(motionStep(protocol::kLiftingPhase, "the withdrawal", plan.withdraw, true));
+  }
+  if (!plan.carry.positions.empty()) {
+    steps.push_back(motionStep(protocol::kLiftingPhase, "the carry to the home pose", plan.carry, true));
+  }
+  return steps;
+}
+
+std::vector<ExecutionStep> placeSteps(const PlannedPlace& plan, const GripperSettings& gripper) {
+  std::vector<ExecutionStep> steps;
+  steps.push_back(motionStep(protocol::kPlacingPhase, "the move to the pre-place pose", plan.transit));
+  steps.push_back(motionStep(protocol::kPlacingPhase, "the lowering", plan.lower));
+  steps.push_back(handStep(protocol::kReleasingPhase, "opening the hand",
+                           pats_msgs_msg_dds__GripperCommand_Constants_MODE_MOVE_, gripper.aperture,
+                           gripper.speed, 0.0, false));
+  steps.push_back(motionStep(protocol::kRetreatingPhase, "the retreat", plan.retreat));
+  if (!plan.home.positions.empty()) {
+    steps.push_back(motionStep(protocol::kRetreatingPhase, "the return to the home pose", plan.home));
+  }
+  return steps;
+}
+
+float progressAt(const std::vector<ExecutionStep>& steps, std::size_t index, double fraction) {
+  double total = 0.0;
+  double done = 0.0;
+  for (std::size_t i = 0; i < steps.size(); ++i) {
+    total += steps[i].weight;
+    if (i < index) done += steps[i].weight;
+    if (i == index) done += steps[i].weight * std::clamp(fraction, 0.0, 1.0);
+  }
+  if (total <= 0.0) return 0.0F;
+  return static_cast<float>(std::clamp(done / total, 0.0, 1.0));
+}
+
+}  // namespace pats::executor

@@ -1,0 +1,116 @@
+// pats-executor: the onboard grasp executor (issue 5) on the pats DDS topics.
+#include <CLI/CLI.hpp>
+
+#include <csignal>
+#include <cstdio>
+#include <exception>
+#include <mutex>
+#include <optional>
+#include <sstream>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include "executor.hpp"
+#include "pats/comms/dds_environment.hpp"
+#include "pats/comms/participant.hpp"
+#include "pats/comms/topic_names.hpp"
+
+namespace {
+
+volatile std::sig_atomic_t g_interrupted = 0;
+void onSignal(int) { g_interrupted = 1; }
+constexpr auto kSignalPoll = std::chrono::milliseconds(50);
+constexpr std::size_t kPoseValues = 7;
+
+std::vector<double> parseNumbers(const std::string& text) {
+  std::vector<double> values;
+  std::stringstream in(text);
+  std::string item;
+  while (std::getline(in, item, ',')) {
+    std::size_t used = 0;
+    values.push_back(std::stod(item, &used));
+    if (used != item.size()) throw std::invalid_argument("'" + item + "' is not a number");
+  }
+  return values;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{"pats-executor: grasp and place planning and execution on the pats DDS topics"};
+  std::optional<int> domain;
+  std::string robot_namespace(pats::comms::kDefaultRobotNamespace);
+  pats::executor::ExecutorOptions options;
+  std::string camera_pose;
+  std::string home;
+  bool verbose = false;
+  bool loopback = false;
+  app.add_option("--domain", domain, "DDS domain id (default: ROS_DOMAIN_ID or 0)");
+  app.add_option("--namespace", robot_namespace, "robot namespace of pats' own topics")
+      ->capture_default_str();
+  app.add_option("--robot", options.robot, "arm model: panda or iiwa")
+      ->capture_default_str()
+      ->check(CLI::IsMember({"panda", "iiwa"}));
+  app.add_option("--robots-dir", options.robotsDir, "folder with franka_panda/ and kuka_iiwa14_r820/")
+      ->capture_default_str();
+  app.add_option("--speed-limit-scale", options.planner.speedLimitScale,
+                 "fraction of the joints' velocity and acceleration limits used by trajectories")
+      ->capture_default_str()
+      ->check(CLI::Range(0.01, 1.0));
+  app.add_option("--grasp-force", options.gripper.graspForce, "grasp force limit (N)")
+      ->capture_default_str()
+      ->check(CLI::Range(1.0, 140.0));
+  app.add_option("--camera-pose", camera_pose,
+                 "x,y,z,qx,qy,qz,qw: camera optical frame in the base frame (m), instead of /tf_static");
+  app.add_option("--home", home, "q1,...,qn: home configuration (rad; default: where the arm starts)");
+  app.add_option("--seed", options.planner.seed, "planner seed (non-zero: deterministic plans)");
+  app.add_flag("--verbose", verbose, "print what the executor does on stderr");
+  app.add_flag("--loopback", loopback,
+               "use pats' loopback-only DDS configuration unless CYCLONEDDS_URI is set");
+  CLI11_PARSE(app, argc, argv);
+
+  try {
+    if (!camera_pose.empty()) {
+      const auto v = parseNumbers(camera_pose);
+      if (v.size() != kPoseValues) throw std::invalid_argument("--camera-pose needs 7 numbers");
+      Eigen::Isometry3d pose = Eigen::Isometry3d::Identity();
+      pose.translation() = Eigen::Vector3d(v[0], v[1], v[2]);
+      const Eigen::Quaterniond q(v[6], v[3], v[4], v[5]);
+      if (!pose.translation().allFinite() || !(q.norm() > 0.5)) {
+        throw std::invalid_argument("--camera-pose is not a finite pose with a unit quaternion");
+      }
+      pose.linear() = q.normalized().toRotationMatrix();
+      options.cameraPose = pose;
+    }
+    if (!home.empty()) {
+      const auto v = parseNumbers(home);
+      options.home = Eigen::Map<const Eigen::VectorXd>(v.data(), static_cast<Eigen::Index>(v.size()));
+    }
+    std::mutex log_mutex;
+    if (verbose) {
+      options.log = [&log_mutex](const std::string& line) {
+        const std::lock_guard<std::mutex> lock(log_mutex);
+        std::fprintf(stderr, "pats-executor: %s\n", line.c_str());
+      };
+    }
+    if (loopback) pats::comms::useLoopbackConfigUnlessUserSet();
+    const pats::comms::Participant participant(pats::comms::resolveDomainId(domain));
+    const pats::comms::TopicCatalog topics(robot_namespace);
+    std::signal(SIGINT, onSignal);
+    std::signal(SIGTERM, onSignal);
+    {
+      pats::executor::Executor executor(participant, topics, options);
+      std::printf("pats-executor: robot %s, domain %d, namespace %s, speed limit scale %g: ready\n",
+                  options.robot.c_str(), participant.domainId(), robot_namespace.c_str(),
+                  options.planner.speedLimitScale);
+      std::fflush(stdout);
+      while (g_interrupted == 0) std::this_thread::sleep_for(kSignalPoll);
+    }
+    std::printf("pats-executor: stopped\n");
+    return 0;
+  } catch (const std::exception& error) {
+    std::fprintf(stderr, "pats-executor: %s\n", error.what());
+    return 1;
+  }
+}

@@ -1,0 +1,34 @@
+if(NOT TARGET pats_executor_core)
+  return()
+endif()
+
+pats_add_gtest(pats_executor_unit_tests LABELS unit
+    SOURCES camera_cloud_test.cpp cloud_ring_test.cpp request_intake_test.cpp
+            status_board_test.cpp trajectory_building_test.cpp execution_steps_test.cpp
+    LIBS pats_executor_core)
+
+# The daemon against the simulated robot: pats-sim and pats-executor as child processes on a
+# private loopback domain; masks from the simulator's ground truth (pats::sim in the test).
+if(TARGET pats_sim_app AND TARGET pats::sim)
+  # The planning on the simulator's rendered cloud, in-process.
+  pats_add_gtest(pats_executor_sim_planning_tests LABELS integration TIMEOUT 200
+      SOURCES task_planner_sim_test.cpp
+      LIBS pats_executor_core pats::sim)
+  pats_add_gtest(pats_executor_integration_tests LABELS integration TIMEOUT 180
+      SOURCES executor_sim_test.cpp
+      LIBS pats_executor_core pats::sim)
+  add_dependencies(pats_executor_integration_tests pats_sim_app pats_executor_app)
+  target_include_directories(pats_executor_integration_tests PRIVATE ${PROJECT_SOURCE_DIR}/tests/comms)
+  target_compile_definitions(pats_executor_integration_tests PRIVATE
+      PATS_SIM_EXE="$<TARGET_FILE:pats_sim_app>"
+      PATS_EXECUTOR_EXE="$<TARGET_FILE:pats_executor_app>")
+endif()
+
+# Planning figures on the mOSD clouds (closing note of issue 5): prints, asserts nothing.
+add_executable(executor_planning_bench executor_planning_bench.cpp)
+target_link_libraries(executor_planning_bench PRIVATE pats_executor_core)
+target_compile_definitions(executor_planning_bench PRIVATE PATS_SHARED_DATA_DIR="${PATS_SHARED_DATA_DIR}")
+pats_warnings(executor_planning_bench)
+set_target_properties(executor_planning_bench PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/tests)
+add_test(NAME executor_planning_bench COMMAND executor_planning_bench --repeat 1)
+set_tests_properties(executor_planning_bench PROPERTIES LABELS bench TIMEOUT 600)

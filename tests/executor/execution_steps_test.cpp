@@ -1,0 +1,86 @@
+#include "execution_steps.hpp"
+
+#include <gtest/gtest.h>
+
+#include "pats/comms/executor_protocol.hpp"
+#include "pats/comms/messages.hpp"
+
+namespace pats::executor {
+namespace {
+
+namespace protocol = comms::protocol;
+
+motion::Trajectory seconds(double d) {
+  motion::Trajectory t;
+  t.times = {0.0, d};
+  t.positions = {Eigen::VectorXd::Zero(7), Eigen::VectorXd::Ones(7)};
+  return t;
+}
+
+std::vector<std::string> phasesOf(const std::vector<ExecutionStep>& steps) {
+  std::vector<std::string> out;
+  for (const auto& s : steps) out.emplace_back(s.phase);
+  return out;
+}
+
+TEST(ExecutionSteps, GraspOpensApproachesClosesLiftsAndCarries) {
+  PlannedGrasp plan;
+  plan.motion.transitTrajectory = seconds(3.0);
+  plan.motion.approachTrajectory = seconds(1.0);
+  plan.motion.liftTrajectory = seconds(1.0);
+  plan.withdraw = seconds(1.5);
+  plan.carry = seconds(2.0);
+  GripperSettings gripper;
+  gripper.graspForce = 30.0;
+  const auto steps = graspSteps(plan, gripper);
+  EXPECT_EQ(phasesOf(steps), (std::vector<std::string>{"approaching", "approaching", "approaching",
+                                                       "grasping", "lifting", "lifting", "lifting"}));
+  EXPECT_EQ(steps[0].gripperMode, pats_msgs_msg_dds__GripperCommand_Constants_MODE_MOVE_);
+  EXPECT_DOUBLE_EQ(steps[0].gripperWidth, 0.08);
+  EXPECT_EQ(steps[3].gripperMode, pats_msgs_msg_dds__GripperCommand_Constants_MODE_GRASP_);
+  EXPECT_DOUBLE_EQ(steps[3].gripperForce, 30.0);
+  EXPECT_TRUE(steps[3].mustGrasp);
+  EXPECT_TRUE(steps[4].mustStillHold);
+  EXPECT_TRUE(steps[5].mustStillHold);
+  EXPECT_TRUE(steps[6].mustStillHold);
+  EXPECT_EQ(steps[5].what, "the withdrawal");
+  plan.withdraw = {};
+  plan.carry = {};
+  EXPECT_EQ(graspSteps(plan, gripper).size(), 5U);  // no withdrawal or carry found: stays lifted
+}
+
+TEST(ExecutionSteps, PlaceLowersReleasesRetreatsAndGoesHome) {
+  PlannedPlace plan;
+  plan.transit = seconds(3.0);
+  plan.lower = seconds(1.0);
+  plan.retreat = seconds(1.0);
+  plan.home = seconds(2.0);
+  const auto steps = placeSteps(plan, GripperSettings{});
+  EXPECT_EQ(phasesOf(steps), (std::vector<std::string>{"placing", "placing", "releasing", "retreating",
+                                                       "retreating"}));
+  EXPECT_EQ(steps[2].kind, ExecutionStep::Kind::kGripper);
+  EXPECT_FALSE(steps[2].mustGrasp);
+}
+
+TEST(ExecutionSteps, ProgressGrowsWithTheSteps) {
+  PlannedPlace plan;
+  plan.transit = seconds(3.0);
+  plan.lower = seconds(1.0);
+  plan.retreat = seconds(1.0);
+  plan.home = seconds(4.0);
+  const auto steps = placeSteps(plan, GripperSettings{});  // weights 3, 1, 1, 1, 4 = 10
+  EXPECT_FLOAT_EQ(progressAt(steps, 0, 0.0), 0.0F);
+  EXPECT_FLOAT_EQ(progressAt(steps, 0, 0.5), 0.15F);
+  EXPECT_FLOAT_EQ(progressAt(steps, 2, 0.0), 0.4F);
+  EXPECT_FLOAT_EQ(progressAt(steps, 4, 1.0), 1.0F);
+  EXPECT_FLOAT_EQ(progressAt(steps, 4, 7.0), 1.0F);
+  float previous = 0.0F;
+  for (std::size_t i = 0; i < steps.size(); ++i) {
+    const float p = progressAt(steps, i, 0.5);
+    EXPECT_GT(p, previous);
+    previous = p;
+  }
+}
+
+}  // namespace
+}  // namespace pats::executor
