@@ -121,6 +121,8 @@ class PeerProcess {
     for (int fd : {to_child[0], to_child[1], from_child[0], from_child[1]}) {
       posix_spawn_file_actions_addclose(&actions, fd);
     }
+    // Nor any other descriptor: this process's DDS sockets are not close-on-exec.
+    posix_spawn_file_actions_addclosefrom_np(&actions, STDERR_FILENO + 1);
     std::vector<std::string> args = argv;
     std::vector<char*> cargs;
     for (auto& a : args) cargs.push_back(a.data());
