@@ -76,7 +76,9 @@ void DemoScript::succeed() {
 void DemoScript::screenshot(const QString& name) {
   QWidget& w = app_.window();
   const QString path = options_.outDir + "/" + name + ".png";
-  if (w.grab().toImage().save(path)) {
+  const bool saved = w.grab().toImage().save(path);
+  app_.stalls().skipCurrentGap();
+  if (saved) {
     shots_.push_back(path);
     std::printf("demo screenshot %s\n", qPrintable(path));
   } else {

@@ -49,8 +49,18 @@ void printFigures(pats::operator_app::OperatorApp& app) {
        segmented);
   line("tap -> highlighted result on screen, tap on the frozen snapshot (edits, grasp / place)",
        edits);
-  std::printf("figure: longest GUI event-loop stall during the pick-and-place: %.1f ms\n",
+  std::printf("figure: longest GUI event-loop stall during the pick-and-place: %.1f ms "
+              "(screenshots excluded)\n",
               app.stalls().maxStallMs());
+  auto stalls = app.stalls().longStalls();
+  std::printf("figure: stalls > %.0f ms: %zu%s; the longest", pats::operator_app::StallMonitor::kReportMs,
+              stalls.size(), stalls.size() >= pats::operator_app::StallMonitor::kMaxReports ? "+" : "");
+  std::sort(stalls.begin(), stalls.end(),
+            [](const auto& a, const auto& b) { return a.second > b.second; });
+  for (std::size_t i = 0; i < stalls.size() && i < 8; ++i)
+    std::printf("%s%.1f ms at %.1f s", i == 0 ? " (" : ", ", stalls[i].second,
+                stalls[i].first / 1000.0);
+  std::printf("%s\n", stalls.empty() ? "" : ")");
   std::fflush(stdout);
 }
 

@@ -48,13 +48,18 @@ void StallMonitor::reset() {
   lastNs_ = -1;
   maxStallMs_ = totalMs_ = 0;
   ticks_ = 0;
+  long_.clear();
+  resetNs_ = clock_.nsecsElapsed();
 }
 
 void StallMonitor::onTick() {
   const qint64 now = clock_.nsecsElapsed();
   if (lastNs_ >= 0) {
     const double gapMs = static_cast<double>(now - lastNs_) * 1e-6;
-    maxStallMs_ = std::max(maxStallMs_, gapMs - kStallTickMs);
+    const double stall = gapMs - kStallTickMs;
+    maxStallMs_ = std::max(maxStallMs_, stall);
+    if (stall > kReportMs && long_.size() < kMaxReports)
+      long_.emplace_back(static_cast<double>(now - resetNs_) * 1e-6, stall);
     totalMs_ += gapMs;
     ++ticks_;
   }

@@ -50,7 +50,14 @@ class StallMonitor : public QObject {
  public:
   explicit StallMonitor(QObject* parent = nullptr);
   void reset();
+  /// Forgets the gap in progress: work the caller does on purpose (a demo screenshot) is not a
+  /// stall of the product.
+  void skipCurrentGap() { lastNs_ = -1; }
   double maxStallMs() const { return maxStallMs_; }
+  /// Stalls longer than kReportMs: (ms since reset, stall ms), at most kMaxReports.
+  static constexpr double kReportMs = 16;
+  static constexpr std::size_t kMaxReports = 200;
+  const std::vector<std::pair<double, double>>& longStalls() const { return long_; }
   double meanTickMs() const { return ticks_ > 0 ? totalMs_ / ticks_ : 0; }
 
  private:
@@ -59,6 +66,8 @@ class StallMonitor : public QObject {
   QElapsedTimer clock_;
   qint64 lastNs_ = -1;
   double maxStallMs_ = 0, totalMs_ = 0;
+  qint64 resetNs_ = 0;
+  std::vector<std::pair<double, double>> long_;
   long ticks_ = 0;
 };
 

@@ -1,0 +1,13 @@
+# The operator app end to end: the real app (in-process) against pats-sim and pats-executor
+# over DDS, driven by QTest taps (integration, ~1–2 min).
+if(NOT TARGET pats_operator_core OR NOT TARGET pats_sim_app OR NOT TARGET pats_executor_app
+   OR NOT COMMAND pats_add_ui_test)
+  return()
+endif()
+find_package(Qt6 REQUIRED COMPONENTS Test)
+pats_add_ui_test(operator_e2e_test LABELS integration TIMEOUT 300
+  SOURCES operator_e2e_test.cpp
+  LIBS pats_operator_core Qt6::Test)
+target_compile_definitions(operator_e2e_test PRIVATE
+  PATS_BIN_DIR="$<TARGET_FILE_DIR:pats_sim_app>")
+add_dependencies(operator_e2e_test pats_operator_app pats_sim_app pats_executor_app)

@@ -1,0 +1,207 @@
+// End to end: the real operator app (OperatorApp: DdsRobotLink + OperatorFeeds, the window,
+// the controller) starts the real pats-sim and pats-executor on a private loopback domain and
+// is driven by QTest taps on the scene view and clicks on the panel's buttons:
+// select → grasp point → confirm → place target → confirm → done. Asserted on the app's state
+// (workflow states, link counters, what the panel shows) and on the simulator's ground truth
+// (pats-sim --truth-json, refreshed with SIGUSR1): the object is held after the pick and lies
+// at the tapped table spot, released, after the place.
+#include <gtest/gtest.h>
+
+#include <QAction>
+#include <QTest>
+#include <QToolButton>
+#include <csignal>
+#include <filesystem>
+#include <string>
+#include <unistd.h>
+
+#include "child_process.hpp"
+#include "operator_app.hpp"
+#include "pats/ui/control_panel.hpp"
+#include "pats/ui/operator_actions.hpp"
+#include "pats/ui/scene_view.hpp"
+#include "pats/ui/theme.hpp"
+#include "scene_truth_file.hpp"
+
+namespace pats::operator_app {
+namespace {
+
+namespace fs = std::filesystem;
+using session::WorkflowState;
+
+constexpr int kReadyMs = 90'000;
+constexpr int kAnswerMs = 60'000;
+constexpr int kMotionMs = 120'000;
+constexpr double kPlaceToleranceM = 0.06;
+
+class OperatorEndToEnd : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    dir_ = fs::path(PATS_BINARY_DIR) / "operator-e2e" / std::to_string(getpid());
+    fs::remove_all(dir_);
+    fs::create_directories(dir_);
+    static const bool themed = ui::applyTheme(*qApp);
+    ASSERT_TRUE(themed);
+    AppOptions o;
+    o.binDir = PATS_BIN_DIR;
+    o.scene = "cabinet1";
+    o.truthJson = QString::fromStdString((dir_ / "truth.json").string());
+    app_ = std::make_unique<OperatorApp>(o);
+    app_->window().resize(ui::MainWindow::kDefaultWidth, ui::MainWindow::kDefaultHeight);
+    app_->window().show();
+    ASSERT_TRUE(QTest::qWaitForWindowExposed(&app_->window()));
+  }
+  void TearDown() override {
+    if (app_) {
+      app_->stopChildren();
+      for (ChildProcess* c : app_->children()) EXPECT_FALSE(c->running()) << c->name().toStdString();
+    }
+    app_.reset();
+  }
+
+  std::string truthPath() const { return (dir_ / "truth.json").string(); }
+  ui::OperatorController& c() { return app_->controller(); }
+  WorkflowState state() { return c().state(); }
+  void tap(cv::Point px) {
+    ui::SceneView& view = app_->window().sceneView();
+    QTest::mouseClick(&view, Qt::LeftButton, Qt::NoModifier, view.widgetPointOf(px).toPoint());
+  }
+  void click(QAction* a) {
+    QToolButton* b = app_->window().controlPanel().buttonFor(a);
+    ASSERT_NE(b, nullptr) << a->text().toStdString();
+    ASSERT_TRUE(b->isEnabled()) << a->text().toStdString() << " is disabled in "
+                                << session::toString(state());
+    QTest::mouseClick(b, Qt::LeftButton);
+  }
+  bool waitState(std::initializer_list<WorkflowState> states, int ms) {
+    return QTest::qWaitFor(
+        [&] {
+          for (auto s : states)
+            if (state() == s) return true;
+          return false;
+        },
+        ms);
+  }
+  /// Asks pats-sim for a new truth (SIGUSR1) and reads it.
+  std::optional<SceneTruthFile> freshTruth(long after) {
+    ChildProcess* sim = app_->child("pats-sim");
+    if (sim == nullptr || !sim->running()) return std::nullopt;
+    ::kill(static_cast<pid_t>(sim->pid()), SIGUSR1);
+    std::optional<SceneTruthFile> t;
+    QTest::qWaitFor(
+        [&] {
+          t = readTruthFile(truthPath());
+          return t && t->sequence > after;
+        },
+        20'000);
+    if (!t || t->sequence <= after) return std::nullopt;
+    return t;
+  }
+
+  fs::path dir_;
+  std::unique_ptr<OperatorApp> app_;
+};
+
+TEST_F(OperatorEndToEnd, SelectGraspConfirmPlaceDone) {
+  // Ready: camera frames, cloud preview, a live executor, the simulator's first truth.
+  std::optional<SceneTruthFile> truth;
+  ASSERT_TRUE(QTest::qWaitFor(
+      [&] {
+        if (!truth) truth = readTruthFile(truthPath());
+        return truth && c().liveFrame() && c().previewCloud() && app_->link().executorAlive();
+      },
+      kReadyMs))
+      << "camera " << c().liveFrame().has_value() << " cloud " << (c().previewCloud() != nullptr)
+      << " executor " << app_->link().executorAlive() << " truth " << truth.has_value();
+  ASSERT_FALSE(truth->freeSpots.empty());
+  std::vector<const TruthObject*> objects;
+  for (const auto& o : truth->objects)
+    if (o.visiblePixels >= 400) objects.push_back(&o);
+  std::stable_sort(objects.begin(), objects.end(), [](auto* a, auto* b) {
+    if (a->upright != b->upright) return a->upright;
+    return a->interiorDistancePx > b->interiorDistancePx;
+  });
+  ASSERT_FALSE(objects.empty());
+
+  // Select and ask for a grasp, object after object, until the robot proposes one.
+  const TruthObject* picked = nullptr;
+  for (const TruthObject* o : objects) {
+    ASSERT_EQ(state(), WorkflowState::kLive);
+    tap(o->interior);
+    ASSERT_TRUE(waitState({WorkflowState::kSelecting}, kAnswerMs)) << o->name;
+    const auto* sel = c().workflow().selection();
+    ASSERT_TRUE(sel->contains(o->interior.x, o->interior.y));
+    // Refine like an operator: "Down" while the selection spills far over the object (the
+    // most salient segment at a small object's pixel can be the shelf around it).
+    for (int i = 0; i < 8 && sel->area() > 2.0 * static_cast<double>(o->visiblePixels); ++i)
+      click(app_->window().actions().down);
+    EXPECT_LT(sel->area(), 3.0 * static_cast<double>(o->visiblePixels)) << o->name;
+    click(app_->window().actions().graspPoint);
+    tap(o->interior);
+    ASSERT_TRUE(waitState({WorkflowState::kGraspProposalShown, WorkflowState::kGraspRejected},
+                          kAnswerMs))
+        << o->name << " in " << session::toString(state());
+    if (state() == WorkflowState::kGraspProposalShown) {
+      picked = o;
+      break;
+    }
+    EXPECT_FALSE(app_->window().controlPanel().reasonText().isEmpty());
+    click(app_->window().actions().back);  // → selecting
+    click(app_->window().actions().back);  // → live
+  }
+  ASSERT_NE(picked, nullptr) << "every grasp was rejected";
+  EXPECT_TRUE(c().workflow().proposal()->feasible);
+  EXPECT_TRUE(app_->window().controlPanel().planText().startsWith("Planned in"));
+
+  click(app_->window().actions().confirm);
+  ASSERT_EQ(state(), WorkflowState::kExecuting);
+  ASSERT_TRUE(waitState({WorkflowState::kHolding, WorkflowState::kFailed, WorkflowState::kStopped},
+                        kMotionMs))
+      << session::toString(state());
+  ASSERT_EQ(state(), WorkflowState::kHolding) << c().workflow().reason();
+  auto held = freshTruth(truth->sequence);
+  ASSERT_TRUE(held);
+  ASSERT_TRUE(held->heldObject.has_value()) << "the simulator says nothing is in the hand";
+  EXPECT_EQ(*held->heldObject, picked->name);
+
+  // Place: free spots until one is proposed.
+  const TruthSpot* spot = nullptr;
+  for (const TruthSpot& s : truth->freeSpots) {
+    tap(s.pixel);
+    ASSERT_TRUE(waitState({WorkflowState::kPlaceProposalShown, WorkflowState::kPlaceRejected},
+                          kAnswerMs))
+        << session::toString(state());
+    if (state() == WorkflowState::kPlaceProposalShown) {
+      spot = &s;
+      break;
+    }
+  }
+  ASSERT_NE(spot, nullptr) << "every place target was rejected";
+  click(app_->window().actions().confirm);
+  ASSERT_EQ(state(), WorkflowState::kPlacing);
+  ASSERT_TRUE(waitState({WorkflowState::kDone, WorkflowState::kFailed, WorkflowState::kStopped},
+                        kMotionMs))
+      << session::toString(state());
+  ASSERT_EQ(state(), WorkflowState::kDone) << c().workflow().reason();
+
+  const auto counters = app_->link().counters();
+  EXPECT_GE(counters.graspsSent, 1u);
+  EXPECT_GE(counters.placesSent, 1u);
+  EXPECT_EQ(counters.dropped, 0u) << counters.lastDropReason;
+  auto after = freshTruth(held->sequence);
+  ASSERT_TRUE(after);
+  EXPECT_FALSE(after->heldObject.has_value());
+  const TruthObject* o = after->object(picked->name);
+  ASSERT_NE(o, nullptr);
+  const double off = std::hypot(o->positionBase[0] - spot->pointBase[0],
+                                o->positionBase[1] - spot->pointBase[1]);
+  EXPECT_LT(off, kPlaceToleranceM) << picked->name << " lies at (" << o->positionBase[0] << ", "
+                                   << o->positionBase[1] << ", " << o->positionBase[2] << ")";
+  EXPECT_NEAR(o->positionBase[2], spot->pointBase[2], 0.1);
+  for (const auto& t : c().tapLatencies())
+    std::printf("tap -> highlight %.1f ms%s\n", t.milliseconds, t.segmented ? " (segmented)" : "");
+  std::printf("longest GUI stall %.1f ms\n", app_->stalls().maxStallMs());
+}
+
+}  // namespace
+}  // namespace pats::operator_app
