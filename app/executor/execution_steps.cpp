@@ -45,8 +45,9 @@ ExecutionStep handStep(std::string_view phase, std::string what, std::uint8_t mo
 
 std::vector<ExecutionStep> graspSteps(const PlannedGrasp& plan, const GripperSettings& gripper) {
   std::vector<ExecutionStep> steps;
+  const double preshape = plan.preshape > 0.0 ? std::min(plan.preshape, gripper.aperture) : gripper.aperture;
   steps.push_back(handStep(protocol::kApproachingPhase, "opening the hand",
-                           pats_msgs_msg_dds__GripperCommand_Constants_MODE_MOVE_, gripper.aperture,
+                           pats_msgs_msg_dds__GripperCommand_Constants_MODE_MOVE_, preshape,
                            gripper.speed, 0.0, false));
   steps.push_back(motionStep(protocol::kApproachingPhase, "the move to the pre-grasp pose",
                              plan.motion.transitTrajectory));
@@ -69,8 +70,10 @@ std::vector<ExecutionStep> placeSteps(const PlannedPlace& plan, const GripperSet
   std::vector<ExecutionStep> steps;
   steps.push_back(motionStep(protocol::kPlacingPhase, "the move to the pre-place pose", plan.transit));
   steps.push_back(motionStep(protocol::kPlacingPhase, "the lowering", plan.lower));
+  const double release =
+      plan.releaseOpening > 0.0 ? std::min(plan.releaseOpening, gripper.aperture) : gripper.aperture;
   steps.push_back(handStep(protocol::kReleasingPhase, "opening the hand",
-                           pats_msgs_msg_dds__GripperCommand_Constants_MODE_MOVE_, gripper.aperture,
+                           pats_msgs_msg_dds__GripperCommand_Constants_MODE_MOVE_, release,
                            gripper.speed, 0.0, false));
   steps.push_back(motionStep(protocol::kRetreatingPhase, "the retreat", plan.retreat));
   if (!plan.home.positions.empty()) {

@@ -57,6 +57,16 @@ motion::ArmModelConfig robotConfig(const std::string& robot, const std::string& 
   throw std::invalid_argument("unknown robot '" + robot + "' (panda or iiwa)");
 }
 
+namespace {
+// The planner's view of the hand: its aperture, and the finger joint only where the model has it.
+TaskPlannerOptions plannerOptions(const ExecutorOptions& options) {
+  TaskPlannerOptions out = options.planner;
+  out.aperture = options.gripper.aperture;
+  if (options.robot != "panda") out.fingerJoint.clear();
+  return out;
+}
+}  // namespace
+
 struct Executor::Impl {
   // A plan waiting for (or under) confirmation.
   struct Pending {
@@ -115,7 +125,7 @@ struct Executor::Impl {
       : options(std::move(opts)),
         topics(catalog),
         model(motion::ArmModel::load(robotConfig(options.robot, options.robotsDir))),
-        planner(model, options.planner),
+        planner(model, plannerOptions(options)),
         driver(participant, topics, planner.jointNames()),
         ring(options.ring),
         plan_writer(participant, topics.plan(), comms::reliableQos()),
@@ -504,14 +514,17 @@ struct Executor::Impl {
     if (auto bad = checkAgainstCloud(job, *in.cloud)) return finishPlanning(job.id, kKindPlace, *bad);
     grasp::HeldObject held_object;
     double held_width = 0.0;
+    double release_opening = options.gripper.aperture;
     {
       const std::lock_guard<std::mutex> lock(state_mutex);
       if (held) {
         held_object = held->held;
         held_width = held->geometry.width;
+        release_opening = held->preshape;
       }
     }
-    auto planned = planner.planPlace(*in.cloud, job.pixel, in.baseFromCamera, held_object, in.start, in.home);
+    auto planned = planner.planPlace(*in.cloud, job.pixel, in.baseFromCamera, held_object, in.start, in.home,
+                                     release_opening);
     if (!planned) return finishPlanning(job.id, kKindPlace, planned.rejection());
     if (auto late = lateCheck(job.id, job.expiry)) return finishPlanning(job.id, kKindPlace, *late);
     const PlannedPlace& p = planned.value();

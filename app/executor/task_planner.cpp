@@ -36,11 +36,19 @@ class TargetIgnored {
 
 }  // namespace
 
+struct TaskPlanner::Rig {
+  Rig(std::shared_ptr<const motion::ArmModel> m, const motion::PlannerParams& params)
+      : model(std::move(m)), scene(model), planner(scene, params), ik(model, params.ik) {}
+  std::shared_ptr<const motion::ArmModel> model;
+  motion::CollisionScene scene;
+  motion::MotionPlanner planner;
+  motion::InverseKinematics ik;
+};
+
 TaskPlanner::TaskPlanner(std::shared_ptr<const motion::ArmModel> model, TaskPlannerOptions options)
     : model_(std::move(model)),
       options_(options),
       self_filter_(model_, ArmSelfFilterParams{0.01, options.armFilterMargin, options.handFilterRadius}),
-      scene_(model_),
       planner_params_([&] {
         motion::PlannerParams p;
         p.planningTime = options.planningTime;
@@ -48,13 +56,30 @@ TaskPlanner::TaskPlanner(std::shared_ptr<const motion::ArmModel> model, TaskPlan
         p.timing.velocityScale = options.speedLimitScale;
         p.timing.accelerationScale = options.speedLimitScale;
         return p;
-      }()),
-      planner_(scene_, planner_params_),
-      ik_(model_, planner_params_.ik) {
+      }()) {
   for (const auto& limit : model_->limits()) joint_names_.push_back(limit.name);
 }
 
 TaskPlanner::~TaskPlanner() = default;
+
+double TaskPlanner::preshapeFor(double width) const {
+  constexpr double kStep = 0.005;
+  const double wanted = std::ceil((std::max(width, 0.0) + options_.preshapeClearance) / kStep - 1e-9) * kStep;
+  return std::min(wanted, options_.aperture);
+}
+
+TaskPlanner::Rig& TaskPlanner::rigFor(double opening) {
+  const int key = options_.fingerJoint.empty() ? -1 : static_cast<int>(std::lround(opening * 1000.0));
+  auto it = rigs_.find(key);
+  if (it != rigs_.end()) return *it->second;
+  std::shared_ptr<const motion::ArmModel> model = model_;
+  if (key >= 0) {
+    motion::ArmModelConfig config = model_->config();
+    config.auxiliaryJointPositions[options_.fingerJoint] = opening / 2.0;
+    model = motion::ArmModel::load(config);
+  }
+  return *rigs_.emplace(key, std::make_unique<Rig>(model, planner_params_)).first->second;
+}
 
 motion::Trajectory TaskPlanner::timed(const motion::JointPath& path) const {
   return motion::timeParameterize(path, model_->limits(), planner_params_.timing);
@@ -98,10 +123,14 @@ PlanOutcome<PlannedGrasp> TaskPlanner::planGrasp(const CameraCloud& cloud, const
   PlannedGrasp out;
   out.geometry = geometry.value();
   out.start = start;
+  out.preshape = preshapeFor(out.geometry.width);
+  Rig& rig = rigFor(out.preshape);
+  motion::CollisionScene& scene = rig.scene;
+  motion::MotionPlanner& planner = rig.planner;
   const motion::EnvironmentCloud env = environment(cloud, base_from_camera, start, &mask.data);
   const Eigen::Isometry3d grasp_in_base = base_from_camera * out.geometry.tcpPose;
-  scene_.setTargetIgnored(false);
-  scene_.setEnvironmentCloud(env, grasp_in_base.translation());
+  scene.setTargetIgnored(false);
+  scene.setEnvironmentCloud(env, grasp_in_base.translation());
 
   motion::GraspMotionRequest request;
   request.start = start;
@@ -109,7 +138,7 @@ PlanOutcome<PlannedGrasp> TaskPlanner::planGrasp(const CameraCloud& cloud, const
   request.approachDistance = grasp_geometry_.params().approachDistance;
   request.liftDirection = Eigen::Vector3d::UnitZ();
   request.liftDistance = options_.liftDistance;
-  auto motion = planner_.planGrasp(request);
+  auto motion = planner.planGrasp(request);
   if (!motion) return noPath(motion.rejection().reason);
   out.motion = std::move(motion.value());
   out.graspPose = out.motion.graspPose;
@@ -117,22 +146,22 @@ PlanOutcome<PlannedGrasp> TaskPlanner::planGrasp(const CameraCloud& cloud, const
   // Withdraw (side grasps) and carry home, the object's own points no obstacle (it travels with
   // the hand).
   if (!out.motion.lift.waypoints.empty()) {
-    const TargetIgnored ignore(scene_, true);
+    const TargetIgnored ignore(scene, true);
     Eigen::VectorXd carry_from = out.motion.lift.waypoints.back();
     Eigen::Vector3d back = -out.graspPose.linear().col(2);
     back.z() = 0.0;
     if (out.geometry.type == grasp::GraspType::Side && back.norm() > 0.5 && options_.withdrawDistance > 0.0) {
       Eigen::Isometry3d withdrawn = model_->forwardKinematics(carry_from);
       withdrawn.translation() += options_.withdrawDistance * back.normalized();
-      const auto line = planner_.planCartesianLine(carry_from, withdrawn, "the withdrawal");
-      if (line && planner_.checkPathFine(line.value()).empty()) {
+      const auto line = planner.planCartesianLine(carry_from, withdrawn, "the withdrawal");
+      if (line && planner.checkPathFine(line.value()).empty()) {
         out.withdraw = timed(line.value());
         carry_from = line->waypoints.back();
       }
     }
     if (home.size() == start.size()) {
-      const auto carry = planner_.planToConfiguration(carry_from, home);
-      if (carry && planner_.checkPathFine(carry.value()).empty()) out.carry = timed(carry.value());
+      const auto carry = planner.planToConfiguration(carry_from, home);
+      if (carry && planner.checkPathFine(carry.value()).empty()) out.carry = timed(carry.value());
     }
   }
   out.held = grasp::HeldObject::fromProposal(out.geometry);
@@ -144,7 +173,7 @@ PlanOutcome<PlannedPlace> TaskPlanner::planPlace(const CameraCloud& cloud, grasp
                                                  const Eigen::Isometry3d& base_from_camera,
                                                  const grasp::HeldObject& held,
                                                  const Eigen::VectorXd& start,
-                                                 const Eigen::VectorXd& home) {
+                                                 const Eigen::VectorXd& home, double opening) {
   const Eigen::Isometry3d camera_from_base = base_from_camera.inverse();
   const Eigen::Vector3d gravity_camera = camera_from_base.linear() * -Eigen::Vector3d::UnitZ();
   const auto geometry = place_geometry_.planPlace(cloud.cloud, pixel, gravity_camera, held);
@@ -153,6 +182,11 @@ PlanOutcome<PlannedPlace> TaskPlanner::planPlace(const CameraCloud& cloud, grasp
   PlannedPlace out;
   out.geometry = geometry.value();
   out.start = start;
+  out.releaseOpening = std::min(std::max(opening, 0.0), options_.aperture);
+  Rig& rig = rigFor(out.releaseOpening);
+  motion::CollisionScene& scene = rig.scene;
+  motion::MotionPlanner& planner = rig.planner;
+  motion::InverseKinematics& ik = rig.ik;
   const Eigen::Isometry3d release = base_from_camera * out.geometry.tcpPose;
   const Eigen::Vector3d pre_place = base_from_camera * out.geometry.prePlacePoint;
   const Eigen::Vector3d retreat_point = base_from_camera * out.geometry.retreatPoint;
@@ -171,45 +205,45 @@ PlanOutcome<PlannedPlace> TaskPlanner::planPlace(const CameraCloud& cloud, grasp
     }
   }
   const motion::EnvironmentCloud env = environment(cloud, base_from_camera, start, &area);
-  scene_.setTargetIgnored(false);
-  scene_.setEnvironmentCloud(env, release.translation());
+  scene.setTargetIgnored(false);
+  scene.setEnvironmentCloud(env, release.translation());
   motion::CollisionReport report;
-  if (scene_.inCollision(start, &report)) {
+  if (scene.inCollision(start, &report)) {
     return noPath("the arm's current configuration is in collision (" + report.describe() + ")");
   }
 
   std::vector<Eigen::Isometry3d> releases{release,
                                           release * Eigen::AngleAxisd(M_PI, Eigen::Vector3d::UnitZ())};
-  if (planner_params_.seed != 0) ik_.reseed(planner_params_.seed);
+  if (planner_params_.seed != 0) ik.reseed(planner_params_.seed);
   comms::Rejection last = noPath("the pre-place pose is out of the arm's reach");
   bool any_ik = false;
   for (const auto& pose : releases) {
     Eigen::Isometry3d pre = pose;
     pre.translation() = pre_place;
-    const auto goals = ik_.solveAll(pre, start, kPlaceGoalCandidates);
+    const auto goals = ik.solveAll(pre, start, kPlaceGoalCandidates);
     any_ik = any_ik || !goals.empty();
     for (const auto& goal : goals) {
-      if (scene_.inCollision(goal, &report)) {
+      if (scene.inCollision(goal, &report)) {
         last = noPath("the pre-place configuration collides (" + report.describe() + ")");
         continue;
       }
       motion::JointPath lower, retreat;
       {
-        const TargetIgnored ignore(scene_, true);
-        auto l = planner_.planCartesianLine(goal, pose, "the lowering");
+        const TargetIgnored ignore(scene, true);
+        auto l = planner.planCartesianLine(goal, pose, "the lowering");
         if (!l) {
           last = noPath(l.rejection().reason);
           continue;
         }
         Eigen::Isometry3d away = pose;
         away.translation() = retreat_point;
-        auto r = planner_.planCartesianLine(l->waypoints.back(), away, "the retreat");
+        auto r = planner.planCartesianLine(l->waypoints.back(), away, "the retreat");
         if (!r) {
           last = noPath(r.rejection().reason);
           continue;
         }
-        const std::string bad_l = planner_.checkPathFine(l.value(), &report);
-        const std::string bad_r = bad_l.empty() ? planner_.checkPathFine(r.value(), &report) : "";
+        const std::string bad_l = planner.checkPathFine(l.value(), &report);
+        const std::string bad_r = bad_l.empty() ? planner.checkPathFine(r.value(), &report) : "";
         if (!bad_l.empty() || !bad_r.empty()) {
           last = noPath("fine re-check of the lowering / retreat failed (" + report.describe() + ")");
           continue;
@@ -217,12 +251,12 @@ PlanOutcome<PlannedPlace> TaskPlanner::planPlace(const CameraCloud& cloud, grasp
         lower = l.value();
         retreat = r.value();
       }
-      auto transit = planner_.planToConfiguration(start, goal);
+      auto transit = planner.planToConfiguration(start, goal);
       if (!transit) {
         last = noPath(transit.rejection().reason);
         continue;
       }
-      const std::string bad = planner_.checkPathFine(transit.value(), &report);
+      const std::string bad = planner.checkPathFine(transit.value(), &report);
       if (!bad.empty()) {
         last = noPath("fine re-check of the move to the pre-place pose failed (" + report.describe() + ")");
         continue;
@@ -232,8 +266,8 @@ PlanOutcome<PlannedPlace> TaskPlanner::planPlace(const CameraCloud& cloud, grasp
       out.lower = timed(lower);
       out.retreat = timed(retreat);
       if (home.size() == start.size()) {
-        const auto back = planner_.planToConfiguration(retreat.waypoints.back(), home);
-        if (back && planner_.checkPathFine(back.value()).empty()) out.home = timed(back.value());
+        const auto back = planner.planToConfiguration(retreat.waypoints.back(), home);
+        if (back && planner.checkPathFine(back.value()).empty()) out.home = timed(back.value());
       }
       return out;
     }

@@ -10,6 +10,7 @@
 /// executor's planning thread only. The model is shared read-only.
 
 #include <cstdint>
+#include <map>
 #include <memory>
 #include <string>
 #include <vector>
@@ -46,6 +47,14 @@ struct TaskPlannerOptions {
   double handFilterRadius = 0.15;  ///< m, ... this close to the TCP are the hand (and what it holds)
   double placeAreaRadius = 0.08;   ///< m, support points this close to a place target are no
                                    ///< obstacle while lowering, releasing and retreating
+  /// The hand is pre-shaped: it opens to the object's width plus this (m) before the approach,
+  /// not to its full aperture, and the collision model's fingers stand at that opening (a
+  /// fully open hand would touch neighbouring objects that the closing hand never reaches).
+  double preshapeClearance = 0.02;
+  double aperture = 0.08;          ///< m, the hand's widest opening
+  /// The finger joint whose position is half the opening (Panda: panda_finger_joint1; the other
+  /// finger mimics it); empty for a robot without one (the model's own finger positions are used).
+  std::string fingerJoint = "panda_finger_joint1";
 };
 
 /// \brief A planned grasp: the geometry, the motion to execute, and what the place needs.
@@ -53,6 +62,7 @@ struct PlannedGrasp {
   grasp::GraspProposal geometry;  ///< camera frame
   Eigen::Isometry3d graspPose = Eigen::Isometry3d::Identity();  ///< TCP at the grasp (base)
   motion::GraspMotionPlan motion;  ///< transit, approach, lift (timed)
+  double preshape = 0.08;          ///< m, hand opening for the approach (and the place's release)
   /// Lifted → withdrawn (side grasps; straight, level, against the approach); empty for a top
   /// grasp or when the straight line is blocked (the carry then starts at the lift's end).
   motion::Trajectory withdraw;
@@ -72,6 +82,7 @@ struct PlannedPlace {
   motion::Trajectory lower;    ///< pre-place → release (straight)
   motion::Trajectory retreat;  ///< release → retreat point (straight, along the gripper axis)
   motion::Trajectory home;     ///< retreat point → home; empty when none was found
+  double releaseOpening = 0.08;  ///< m, how far the hand opens to let go
   Eigen::VectorXd start;
 };
 
@@ -94,11 +105,16 @@ class TaskPlanner {
                                       grasp::Pixel pixel, const Eigen::Isometry3d& base_from_camera,
                                       const Eigen::VectorXd& start, const Eigen::VectorXd& home);
 
-  /// \brief Place of `held` at the surface under `pixel`, from `start`, then home.
+  /// \brief Place of `held` at the surface under `pixel`, from `start`, then home; the hand
+  /// opens to `opening` (m) to release it (the grasp's preshape).
   PlanOutcome<PlannedPlace> planPlace(const CameraCloud& cloud, grasp::Pixel pixel,
                                       const Eigen::Isometry3d& base_from_camera,
                                       const grasp::HeldObject& held, const Eigen::VectorXd& start,
-                                      const Eigen::VectorXd& home);
+                                      const Eigen::VectorXd& home, double opening = 0.08);
+
+  /// \brief The hand opening (m) used for an object `width` wide: width + preshapeClearance,
+  /// rounded up to 5 mm, at most the aperture.
+  double preshapeFor(double width) const;
 
  private:
   motion::EnvironmentCloud environment(const CameraCloud& cloud,
@@ -107,16 +123,18 @@ class TaskPlanner {
                                        const std::vector<std::uint8_t>* target_mask) const;
   motion::Trajectory timed(const motion::JointPath& path) const;
 
+  // The arm with its fingers at one opening: model, collision scene, planner, IK.
+  struct Rig;
+  Rig& rigFor(double opening);
+
   std::shared_ptr<const motion::ArmModel> model_;
   TaskPlannerOptions options_;
   std::vector<std::string> joint_names_;
   ArmSelfFilter self_filter_;
   grasp::GraspPlanner grasp_geometry_;
   grasp::PlacePlanner place_geometry_;
-  motion::CollisionScene scene_;
   motion::PlannerParams planner_params_;
-  motion::MotionPlanner planner_;
-  motion::InverseKinematics ik_;
+  std::map<int, std::unique_ptr<Rig>> rigs_;  ///< by opening in mm
 };
 
 }  // namespace pats::executor

@@ -44,6 +44,8 @@ TEST(ExecutionSteps, GraspOpensApproachesClosesLiftsAndCarries) {
   EXPECT_TRUE(steps[5].mustStillHold);
   EXPECT_TRUE(steps[6].mustStillHold);
   EXPECT_EQ(steps[5].what, "the withdrawal");
+  plan.preshape = 0.065;  // the hand opens only to the object's width plus clearance
+  EXPECT_DOUBLE_EQ(graspSteps(plan, gripper)[0].gripperWidth, 0.065);
   plan.withdraw = {};
   plan.carry = {};
   EXPECT_EQ(graspSteps(plan, gripper).size(), 5U);  // no withdrawal or carry found: stays lifted

@@ -11,6 +11,7 @@
 // and `--base-lateral` left of the point under the camera. Prints figures; asserts nothing.
 //
 // Usage: executor_planning_bench [--repeat N] [--base-forward M] [--base-lateral M] [--seed S]
+//                                [--preshape-clearance M] [--explain]
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
@@ -69,11 +70,13 @@ int main(int argc, char** argv) {
   double lateral = 0.35;
   std::uint32_t seed = 1;
   bool explain = false;
+  double clearance = pats::executor::TaskPlannerOptions{}.preshapeClearance;
   for (int i = 1; i < argc; ++i) explain = explain || std::strcmp(argv[i], "--explain") == 0;
   for (int i = 1; i + 1 < argc; i += 2) {
     if (std::strcmp(argv[i], "--repeat") == 0) repeat = std::max(1, std::atoi(argv[i + 1]));
     else if (std::strcmp(argv[i], "--base-forward") == 0) forward = std::atof(argv[i + 1]);
     else if (std::strcmp(argv[i], "--base-lateral") == 0) lateral = std::atof(argv[i + 1]);
+    else if (std::strcmp(argv[i], "--preshape-clearance") == 0) clearance = std::atof(argv[i + 1]);
     else if (std::strcmp(argv[i], "--seed") == 0) seed = static_cast<std::uint32_t>(std::atoi(argv[i + 1]));
   }
   if (!fs::exists(kMosdDir)) {
@@ -83,6 +86,7 @@ int main(int argc, char** argv) {
   const auto model = pats::motion::ArmModel::load(pats::motion::pandaConfig(PATS_SHARED_DATA_DIR "/robots"));
   pats::executor::TaskPlannerOptions options;
   options.seed = seed;
+  options.preshapeClearance = clearance;
   pats::executor::TaskPlanner planner(model, options);
   const pats::grasp::GraspPlanner geometry;
   const auto ready = model->namedStates().find("ready");
@@ -112,12 +116,18 @@ int main(int argc, char** argv) {
       const Eigen::Vector3d gravity = base_from_camera.inverse().linear() * -Eigen::Vector3d::UnitZ();
       bool geometry_ok = false;
       Eigen::Vector3d grasp_in_base = Eigen::Vector3d::Zero();
+      std::string kind;
       for (int r = 0; r < 5; ++r) {
         const auto t0 = Clock::now();
         const auto g = geometry.planGrasp(cloud, mask.view(), tap, gravity);
         geometry_ms.push_back(std::chrono::duration<double, std::milli>(Clock::now() - t0).count());
         geometry_ok = g.ok();
-        if (g.ok()) grasp_in_base = base_from_camera * g->tcpPose.translation();
+        if (g.ok()) {
+          grasp_in_base = base_from_camera * g->tcpPose.translation();
+          char text[64];
+          std::snprintf(text, sizeof text, "%s %.1f cm", pats::grasp::toString(g->type), 100.0 * g->width);
+          kind = text;
+        }
       }
       if (!geometry_ok) {
         const auto g = geometry.planGrasp(cloud, mask.view(), tap, gravity);
@@ -147,9 +157,10 @@ int main(int argc, char** argv) {
         const auto g = geometry.planGrasp(cloud, mask.view(), tap, gravity);
         const Eigen::Isometry3d grasp_pose = base_from_camera * g->tcpPose;
         pats::motion::InverseKinematics ik(model);
-        const pats::executor::ArmSelfFilter touch(model, pats::executor::ArmSelfFilterParams{0.005, 0.012, 0.0});
-        for (const double back : {0.12, 0.0}) {
-          const Eigen::Isometry3d pose = grasp_pose * Eigen::Translation3d(0.0, 0.0, -back);
+        const pats::executor::ArmSelfFilter touch(model, pats::executor::ArmSelfFilterParams{0.005, 0.02, 0.0});
+        for (const double back : {0.12, 0.11, 0.0, -0.015}) {
+          Eigen::Isometry3d pose = grasp_pose * Eigen::Translation3d(0.0, 0.0, -std::max(back, 0.0));
+          if (back < 0.0) pose.translation().z() += -back;  // lifted
           const auto q = ik.solve(pose, start);
           if (!q) continue;
           std::vector<Eigen::Vector3d> pts;
@@ -176,16 +187,20 @@ int main(int argc, char** argv) {
               }
             if (near) ++near_mask; else {
               ++other;
-              if (other <= 3) std::printf("      other point (%d,%d) at (%.3f %.3f %.3f)\n", u, v, pts[k].x(), pts[k].y(), pts[k].z());
+              if (other <= 3) {
+                const Eigen::Vector3d rel = pose.inverse() * pts[k];
+                std::printf("      other point (%d,%d) label %u at (%.3f %.3f %.3f), in TCP frame (%.3f %.3f %.3f)\n", u, v,
+                            cloud.labels.empty() ? 0U : cloud.labels[i], pts[k].x(), pts[k].y(), pts[k].z(), rel.x(), rel.y(), rel.z());
+              }
             }
           }
-          std::printf("    at %s: points within 1.2 cm of the arm: %d on the object, %d within 4 px of its mask, %d elsewhere\n",
-                      back > 0 ? "pre-grasp" : "grasp", on_target, near_mask, other);
+          std::printf("    at %.3f m before the grasp: points within 2 cm of the arm: %d on the object, %d within 4 px of its mask, %d elsewhere\n",
+                      back, on_target, near_mask, other);
         }
       }
-      std::printf("%-10s object %2u: grasp at (%.2f, %.2f, %.2f) m in base, %.2f m out; planned %d/%d, "
+      std::printf("%-10s object %2u: %s grasp at (%.2f, %.2f, %.2f) m in base, %.2f m out; planned %d/%d, "
                   "median %.3f s%s%s\n",
-                  name, id, grasp_in_base.x(), grasp_in_base.y(), grasp_in_base.z(),
+                  name, id, kind.c_str(), grasp_in_base.x(), grasp_in_base.y(), grasp_in_base.z(),
                   grasp_in_base.head<2>().norm(), ok_runs, repeat, percentile(times, 0.5),
                   last_reason.empty() ? "" : "; rejected: ", last_reason.c_str());
     }

@@ -108,3 +108,34 @@ TEST(TaskPlannerOnSim, TheArmSeenByTheCameraIsNoObstacleAndNearObjectsArePlanned
 
 }  // namespace
 }  // namespace pats::executor
+
+namespace pats::executor {
+namespace {
+
+TEST(TaskPlannerPreshape, OpeningsAreRoundedUpAndTheModelsFingersFollowThem) {
+  TaskPlanner planner(panda(), TaskPlannerOptions{});
+  EXPECT_NEAR(planner.preshapeFor(0.049), 0.070, 1e-12);
+  EXPECT_NEAR(planner.preshapeFor(0.050), 0.070, 1e-12);
+  EXPECT_NEAR(planner.preshapeFor(0.0501), 0.075, 1e-12);
+  EXPECT_NEAR(planner.preshapeFor(0.075), 0.080, 1e-12);  // at most the aperture
+  // The finger joint really moves the fingers of a model loaded at an opening.
+  motion::ArmModelConfig config = panda()->config();
+  config.auxiliaryJointPositions["panda_finger_joint1"] = 0.01;
+  const auto narrow = motion::ArmModel::load(config);
+  const Eigen::VectorXd q = panda()->namedStates().at("ready");
+  const auto wide_poses = panda()->collisionLinkPoses(q);
+  const auto narrow_poses = narrow->collisionLinkPoses(q);
+  std::vector<Eigen::Vector3d> left, right;
+  for (std::size_t k = 0; k < wide_poses.size(); ++k) {
+    const std::string& name = panda()->collisionLinks()[k].name;
+    if (name.find("finger") == std::string::npos) continue;
+    left.push_back(wide_poses[k].translation());
+    right.push_back(narrow_poses[k].translation());
+  }
+  ASSERT_EQ(left.size(), 2U);
+  EXPECT_NEAR((left[0] - left[1]).norm(), 0.08, 1e-6);
+  EXPECT_NEAR((right[0] - right[1]).norm(), 0.02, 1e-6);
+}
+
+}  // namespace
+}  // namespace pats::executor
