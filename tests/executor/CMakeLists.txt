@@ -7,6 +7,17 @@ pats_add_gtest(pats_executor_unit_tests LABELS unit
             status_board_test.cpp trajectory_building_test.cpp execution_steps_test.cpp
     LIBS pats_executor_core)
 
+# The daemon alone, the test as its driver and operator: /tf_static, preview, bad input.
+if(TARGET pats_executor_app)
+  pats_add_gtest(pats_executor_daemon_tests LABELS integration TIMEOUT 120
+      SOURCES executor_daemon_test.cpp
+      LIBS pats_executor_core)
+  add_dependencies(pats_executor_daemon_tests pats_executor_app)
+  target_include_directories(pats_executor_daemon_tests PRIVATE ${PROJECT_SOURCE_DIR}/tests/comms)
+  target_compile_definitions(pats_executor_daemon_tests PRIVATE
+      PATS_EXECUTOR_EXE="$<TARGET_FILE:pats_executor_app>")
+endif()
+
 # The daemon against the simulated robot: pats-sim and pats-executor as child processes on a
 # private loopback domain; masks from the simulator's ground truth (pats::sim in the test).
 if(TARGET pats_sim_app AND TARGET pats::sim)
