@@ -34,3 +34,21 @@ if(TARGET pats::grasp AND TARGET pats::motion)
   target_compile_definitions(pats PRIVATE PATS_HAVE_GRASP
                              PATS_DEFAULT_ROBOTS_DIR="${PATS_SHARED_DATA_DIR}/robots")
 endif()
+
+# pats trial (issue 6): present when the session and comms link layers are built; it runs
+# pats-sim and pats-executor as child processes (found next to pats or on PATH). The harness is
+# a library of its own so that tests/cli can test its parts.
+if(TARGET pats::session AND TARGET pats::comms_link)
+  find_package(Threads REQUIRED)
+  add_library(pats_cli_trial STATIC
+      trial/trial_runner.cpp trial/child_process.cpp trial/scene_truth_file.cpp
+      trial/attempt_judge.cpp trial/trial_table.cpp)
+  target_include_directories(pats_cli_trial PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/trial)
+  target_link_libraries(pats_cli_trial
+      PUBLIC pats::session nlohmann_json::nlohmann_json opencv_imgproc
+      PRIVATE pats::comms_link pats::vision opencv_imgcodecs Threads::Threads)
+  pats_warnings(pats_cli_trial)
+  target_sources(pats PRIVATE trial/trial_command.cpp)
+  target_link_libraries(pats PRIVATE pats_cli_trial)
+  target_compile_definitions(pats PRIVATE PATS_HAVE_TRIAL)
+endif()

@@ -16,6 +16,9 @@
 #ifdef PATS_HAVE_GRASP
 #include "grasp_command.hpp"
 #endif
+#ifdef PATS_HAVE_TRIAL
+#include "trial/trial_command.hpp"
+#endif
 
 namespace {
 
@@ -48,6 +51,9 @@ int main(int argc, char** argv) {
 #endif
 #ifdef PATS_HAVE_GRASP
   pats::cli::addGraspCommand(app);
+#endif
+#ifdef PATS_HAVE_TRIAL
+  pats::cli::addTrialCommand(app);
 #endif
   try {
     app.parse(argc, argv);

@@ -84,7 +84,7 @@ struct FreeSpotOptions {
   double min_clearance_m = 0.06;
   double visibility_tolerance_m = 0.01;
   double min_separation_m = 0.08;
-  int max_spots = 5;
+  int max_spots = 12;
 };
 
 /// \brief Truth of one instant.

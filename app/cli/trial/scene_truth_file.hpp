@@ -1,0 +1,54 @@
+#pragma once
+/// \file
+/// \brief pats-sim's `--truth-json` file as the trial harness reads it (schema:
+/// core/sim/README.md, "Scene truth"). Pixels u = column, v = row; metres in the robot's `base`.
+
+#include <array>
+#include <cstdint>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include <opencv2/core.hpp>
+
+namespace pats::cli::trial {
+
+using Vec3 = std::array<double, 3>;
+
+struct TruthObject {
+  std::string name;
+  int visible_pixels = 0;
+  cv::Point interior;                   ///< visible pixel farthest from the mask's border
+  std::optional<cv::Point> front_face;  ///< the same on the side facing the camera
+  Vec3 position{};                      ///< body origin in base (m)
+  Vec3 half_extents{};                  ///< of its box (m)
+  bool upright = false;
+  cv::Mat1b mask;  ///< visible pixels, 255 inside, the image's size
+};
+
+struct TruthSpot {
+  cv::Point pixel;
+  Vec3 point{};  ///< on the table top, base (m)
+  double clearance_m = 0.0;
+};
+
+struct SceneTruthFile {
+  std::string scene;
+  std::uint64_t sequence = 0;
+  double stamp_s = 0.0;  ///< simulation time
+  int width = 0;
+  int height = 0;
+  double table_height = 0.0;
+  std::optional<std::string> held_object;
+  std::vector<TruthObject> objects;
+  std::vector<TruthSpot> free_spots;  ///< best first
+
+  /// The object called `name`, or nullptr.
+  const TruthObject* find(const std::string& name) const;
+};
+
+/// \throws std::runtime_error with one line naming the first problem (not JSON, missing or
+/// mistyped field, mask run outside the image).
+SceneTruthFile parseSceneTruth(const std::string& text);
+
+}  // namespace pats::cli::trial

@@ -1,0 +1,171 @@
+#include "trial_command.hpp"
+
+#include <unistd.h>
+#include <CLI/CLI.hpp>
+
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "trial_runner.hpp"
+#include "trial_table.hpp"
+
+namespace pats::cli {
+namespace {
+
+namespace fs = std::filesystem;
+const std::vector<std::string> kScenes = {"cabinet1", "cabinet2", "tabletop"};
+constexpr int kFirstDomain = 200;  // private trial domains 200..229, away from the tests' ids
+constexpr int kDomains = 30;
+
+struct TrialArgs {
+  std::string scene;
+  bool all = false;
+  bool json = false;
+  std::string out = "pats-trial";
+  double speed = 1.0;
+  std::uint64_t seed = 1;
+  std::vector<std::string> objects;
+  int domain = -1;
+  int tries = 2;
+  std::string sim_exe;
+  std::string executor_exe;
+  bool quiet = false;
+};
+
+// `name` next to this executable, else on PATH; empty when neither exists.
+fs::path findProgram(const std::string& name) {
+  std::error_code ec;
+  const fs::path self = fs::read_symlink("/proc/self/exe", ec);
+  if (!ec) {
+    const fs::path beside = self.parent_path() / name;
+    if (fs::exists(beside, ec)) return beside;
+  }
+  if (const char* path = std::getenv("PATH")) {
+    std::string rest = path;
+    std::size_t start = 0;
+    while (start <= rest.size()) {
+      const std::size_t end = rest.find(':', start);
+      const fs::path candidate = fs::path(rest.substr(start, end - start)) / name;
+      if (access(candidate.c_str(), X_OK) == 0) return candidate;
+      if (end == std::string::npos) break;
+      start = end + 1;
+    }
+  }
+  return {};
+}
+
+fs::path program(const std::string& given, const std::string& name) {
+  if (!given.empty()) {
+    if (access(given.c_str(), X_OK) != 0)
+      throw std::runtime_error(given + ": not an executable program");
+    return given;
+  }
+  fs::path found = findProgram(name);
+  if (found.empty())
+    throw std::runtime_error(name + " not found next to pats or on PATH (give --" + name.substr(5) +
+                             "-exe)");
+  return found;
+}
+
+int runTrial(const TrialArgs& a) {
+  const std::vector<std::string> scenes = a.all ? kScenes : std::vector<std::string>{a.scene};
+  trial::TrialOptions options;
+  options.objects = a.objects;
+  options.out = a.out;
+  options.speed = a.speed;
+  options.seed = a.seed;
+  options.max_tries = a.tries;
+  options.domain = a.domain >= 0 ? a.domain : kFirstDomain + static_cast<int>(getpid() % kDomains);
+  options.sim_exe = program(a.sim_exe, "pats-sim");
+  options.executor_exe = program(a.executor_exe, "pats-executor");
+  if (!a.quiet) {
+    options.progress = [](const std::string& line) {
+      std::fprintf(stderr, "pats trial: %s\n", line.c_str());
+      std::fflush(stderr);
+    };
+  }
+  fs::create_directories(options.out);
+  std::vector<trial::ObjectResult> results;
+  for (const auto& scene : scenes) {
+    auto scene_results = trial::runScene(scene, options);
+    results.insert(results.end(), scene_results.begin(), scene_results.end());
+  }
+  const std::string markdown = trial::toMarkdown(results, scenes);
+  auto json = trial::toJson(results);
+  json["scenes"] = scenes;
+  json["seed"] = a.seed;
+  json["speed"] = a.speed;
+  {
+    std::ofstream md(options.out / "trial.md");
+    md << "# pats trial (seed " << a.seed << ", speed " << a.speed << ")\n\n" << markdown;
+    std::ofstream js(options.out / "trial.json");
+    js << json.dump(2) << "\n";
+    if (!md || !js) throw std::runtime_error("cannot write the table into " + options.out.string());
+  }
+  if (a.json) {
+    std::cout << json.dump() << "\n";
+  } else {
+    std::cout << markdown << "\nTable, JSON and one image per attempt in " << options.out.string()
+              << "\n";
+  }
+  return 0;
+}
+
+}  // namespace
+
+void addTrialCommand(CLI::App& app) {
+  auto args = std::make_shared<TrialArgs>();
+  CLI::App* cmd = app.add_subcommand(
+      "trial",
+      "Table I on the simulated robot: starts pats-sim and pats-executor on a private loopback "
+      "domain; a simulated operator selects, grasps and places every object of the scene(s) "
+      "through the operator workflow, taps placed from the simulator's truth; success judged "
+      "from physics (lifted, released upright on the table within 5 cm of the target), one "
+      "retry; writes trial.md, trial.json and one image per attempt into --out");
+  auto* scene = cmd->add_option("--scene", args->scene, "one scene: cabinet1, cabinet2, tabletop")
+                    ->check(CLI::IsMember(kScenes));
+  auto* all = cmd->add_flag("--all", args->all, "the three scenes (30 attempts)");
+  scene->excludes(all);
+  cmd->add_flag("--json", args->json,
+                "print {\"attempts\", \"first_try_successes\", \"second_try_successes\", "
+                "\"failures\", \"table\": [...]} instead of the Markdown table");
+  cmd->add_option("--out", args->out, "folder for trial.md, trial.json, images and logs")
+      ->capture_default_str();
+  cmd->add_option("--speed", args->speed, "simulated seconds per wall second (pats-sim --speed)")
+      ->capture_default_str()
+      ->check(CLI::Range(0.1, 10.0));
+  cmd->add_option("--seed", args->seed, "seed of the scene's jitter and of the planner")
+      ->capture_default_str();
+  cmd->add_option("--objects", args->objects, "only these objects (e.g. cup,large_bottle)")
+      ->delimiter(',');
+  cmd->add_option("--tries", args->tries, "tries per object")
+      ->capture_default_str()
+      ->check(CLI::Range(1, 5));
+  cmd->add_option("--domain", args->domain, "DDS domain id (default: one of 200-229 by process id)")
+      ->check(CLI::Range(0, 232));
+  cmd->add_option("--sim-exe", args->sim_exe,
+                  "pats-sim to run (default: next to pats, or on PATH)");
+  cmd->add_option("--executor-exe", args->executor_exe,
+                  "pats-executor to run (default: next to pats, or on PATH)");
+  cmd->add_flag("--quiet", args->quiet, "no progress lines on stderr");
+  cmd->callback([args, cmd] {
+    if (args->scene.empty() && !args->all)
+      throw CLI::ValidationError("pats trial", "give --scene S or --all");
+    (void)cmd;
+    int rc = 0;
+    try {
+      rc = runTrial(*args);
+    } catch (const std::exception& e) {
+      std::cerr << "pats trial: " << e.what() << "\n";
+      rc = 1;
+    }
+    if (rc != 0) throw CLI::RuntimeError(rc);
+  });
+}
+
+}  // namespace pats::cli

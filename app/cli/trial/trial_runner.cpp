@@ -1,0 +1,517 @@
+#include "trial_runner.hpp"
+
+#include <signal.h>
+
+#include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <fstream>
+#include <memory>
+#include <optional>
+#include <sstream>
+#include <stdexcept>
+#include <thread>
+
+#include "child_process.hpp"
+#include "pats/comms/dds_environment.hpp"
+#include "pats/comms/dds_robot_link.hpp"
+#include "pats/comms/operator_feeds.hpp"
+#include "pats/comms/participant.hpp"
+#include "pats/comms/topic_names.hpp"
+#include "pats/session/clock.hpp"
+#include "pats/session/simulated_operator.hpp"
+#include "pats/session/snapshot.hpp"
+#include "pats/session/workflow.hpp"
+#include "pats/vision/segmenter.hpp"
+#include "scene_truth_file.hpp"
+
+namespace pats::cli::trial {
+namespace {
+
+namespace fs = std::filesystem;
+using session::WorkflowState;
+using SteadyClock = std::chrono::steady_clock;
+
+constexpr auto kPoll = std::chrono::milliseconds(10);
+constexpr auto kTruthTimeout = std::chrono::seconds(60);
+constexpr auto kFrameTimeout = std::chrono::seconds(30);
+constexpr auto kStopGrace = std::chrono::seconds(10);
+constexpr int kMinVisiblePixels = 50;  // fewer: the operator cannot see the object to tap it
+constexpr int kSelectionClicks = 10;   // the operator's patience while refining one selection
+constexpr int kPlaceTargets = 3;       // place taps tried when the robot rejects a target
+// The operator's taps come at least this long after the frame they are made on: the robot's
+// cloud of that instant (large, so later than the colour image) must have reached the executor.
+constexpr auto kCloudLag = std::chrono::milliseconds(600);
+// A request stays valid this long: the operator waits for a slow planner on a loaded machine.
+constexpr session::TimeNs kRequestTimeToLive = 60'000'000'000;
+
+std::chrono::milliseconds wall(double seconds) {
+  return std::chrono::milliseconds(static_cast<long long>(seconds * 1000.0));
+}
+
+bool startsWith(const std::string& text, const std::string& prefix) {
+  return text.rfind(prefix, 0) == 0;
+}
+
+std::string readFile(const fs::path& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw std::runtime_error("cannot read " + path.string());
+  std::ostringstream text;
+  text << in.rdbuf();
+  return text.str();
+}
+
+// The selection's outline and the grasp point on the snapshot; the place target on the frame
+// after the place; side by side with a caption.
+cv::Mat attemptImage(const cv::Mat& before, const session::Selection* selection,
+                     std::optional<cv::Point> grasp, const cv::Mat& after,
+                     std::optional<cv::Point> place, const std::string& caption) {
+  const cv::Scalar green(60, 200, 60), red(40, 40, 230), blue(230, 120, 40), white(255, 255, 255);
+  cv::Mat left = before.empty() ? cv::Mat(480, 640, CV_8UC3, cv::Scalar::all(0)) : before.clone();
+  cv::Mat right = after.empty() ? cv::Mat(left.size(), CV_8UC3, cv::Scalar::all(0)) : after.clone();
+  if (right.size() != left.size()) cv::resize(right, right, left.size());
+  if (selection != nullptr && !selection->empty()) {
+    cv::drawContours(left, selection->outline(), -1, green, 2);
+  }
+  if (grasp) cv::drawMarker(left, *grasp, red, cv::MARKER_CROSS, 14, 2);
+  if (place) cv::circle(right, *place, 8, blue, 2);
+  cv::Mat both;
+  cv::hconcat(left, right, both);
+  cv::rectangle(both, cv::Rect(0, 0, both.cols, 24), cv::Scalar::all(0), cv::FILLED);
+  cv::putText(both, caption, cv::Point(6, 17), cv::FONT_HERSHEY_SIMPLEX, 0.5, white, 1,
+              cv::LINE_AA);
+  return both;
+}
+
+class SceneRun {
+ public:
+  SceneRun(std::string scene, const TrialOptions& options)
+      : scene_(std::move(scene)), options_(options), dir_(options.out / scene_) {}
+
+  std::vector<ObjectResult> run() {
+    fs::create_directories(dir_);
+    start();
+    const SceneTruthFile& initial = initial_;
+    std::vector<std::string> order;
+    for (const auto& o : initial.objects) {
+      const bool wanted = options_.objects.empty() ||
+                          std::find(options_.objects.begin(), options_.objects.end(), o.name) !=
+                              options_.objects.end();
+      if (wanted) order.push_back(o.name);
+    }
+    if (order.empty()) throw std::runtime_error("no selected object in scene " + scene_);
+    std::vector<ObjectResult> results;
+    for (const auto& name : order) {
+      ObjectResult result{scene_, name, {}};
+      for (int t = 1; t <= options_.max_tries; ++t) {
+        result.tries.push_back(attempt(name, t));
+        say(name + " try " + std::to_string(t) + ": " +
+            (result.tries.back().verdict.success
+                 ? "success"
+                 : "failed: " + result.tries.back().verdict.reason));
+        if (result.tries.back().verdict.success) break;
+      }
+      releaseLeftover(name);
+      results.push_back(std::move(result));
+    }
+    stop();
+    return results;
+  }
+
+ private:
+  void say(const std::string& line) const {
+    if (options_.progress) options_.progress("[" + scene_ + "] " + line);
+  }
+
+  void start() {
+    const std::string domain = std::to_string(options_.domain);
+    truth_path_ = dir_ / "truth.json";
+    fs::remove(truth_path_);
+    char speed[32];
+    std::snprintf(speed, sizeof speed, "%g", options_.speed);
+    sim_ = std::make_unique<ChildProcess>(
+        "pats-sim",
+        std::vector<std::string>{options_.sim_exe.string(), "--scene", scene_, "--seed",
+                                 std::to_string(options_.seed), "--speed", speed, "--domain",
+                                 domain, "--loopback", "--truth-json", truth_path_.string()},
+        dir_ / "pats-sim.log");
+    say("pats-sim started (domain " + domain + ", seed " + std::to_string(options_.seed) +
+        ", speed " + speed + ")");
+    participant_ = std::make_unique<comms::Participant>(options_.domain);
+    topics_ = std::make_unique<comms::TopicCatalog>();
+    feeds_ = std::make_unique<comms::OperatorFeeds>(*participant_, *topics_);
+    link_ = std::make_unique<comms::DdsRobotLink>(*participant_, *topics_);
+    link_->setLogSink([this](const std::string& line) { say("link: " + line); });
+    session::WorkflowOptions workflow_options;
+    workflow_options.requestTimeToLive = kRequestTimeToLive;
+    workflow_ = std::make_unique<session::Workflow>(*link_, clock_, workflow_options);
+    // The first truth comes with the first camera frame: the simulator is up.
+    initial_ = requestTruth(wall(options_.start_timeout_s));
+    // The executor plans with the same seed (0 would mean "not deterministic").
+    executor_ = std::make_unique<ChildProcess>(
+        "pats-executor",
+        std::vector<std::string>{options_.executor_exe.string(), "--domain", domain, "--loopback",
+                                 "--seed", std::to_string(options_.seed + 1), "--verbose"},
+        dir_ / "pats-executor.log");
+    if (!executor_->waitForLine(
+            [](const std::string& l) { return l.find("ready") != std::string::npos; },
+            wall(options_.start_timeout_s))) {
+      throw std::runtime_error(
+          "pats-executor did not come up (log: " + (dir_ / "pats-executor.log").string() + ")");
+    }
+    const auto deadline = SteadyClock::now() + wall(options_.start_timeout_s);
+    while (!(link_->executorAlive() && feeds_->latestColor())) {
+      if (SteadyClock::now() > deadline)
+        throw std::runtime_error("no executor status or camera image over DDS");
+      checkChildren();
+      std::this_thread::sleep_for(kPoll);
+    }
+    say("pats-executor ready");
+  }
+
+  void stop() {
+    workflow_.reset();
+    link_.reset();
+    feeds_.reset();
+    if (executor_) executor_->terminate(kStopGrace);
+    if (sim_) sim_->terminate(kStopGrace);
+  }
+
+  void checkChildren() {
+    for (ChildProcess* child : {sim_.get(), executor_.get()}) {
+      if (child != nullptr && !child->running()) {
+        throw std::runtime_error(child->name() + " exited (status " +
+                                 std::to_string(child->exitStatus().value_or(-1)) + "; log in " +
+                                 dir_.string() + ")");
+      }
+    }
+  }
+
+  // Truth number next_truth_: the first one pats-sim writes by itself, later ones on SIGUSR1.
+  SceneTruthFile requestTruth(std::chrono::milliseconds timeout = kTruthTimeout) {
+    const std::uint64_t want = next_truth_++;
+    if (want > 0 && !sim_->signal(SIGUSR1)) checkChildren();
+    const std::string prefix = "pats-sim: truth " + std::to_string(want) + " written";
+    if (!sim_->waitForLine([&](const std::string& l) { return startsWith(l, prefix); }, timeout)) {
+      checkChildren();
+      throw std::runtime_error("pats-sim wrote no truth " + std::to_string(want));
+    }
+    truth_written_ = comms::Clock::now();
+    const std::string text = readFile(truth_path_);
+    SceneTruthFile truth = parseSceneTruth(text);
+    std::ofstream(dir_ / ("truth_" + std::to_string(want) + ".json")) << text;  // for the record
+    if (truth.sequence != want) {
+      throw std::runtime_error("truth file holds sequence " + std::to_string(truth.sequence) +
+                               ", expected " + std::to_string(want));
+    }
+    return truth;
+  }
+
+  // A colour frame rendered after the last truth was written (so it shows that state).
+  comms::ColorFrame freshFrame() {
+    const auto after =
+        std::chrono::duration_cast<std::chrono::nanoseconds>(truth_written_.time_since_epoch())
+            .count();
+    const auto deadline = SteadyClock::now() + kFrameTimeout;
+    while (SteadyClock::now() < deadline) {
+      auto frame = feeds_->latestColor();
+      if (frame && frame->stamp > after) return *frame;
+      std::this_thread::sleep_for(kPoll);
+    }
+    checkChildren();
+    throw std::runtime_error("no camera image after the truth");
+  }
+
+  // Updates the workflow until `done(state)` or the timeout; false on timeout.
+  template <class Done>
+  bool pump(Done done, double timeout_s) {
+    const auto deadline = SteadyClock::now() + wall(timeout_s);
+    while (SteadyClock::now() < deadline) {
+      workflow_->update();
+      workflow_->checkExpiry();
+      if (done(workflow_->state())) return true;
+      checkChildren();
+      std::this_thread::sleep_for(kPoll);
+    }
+    return false;
+  }
+
+  // Back to the live view (or holding), as an operator dismisses and cancels.
+  void backToLive() {
+    for (int i = 0; i < 4; ++i) {
+      workflow_->update();
+      const WorkflowState s = workflow_->state();
+      if (s == WorkflowState::kLive || s == WorkflowState::kHolding) return;
+      if (s == WorkflowState::kDone || s == WorkflowState::kFailed ||
+          s == WorkflowState::kStopped) {
+        workflow_->dismiss();
+      } else if (s == WorkflowState::kExecuting || s == WorkflowState::kPlacing) {
+        return;  // the robot's result decides; never leave it moving unattended
+      } else {
+        workflow_->cancel();
+      }
+    }
+  }
+
+  std::string stateText() const {
+    std::string text = session::toString(workflow_->state());
+    if (!workflow_->reason().empty()) text += ": " + workflow_->reason();
+    return text;
+  }
+
+  struct PlaceOutcome {
+    std::optional<Vec3> target;  ///< the confirmed place target
+    std::optional<cv::Point> pixel;
+    std::string error;  ///< empty when the place ran to kDone
+  };
+
+  // Free spots nearest the robot's base first: an operator taps where the arm can reach.
+  static std::vector<TruthSpot> reachableFirst(std::vector<TruthSpot> spots) {
+    std::stable_sort(spots.begin(), spots.end(), [](const TruthSpot& a, const TruthSpot& b) {
+      return std::hypot(a.point[0], a.point[1]) < std::hypot(b.point[0], b.point[1]);
+    });
+    return spots;
+  }
+
+  // Places the held object on a free spot of `truth`, tapping another spot when the robot
+  // rejects one (up to kPlaceTargets).
+  PlaceOutcome placeHeld(const SceneTruthFile& truth) {
+    PlaceOutcome out;
+    std::string rejections;
+    const auto spots = reachableFirst(truth.free_spots);
+    if (spots.empty()) {
+      out.error = "no free spot on the table";
+      return out;
+    }
+    for (int k = 0; k < kPlaceTargets && k < static_cast<int>(spots.size()); ++k) {
+      const TruthSpot& spot = spots[static_cast<std::size_t>(k)];
+      const comms::ColorFrame live = freshFrame();
+      std::this_thread::sleep_for(kCloudLag);
+      workflow_->choosePlacePoint(spot.pixel.x, spot.pixel.y, live.stamp);
+      if (const auto r = workflow_->requestPlace(); !r) {
+        rejections += "place request refused: " + r.message + "; ";
+        continue;
+      }
+      const bool answered = pump(
+          [](WorkflowState s) {
+            return s == WorkflowState::kPlaceProposalShown || s == WorkflowState::kPlaceRejected;
+          },
+          options_.plan_timeout_s);
+      if (!answered || workflow_->state() != WorkflowState::kPlaceProposalShown) {
+        rejections += (answered ? "place rejected: " + workflow_->reason()
+                                : std::string("no place proposal")) +
+                      "; ";
+        continue;
+      }
+      if (const auto r = workflow_->confirm(); !r) {
+        rejections += "place confirm refused: " + r.message + "; ";
+        continue;
+      }
+      out.target = spot.point;
+      out.pixel = spot.pixel;
+      const bool ended = pump(
+          [](WorkflowState s) {
+            return s == WorkflowState::kDone || s == WorkflowState::kFailed ||
+                   s == WorkflowState::kStopped;
+          },
+          options_.motion_timeout_s);
+      if (!ended || workflow_->state() != WorkflowState::kDone) {
+        out.error = ended ? "place " + stateText() : "place did not finish in time";
+      }
+      return out;
+    }
+    out.error = rejections.substr(0, rejections.size() - 2);
+    return out;
+  }
+
+  // After an object's last try the hand may still hold it: put it down anywhere (not judged)
+  // so the next object starts with an empty hand.
+  void releaseLeftover(const std::string& name) {
+    workflow_->update();
+    if (workflow_->state() != WorkflowState::kHolding) return;
+    const PlaceOutcome place = placeHeld(requestTruth());
+    say(name + ": still held after its last try; put down " +
+        (place.error.empty() ? std::string("on the table") : "failed: " + place.error));
+    backToLive();
+  }
+
+  TryRecord attempt(const std::string& name, int number) {
+    const auto started = SteadyClock::now();
+    TryRecord record;
+    record.number = number;
+    AttemptObservation obs;
+    obs.object = name;
+    obs.before = requestTruth();
+    cv::Mat before_image, after_image;
+    std::optional<cv::Point> grasp_pixel, place_pixel;
+    std::unique_ptr<session::Selection> selection_copy;
+    const auto finish = [&] {
+      record.verdict = judgeAttempt(obs, options_.tolerances);
+      record.seconds = std::chrono::duration<double>(SteadyClock::now() - started).count();
+      record.image = scene_ + "/" + name + "_try" + std::to_string(number) + ".png";
+      std::string caption = scene_ + " / " + name + " / try " + std::to_string(number) + ": " +
+                            (record.verdict.success ? "success" : record.verdict.reason);
+      for (char& c : caption) {
+        if (static_cast<unsigned char>(c) >= 0x80) c = '?';  // Hershey fonts are ASCII only
+      }
+      if (after_image.empty()) {
+        try {
+          after_image = freshFrame().image;
+        } catch (const std::exception&) {
+          // the picture then has no "after" half; the verdict stands
+        }
+      }
+      cv::imwrite((options_.out / record.image).string(),
+                  attemptImage(before_image, selection_copy.get(), grasp_pixel, after_image,
+                               place_pixel, caption));
+      backToLive();
+      return record;
+    };
+    const TruthObject* object = obs.before.find(name);
+    if (object == nullptr) {
+      obs.workflow_error = "object not in the scene";
+      return finish();
+    }
+    if (workflow_->state() != WorkflowState::kHolding) {
+      if (obs.before.held_object == name) {
+        obs.workflow_error = "the hand holds the object but the workflow does not know it";
+        return finish();
+      }
+      if (object->visible_pixels < kMinVisiblePixels) {
+        obs.workflow_error = "not visible (" + std::to_string(object->visible_pixels) + " px)";
+        return finish();
+      }
+      // Select on the live image's partition tree, as the operator would.
+      const comms::ColorFrame frame = freshFrame();
+      const auto frame_taken = SteadyClock::now();
+      before_image = frame.image;
+      vision::Segmentation segmentation = vision::segment(frame.image);
+      const auto snapshot = session::makeSnapshot(
+          frame.stamp, frame.image, std::move(segmentation.tree), std::move(segmentation.saliency));
+      session::ClickOptions clicks;
+      clicks.maxClicks = kSelectionClicks;
+      const session::ClickTrace trace =
+          session::SimulatedOperator(clicks).onPats(snapshot, object->mask);
+      if (!workflow_->beginSelection(snapshot, trace.taps[0].x, trace.taps[0].y)) {
+        obs.workflow_error = "the first tap was refused";
+        return finish();
+      }
+      session::Selection* selection = workflow_->editableSelection();
+      for (std::size_t i = 1; i < trace.actions.size(); ++i) {
+        const auto& a = trace.actions[i];
+        const cv::Point p = trace.taps[i];
+        if (a == "add")
+          selection->add(p.x, p.y);
+        else if (a == "subtract")
+          selection->subtract(p.x, p.y);
+        else if (a == "up")
+          selection->up();
+        else if (a == "down")
+          selection->down();
+      }
+      record.selection_clicks = static_cast<int>(trace.actions.size());
+      record.selection_iou = session::iou(selection->mask(), object->mask);
+      selection_copy = std::make_unique<session::Selection>(*selection);
+      // The grasp point: the object's front face (a side grasp), else its interior.
+      for (const auto& candidate :
+           {object->front_face, std::optional<cv::Point>(object->interior)}) {
+        if (candidate && selection->contains(candidate->x, candidate->y)) {
+          grasp_pixel = candidate;
+          break;
+        }
+      }
+      if (!grasp_pixel) {
+        cv::Mat1b both = selection->mask() & object->mask;
+        if (cv::countNonZero(both) == 0) {
+          obs.workflow_error = "the selection misses the object";
+          return finish();
+        }
+        grasp_pixel = session::farthestInteriorPoint(both);
+      }
+      say(name + " try " + std::to_string(number) + ": selection " +
+          std::to_string(record.selection_clicks) + " click(s), IoU " +
+          std::to_string(record.selection_iou).substr(0, 4) + ", grasp at (" +
+          std::to_string(grasp_pixel->x) + ", " + std::to_string(grasp_pixel->y) + ")");
+      const auto since_frame = SteadyClock::now() - frame_taken;
+      if (since_frame < kCloudLag) std::this_thread::sleep_for(kCloudLag - since_frame);
+      workflow_->chooseGraspPoint(grasp_pixel->x, grasp_pixel->y);
+      if (const auto r = workflow_->requestGrasp(); !r) {
+        obs.workflow_error = "grasp request refused: " + r.message;
+        return finish();
+      }
+      const bool answered = pump(
+          [](WorkflowState s) {
+            return s == WorkflowState::kGraspProposalShown || s == WorkflowState::kGraspRejected;
+          },
+          options_.plan_timeout_s);
+      if (!answered || workflow_->state() != WorkflowState::kGraspProposalShown) {
+        obs.workflow_error =
+            answered ? "grasp rejected: " + workflow_->reason() : "no grasp proposal";
+        return finish();
+      }
+      if (const auto r = workflow_->confirm(); !r) {
+        obs.workflow_error = "grasp confirm refused: " + r.message;
+        return finish();
+      }
+      const bool ended = pump(
+          [](WorkflowState s) {
+            return s == WorkflowState::kHolding || s == WorkflowState::kFailed ||
+                   s == WorkflowState::kStopped || s == WorkflowState::kDone;
+          },
+          options_.motion_timeout_s);
+      if (!ended || workflow_->state() != WorkflowState::kHolding) {
+        obs.workflow_error = ended ? "grasp " + stateText() : "grasp did not finish in time";
+        obs.after_grasp = requestTruth();
+        return finish();
+      }
+      obs.after_grasp = requestTruth();
+      say(name + " try " + std::to_string(number) + ": holding");
+    } else if (obs.before.held_object != name) {
+      obs.workflow_error = "the hand holds " + obs.before.held_object.value_or("nothing") +
+                           " instead (a put-down failed)";
+      return finish();
+    } else {
+      obs.after_grasp = obs.before;  // still held from the previous try
+      before_image = freshFrame().image;
+    }
+    // Place: a free table spot, tapped on the live image.
+    const PlaceOutcome place = placeHeld(*obs.after_grasp);
+    obs.target = place.target;
+    place_pixel = place.pixel;
+    if (!place.error.empty()) obs.workflow_error = place.error;
+    std::this_thread::sleep_for(wall(options_.settle_s));
+    obs.after_place = requestTruth();
+    after_image = freshFrame().image;
+    return finish();
+  }
+
+  std::string scene_;
+  const TrialOptions& options_;
+  fs::path dir_;
+  fs::path truth_path_;
+  std::uint64_t next_truth_ = 0;
+  SceneTruthFile initial_;
+  comms::Clock::time_point truth_written_{};
+  session::SystemClock clock_;
+  std::unique_ptr<ChildProcess> sim_;
+  std::unique_ptr<ChildProcess> executor_;
+  std::unique_ptr<comms::Participant> participant_;
+  std::unique_ptr<comms::TopicCatalog> topics_;
+  std::unique_ptr<comms::OperatorFeeds> feeds_;
+  std::unique_ptr<comms::DdsRobotLink> link_;
+  std::unique_ptr<session::Workflow> workflow_;
+};
+
+}  // namespace
+
+std::vector<ObjectResult> runScene(const std::string& scene, const TrialOptions& options) {
+  comms::useLoopbackConfigUnlessUserSet();
+  SceneRun run(scene, options);
+  return run.run();
+}
+
+}  // namespace pats::cli::trial
