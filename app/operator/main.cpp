@@ -49,17 +49,17 @@ void printFigures(pats::operator_app::OperatorApp& app) {
        segmented);
   line("tap -> highlighted result on screen, tap on the frozen snapshot (edits, grasp / place)",
        edits);
-  std::printf("figure: longest GUI event-loop stall during the pick-and-place: %.1f ms "
-              "(screenshots excluded)\n",
-              app.stalls().maxStallMs());
+  std::printf("figure: longest GUI event-loop stall during the pick-and-place: %.1f ms wall, "
+              "longest GUI-thread busy stretch %.1f ms CPU (screenshots excluded)\n",
+              app.stalls().maxStallMs(), app.stalls().maxBusyMs());
   auto stalls = app.stalls().longStalls();
   std::printf("figure: stalls > %.0f ms: %zu%s; the longest", pats::operator_app::StallMonitor::kReportMs,
               stalls.size(), stalls.size() >= pats::operator_app::StallMonitor::kMaxReports ? "+" : "");
   std::sort(stalls.begin(), stalls.end(),
-            [](const auto& a, const auto& b) { return a.second > b.second; });
+            [](const auto& a, const auto& b) { return a.wallMs > b.wallMs; });
   for (std::size_t i = 0; i < stalls.size() && i < 8; ++i)
-    std::printf("%s%.1f ms at %.1f s", i == 0 ? " (" : ", ", stalls[i].second,
-                stalls[i].first / 1000.0);
+    std::printf("%s%.1f ms (%.1f ms CPU) at %.1f s", i == 0 ? " (" : ", ", stalls[i].wallMs,
+                stalls[i].busyMs, stalls[i].atMs / 1000.0);
   std::printf("%s\n", stalls.empty() ? "" : ")");
   std::fflush(stdout);
 }
@@ -88,12 +88,17 @@ int main(int argc, char** argv) {
   cli.add_flag("--demo", demo, "perform one scripted pick-and-place on the embedded robot, exit");
   cli.add_option("--out", out, "--demo: folder for the screenshots")->capture_default_str();
   cli.add_flag("--verbose-children", options.verboseChildren, "the executor logs on stderr");
+  bool no3d = false;
+  cli.add_flag("--no-3d", no3d,
+               "leave out the 3D cloud view (for slow software OpenGL: with it every repaint of "
+               "the window is a GL composition)");
   CLI11_PARSE(cli, argc, argv);
   if (demo && options.joinRobot) {
     std::fprintf(stderr, "pats-operator: --demo runs on the embedded robot; drop --robot\n");
     return 2;
   }
   options.domain = domain;
+  options.with3d = !no3d;
   options.binDir = QString::fromStdString(binDir);
   if (demo) {
     QDir().mkpath(QString::fromStdString(out));

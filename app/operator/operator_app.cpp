@@ -5,6 +5,7 @@
 #include <cmath>
 #include <cstdio>
 #include <stdexcept>
+#include <ctime>
 #include <unistd.h>
 
 #include "child_process.hpp"
@@ -16,6 +17,7 @@ namespace pats::operator_app {
 namespace {
 
 constexpr int kHealthPeriodMs = 250;
+constexpr qint64 kCloudPeriodMs = 1000;
 constexpr int kStallTickMs = 5;
 /// Private domains of the embedded default: 100 … 199 by process id, away from the usual 0.
 constexpr int kPrivateDomainBase = 100;
@@ -44,8 +46,18 @@ StallMonitor::StallMonitor(QObject* parent) : QObject(parent) {
   timer_.start();
 }
 
+namespace {
+std::int64_t threadCpuNs() {
+  timespec ts{};
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
+  return static_cast<std::int64_t>(ts.tv_sec) * 1'000'000'000 + ts.tv_nsec;
+}
+}  // namespace
+
 void StallMonitor::reset() {
   lastNs_ = -1;
+  lastCpuNs_ = -1;
+  maxBusyMs_ = 0;
   maxStallMs_ = totalMs_ = 0;
   ticks_ = 0;
   long_.clear();
@@ -54,16 +66,20 @@ void StallMonitor::reset() {
 
 void StallMonitor::onTick() {
   const qint64 now = clock_.nsecsElapsed();
-  if (lastNs_ >= 0) {
+  const std::int64_t cpu = threadCpuNs();
+  if (lastNs_ >= 0 && lastCpuNs_ >= 0) {
     const double gapMs = static_cast<double>(now - lastNs_) * 1e-6;
     const double stall = gapMs - kStallTickMs;
+    const double busy = static_cast<double>(cpu - lastCpuNs_) * 1e-6;
     maxStallMs_ = std::max(maxStallMs_, stall);
+    maxBusyMs_ = std::max(maxBusyMs_, busy);
     if (stall > kReportMs && long_.size() < kMaxReports)
-      long_.emplace_back(static_cast<double>(now - resetNs_) * 1e-6, stall);
+      long_.push_back({static_cast<double>(now - resetNs_) * 1e-6, stall, busy});
     totalMs_ += gapMs;
     ++ticks_;
   }
   lastNs_ = now;
+  lastCpuNs_ = cpu;
 }
 
 // --- app ---
@@ -88,12 +104,14 @@ OperatorApp::OperatorApp(AppOptions options, QObject* parent)
   feeds_ = std::make_unique<comms::OperatorFeeds>(*participant_, *topics_);
 
   controller_ = std::make_unique<ui::OperatorController>(*link_, clock_);
-  window_ = std::make_unique<ui::MainWindow>(*controller_);
+  window_ = std::make_unique<ui::MainWindow>(*controller_, nullptr, options_.with3d);
   connect(&window_->statusStrip(), &ui::StatusStrip::restartRequested, this,
           &OperatorApp::restartChild);
 
   feedWakeup_ = std::make_unique<ui::QueuedWakeup>(this, [this] { pullFeeds(); });
   feeds_->setWakeup(feedWakeup_->callback());
+  cloudRetry_.setSingleShot(true);
+  connect(&cloudRetry_, &QTimer::timeout, this, &OperatorApp::pullFeeds);
   healthTimer_.setInterval(kHealthPeriodMs);
   connect(&healthTimer_, &QTimer::timeout, this, &OperatorApp::refreshHealth);
   healthTimer_.start();
@@ -157,7 +175,15 @@ void OperatorApp::pullFeeds() {
     lastColorStamp_ = color->stamp;
     controller_->setLiveFrame({color->stamp, color->frameId, color->image});
   }
+  // The 3D view re-renders on the GUI thread for every cloud (~100 ms on a software
+  // renderer): pass one on at most every kCloudPeriodMs; a timer picks up the last one.
   if (auto cloud = feeds_->latestCloud(); cloud && cloud.get() != lastCloud_) {
+    if (cloudClock_.isValid() && cloudClock_.elapsed() < kCloudPeriodMs) {
+      if (!cloudRetry_.isActive())
+        cloudRetry_.start(static_cast<int>(kCloudPeriodMs - cloudClock_.elapsed()));
+      return;
+    }
+    cloudClock_.start();
     lastCloud_ = cloud.get();
     controller_->setPreviewCloud(std::move(cloud));
   }

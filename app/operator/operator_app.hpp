@@ -41,6 +41,8 @@ struct AppOptions {
   /// Embedded: pats-sim writes its ground truth here (--truth-json) when non-empty.
   QString truthJson;
   bool verboseChildren = false;
+  /// false: no 3D cloud view (slow software GL).
+  bool with3d = true;
 };
 
 /// Longest gap between 5 ms ticks of a GUI-thread timer, minus the period: how long the event
@@ -52,12 +54,21 @@ class StallMonitor : public QObject {
   void reset();
   /// Forgets the gap in progress: work the caller does on purpose (a demo screenshot) is not a
   /// stall of the product.
-  void skipCurrentGap() { lastNs_ = -1; }
+  void skipCurrentGap() {
+    lastNs_ = -1;
+    lastCpuNs_ = -1;
+  }
   double maxStallMs() const { return maxStallMs_; }
-  /// Stalls longer than kReportMs: (ms since reset, stall ms), at most kMaxReports.
+  /// The longest gap's share of GUI-thread CPU time: the work the GUI thread itself did, as
+  /// opposed to waiting for a core on a loaded machine.
+  double maxBusyMs() const { return maxBusyMs_; }
+  /// Stalls longer than kReportMs: (ms since reset, stall ms, GUI-thread CPU ms in it).
   static constexpr double kReportMs = 16;
   static constexpr std::size_t kMaxReports = 200;
-  const std::vector<std::pair<double, double>>& longStalls() const { return long_; }
+  struct Stall {
+    double atMs = 0, wallMs = 0, busyMs = 0;
+  };
+  const std::vector<Stall>& longStalls() const { return long_; }
   double meanTickMs() const { return ticks_ > 0 ? totalMs_ / ticks_ : 0; }
 
  private:
@@ -67,7 +78,9 @@ class StallMonitor : public QObject {
   qint64 lastNs_ = -1;
   double maxStallMs_ = 0, totalMs_ = 0;
   qint64 resetNs_ = 0;
-  std::vector<std::pair<double, double>> long_;
+  std::int64_t lastCpuNs_ = -1;
+  double maxBusyMs_ = 0;
+  std::vector<Stall> long_;
   long ticks_ = 0;
 };
 
@@ -114,6 +127,8 @@ class OperatorApp : public QObject {
   StallMonitor stalls_;
   session::TimeNs lastColorStamp_ = -1;
   const void* lastCloud_ = nullptr;
+  QElapsedTimer cloudClock_;
+  QTimer cloudRetry_;
   bool everAlive_ = false;
 };
 

@@ -33,7 +33,7 @@ QLabel* columnTitle(const QString& text) {
 }
 }  // namespace
 
-MainWindow::MainWindow(OperatorController& controller, QWidget* parent)
+MainWindow::MainWindow(OperatorController& controller, QWidget* parent, bool with3d)
     : QWidget(parent), controller_(controller) {
   setObjectName("mainWindow");
   setWindowTitle("pats operator");
@@ -55,6 +55,7 @@ MainWindow::MainWindow(OperatorController& controller, QWidget* parent)
   sideLayout->setContentsMargins(10, 10, 10, 10);
   sideLayout->setSpacing(8);
 #ifdef PATS_UI_HAS_CLOUD
+  if (with3d) {
   sideLayout->addWidget(columnTitle("3D VIEW"));
   cloud_ = new CloudView;
   cloud_->setFixedHeight(kCloudHeight);
@@ -63,7 +64,11 @@ MainWindow::MainWindow(OperatorController& controller, QWidget* parent)
           [this] { cloud_->setCloud(controller_.previewCloud()); });
   connect(&controller_, &OperatorController::changed, this, &MainWindow::updateCloudView);
   connect(actions_->resetCloudView, &QAction::triggered, this, [this] { cloud_->resetView(); });
+  } else {
+    actions_->resetCloudView->setEnabled(false);
+  }
 #else
+  (void)with3d;
   actions_->resetCloudView->setEnabled(false);
 #endif
   sideLayout->addWidget(columnTitle("SCALES · FINEST TO WHOLE IMAGE"));
@@ -95,19 +100,36 @@ MainWindow::~MainWindow() = default;
 
 void MainWindow::updateCloudView() {
 #ifdef PATS_UI_HAS_CLOUD
+  if (cloud_ == nullptr) return;
   const auto& wf = controller_.workflow();
   const session::Selection* selection = wf.selection();
-  cloud_->setHighlight(controller_.showsSnapshot() && selection != nullptr ? selection->mask()
-                                                                            : cv::Mat1b());
   const auto s = wf.state();
-  const bool proposalShown = s == session::WorkflowState::kGraspProposalShown ||
-                             s == session::WorkflowState::kPlaceProposalShown;
-  cloud_->showProposal(proposalShown ? wf.proposal() : std::nullopt);
-  if (s == session::WorkflowState::kPlaceProposalShown && wf.proposal() &&
-      wf.proposal()->feasible)
-    cloud_->setPlaceTarget(wf.proposal()->pose.position);
-  else
-    cloud_->setPlaceTarget(std::nullopt);
+  CloudInputs in;
+  in.highlight = controller_.showsSnapshot() && selection != nullptr;
+  if (in.highlight) {
+    in.snapshot = selection->sharedSnapshot().get();
+    in.selectionRevision = selection->revision();
+  }
+  in.proposalShown = (s == session::WorkflowState::kGraspProposalShown ||
+                      s == session::WorkflowState::kPlaceProposalShown) &&
+                     wf.proposal().has_value();
+  in.proposalId = in.proposalShown ? wf.proposal()->requestId : 0;
+  in.placeShown = s == session::WorkflowState::kPlaceProposalShown && wf.proposal() &&
+                  wf.proposal()->feasible;
+  const CloudInputs before = cloudInputs_.value_or(CloudInputs{});
+  const bool first = !cloudInputs_;
+  cloudInputs_ = in;
+  if (first || in.highlight != before.highlight || in.snapshot != before.snapshot ||
+      in.selectionRevision != before.selectionRevision)
+    cloud_->setHighlight(in.highlight ? selection->mask() : cv::Mat1b());
+  if (first || in.proposalShown != before.proposalShown || in.proposalId != before.proposalId)
+    cloud_->showProposal(in.proposalShown ? wf.proposal() : std::nullopt);
+  if (first || in.placeShown != before.placeShown || in.proposalId != before.proposalId) {
+    if (in.placeShown)
+      cloud_->setPlaceTarget(wf.proposal()->pose.position);
+    else
+      cloud_->setPlaceTarget(std::nullopt);
+  }
 #endif
 }
 

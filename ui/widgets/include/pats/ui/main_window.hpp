@@ -6,6 +6,8 @@
 /// does not own. GUI thread only.
 
 #include <QWidget>
+#include <cstdint>
+#include <optional>
 
 namespace pats::ui {
 
@@ -27,8 +29,11 @@ class MainWindow : public QWidget {
   static constexpr int kDefaultWidth = 1280;
   static constexpr int kDefaultHeight = 800;
 
-  /// `controller` is borrowed and must outlive the window.
-  explicit MainWindow(OperatorController& controller, QWidget* parent = nullptr);
+  /// `controller` is borrowed and must outlive the window. `with3d` false leaves the 3D cloud
+  /// view out even when it is built (machines with a slow software renderer: a QOpenGLWidget
+  /// makes every repaint of the window a GL composition).
+  explicit MainWindow(OperatorController& controller, QWidget* parent = nullptr,
+                      bool with3d = true);
   ~MainWindow() override;
 
   SceneView& sceneView() const { return *scene_; }
@@ -53,6 +58,18 @@ class MainWindow : public QWidget {
   StatusStrip* status_ = nullptr;
   HelpOverlay* help_ = nullptr;
   CloudView* cloud_ = nullptr;
+  // What the cloud view was last given: it re-renders (on the GUI thread) on every setter, so
+  // only real changes are passed on.
+  struct CloudInputs {
+    const void* snapshot = nullptr;
+    std::uint64_t selectionRevision = 0;
+    bool highlight = false;
+    std::uint64_t proposalId = 0;
+    bool proposalShown = false;
+    bool placeShown = false;
+    bool operator==(const CloudInputs&) const = default;
+  };
+  std::optional<CloudInputs> cloudInputs_;
 };
 
 }  // namespace pats::ui
