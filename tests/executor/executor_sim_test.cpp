@@ -9,7 +9,8 @@
 // is proposed, confirmed and stopped during the approach (the arm stands still, status
 // STOPPED); the grasp is planned again from there, confirmed, and the simulator's joint states
 // and gripper show the object held and lifted away from where it stood; a second grasp while
-// holding is refused.
+// holding is refused; the object is placed on a free spot of the table and the camera sees it
+// there.
 #include <gtest/gtest.h>
 
 #include <opencv2/core.hpp>
@@ -90,6 +91,8 @@ class ExecutorOnSim : public ::testing::Test {
     options.seed = 3;
     auto truth = sim::Simulator::loadScene(kScene, options);
     camera_pose_ = truth->cameraInfo().base_from_camera;
+    intrinsics_ = truth->cameraInfo().intrinsics;
+    if (const auto spot = truth->freeTableSpot(0.08)) table_spot_ = *spot;
     const sim::SegmentationImage labels = truth->renderSegmentation();
     const sim::RgbdFrame frame = truth->renderRgbd();
     for (const auto& name : kCandidates) {
@@ -211,6 +214,8 @@ class ExecutorOnSim : public ::testing::Test {
   }
 
   Eigen::Isometry3d camera_pose_ = Eigen::Isometry3d::Identity();
+  sim::CameraIntrinsics intrinsics_;
+  std::optional<Eigen::Vector3d> table_spot_;
   std::vector<Target> targets_;
   std::unique_ptr<ChildProcess> sim_, executor_;
   std::unique_ptr<comms::Participant> participant_;
@@ -220,10 +225,11 @@ class ExecutorOnSim : public ::testing::Test {
   std::unique_ptr<comms::Reader<comms::msg::JointState>> joints_;
   std::unique_ptr<comms::Reader<comms::msg::GripperState>> gripper_;
   std::unique_ptr<comms::Writer<comms::msg::GraspRequest>> grasp_writer_;
+  std::unique_ptr<comms::Writer<comms::msg::PlaceRequest>> place_writer_;
   std::unique_ptr<comms::Writer<comms::msg::Command>> command_writer_;
 };
 
-TEST_F(ExecutorOnSim, RejectsStopsAndGraspsAnObjectOfTheSimulatedScene) {
+TEST_F(ExecutorOnSim, RejectsStopsGraspsAndPlacesAnObjectOfTheSimulatedScene) {
   startProcesses();
   participant_ = std::make_unique<comms::Participant>(kDomain);
   const comms::TopicCatalog topics;
@@ -238,6 +244,8 @@ TEST_F(ExecutorOnSim, RejectsStopsAndGraspsAnObjectOfTheSimulatedScene) {
                                                                        comms::reliableQos());
   grasp_writer_ = std::make_unique<comms::Writer<comms::msg::GraspRequest>>(
       *participant_, topics.graspRequest(), comms::commandQos());
+  place_writer_ = std::make_unique<comms::Writer<comms::msg::PlaceRequest>>(
+      *participant_, topics.placeRequest(), comms::commandQos());
   command_writer_ =
       std::make_unique<comms::Writer<comms::msg::Command>>(*participant_, topics.command(), comms::commandQos());
 
@@ -352,6 +360,8 @@ TEST_F(ExecutorOnSim, RejectsStopsAndGraspsAnObjectOfTheSimulatedScene) {
   EXPECT_LT(static_cast<double>(still_there), 0.3 * static_cast<double>(object_pixels))
       << target->name << " still seen where it stood";
 
+  const std::string grasp_id = id;
+
   // 5. A grasp while holding: refused with a reason.
   id = std::to_string(next_id++);
   sendGrasp(id, *target, snapshotStamp(), Clock::now() + 60s);
@@ -359,6 +369,51 @@ TEST_F(ExecutorOnSim, RejectsStopsAndGraspsAnObjectOfTheSimulatedScene) {
   ASSERT_TRUE(busy.has_value());
   EXPECT_FALSE((*busy)->accepted_);
   EXPECT_EQ((*busy)->reject_code_, pats_msgs_msg_dds__Plan_Constants_REJECT_BUSY_);
+
+  // 6. Place it on a free spot of the table (tapped in the camera image), and let go.
+  ASSERT_TRUE(table_spot_.has_value());
+  ASSERT_TRUE(place_writer_->waitForReaders(1, 10s));
+  const Eigen::Vector3d spot_camera = camera_pose_.inverse() * *table_spot_;
+  const int tap_u = static_cast<int>(std::lround(intrinsics_.cx + intrinsics_.fx * spot_camera.x() / spot_camera.z()));
+  const int tap_v = static_cast<int>(std::lround(intrinsics_.cy + intrinsics_.fy * spot_camera.y() / spot_camera.z()));
+  id = std::to_string(next_id++);
+  {
+    comms::Message<comms::msg::PlaceRequest> r;
+    comms::setHeader(r->header_, Clock::now(), "");
+    comms::assignString(r->request_id_, id);
+    comms::assignString(r->grasp_request_id_, grasp_id);
+    r->expiry_ = comms::toTimeMsg(Clock::now() + 60s);
+    r->snapshot_stamp_ = snapshotStamp();
+    r->pixel_u_ = static_cast<std::uint32_t>(tap_u);
+    r->pixel_v_ = static_cast<std::uint32_t>(tap_v);
+    place_writer_->write(*r);
+  }
+  auto place = planFor(id);
+  ASSERT_TRUE(place.has_value());
+  ASSERT_TRUE((*place)->accepted_) << "place: " << comms::viewString((*place)->reason_);
+  EXPECT_EQ((*place)->kind_, pats_msgs_msg_dds__Plan_Constants_KIND_PLACE_);
+  sendCommand(id, pats_msgs_msg_dds__Command_Constants_ACTION_CONFIRM_);
+  auto placed = statusUntil(
+      [&](const comms::msg::ExecutorStatus& s) {
+        return comms::viewString(s.last_request_id_) == id && s.last_result_ != kResultNone;
+      },
+      std::chrono::duration_cast<std::chrono::seconds>(kExecutionTimeout));
+  ASSERT_TRUE(placed.has_value()) << "the place did not finish";
+  EXPECT_EQ((*placed)->last_result_, kResultSucceeded) << comms::viewString((*placed)->message_);
+  EXPECT_FALSE((*placed)->holding_);
+  EXPECT_EQ(comms::viewString((*placed)->phase_), comms::protocol::kDonePhase);
+  const auto released = gripper();
+  ASSERT_TRUE(released.has_value());
+  EXPECT_FALSE((*released)->grasped_);
+  // The simulator shows the object standing where the operator tapped: the surface under the
+  // tap is now well above the table top.
+  auto after = clouds_->take(5s);
+  ASSERT_TRUE(after.has_value());
+  const comms::OrganizedCloud now = comms::fromPointCloud2(**after);
+  const std::size_t at = static_cast<std::size_t>(tap_v) * now.width + static_cast<std::size_t>(tap_u);
+  const Eigen::Vector3d seen = camera_pose_ * Eigen::Vector3d(now.xyz[3 * at], now.xyz[3 * at + 1], now.xyz[3 * at + 2]);
+  EXPECT_TRUE(seen.allFinite());
+  EXPECT_GT(seen.z(), table_spot_->z() + 0.03) << target->name << " is not on the tapped spot";
 
   executor_.reset();
   sim_.reset();

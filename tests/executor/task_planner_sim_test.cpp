@@ -139,3 +139,49 @@ TEST(TaskPlannerPreshape, OpeningsAreRoundedUpAndTheModelsFingersFollowThem) {
 
 }  // namespace
 }  // namespace pats::executor
+
+namespace pats::executor {
+namespace {
+
+TEST(TaskPlannerOnSim, APlaceOnTheTableIsPlannedForTheGraspedObject) {
+  SimScene s = render("cabinet1");
+  TaskPlannerOptions options;
+  options.seed = 5;
+  TaskPlanner planner(panda(), options);
+  const char* name = "dark_cylinder";
+  const grasp::Mask mask = maskOf(s.labels, name);
+  const auto tap = testing::frontFacePixel(s.frame, mask.data, s.sim->object(name).base_from_object.translation());
+  ASSERT_TRUE(tap.has_value());
+  const auto grasped = planner.planGrasp(s.cloud, mask, {tap->u, tap->v}, s.baseFromCamera, s.start, s.start);
+  ASSERT_TRUE(grasped.ok()) << grasped.rejection().reason;
+  // The arm where the grasp leaves it (after the lift / withdrawal), the place on a free table spot.
+  const motion::Trajectory& last = !grasped->withdraw.positions.empty() ? grasped->withdraw : grasped->motion.liftTrajectory;
+  const Eigen::VectorXd holding = last.positions.back();
+  int planned = 0;
+  std::string reasons;
+  for (int attempt = 0; attempt < 4 && planned == 0; ++attempt) {
+    const auto spot = s.sim->freeTableSpot(0.08);
+    ASSERT_TRUE(spot.has_value());
+    const Eigen::Vector3d in_camera = s.baseFromCamera.inverse() * *spot;
+    const int u = static_cast<int>(std::lround(s.frame.info.intrinsics.cx + s.frame.info.intrinsics.fx * in_camera.x() / in_camera.z()));
+    const int v = static_cast<int>(std::lround(s.frame.info.intrinsics.cy + s.frame.info.intrinsics.fy * in_camera.y() / in_camera.z()));
+    const auto place = planner.planPlace(s.cloud, {u, v}, s.baseFromCamera, grasped->held, holding, s.start,
+                                         grasped->preshape);
+    if (!place.ok()) {
+      reasons += " | " + place.rejection().reason;
+      continue;
+    }
+    ++planned;
+    // Released above the tapped spot, lowered straight down, the hand opened as far as it was pre-shaped.
+    EXPECT_LT((place->releasePose.translation() - *spot).head<2>().norm(), 0.03);
+    EXPECT_GT(place->releasePose.translation().z(), spot->z());
+    EXPECT_LT(place->lowerDirection.z(), -0.9);
+    EXPECT_DOUBLE_EQ(place->releaseOpening, grasped->preshape);
+    EXPECT_LT((place->transit.positions.front() - holding).cwiseAbs().maxCoeff(), 1e-9);
+    EXPECT_FALSE(place->retreat.positions.empty());
+  }
+  EXPECT_EQ(planned, 1) << "no table spot could be planned:" << reasons;
+}
+
+}  // namespace
+}  // namespace pats::executor
