@@ -20,6 +20,7 @@
 #include "pats/ui/control_panel.hpp"
 #include "pats/ui/operator_actions.hpp"
 #include "pats/ui/scene_view.hpp"
+#include "pats/ui/status_strip.hpp"
 #include "pats/ui/theme.hpp"
 #include "scene_truth_file.hpp"
 
@@ -201,6 +202,34 @@ TEST_F(OperatorEndToEnd, SelectGraspConfirmPlaceDone) {
   for (const auto& t : c().tapLatencies())
     std::printf("tap -> highlight %.1f ms%s\n", t.milliseconds, t.segmented ? " (segmented)" : "");
   std::printf("longest GUI stall %.1f ms\n", app_->stalls().maxStallMs());
+}
+
+// A crashed child is reported in the status strip with a Restart button, and the button brings
+// it back: the executor is killed (SIGKILL), the strip names it, a tap on Restart starts a new
+// one and the link sees a live executor again.
+TEST_F(OperatorEndToEnd, CrashedExecutorIsReportedAndRestarted) {
+  ASSERT_TRUE(QTest::qWaitFor([&] { return app_->link().executorAlive(); }, kReadyMs));
+  ChildProcess* executor = app_->child("pats-executor");
+  ASSERT_NE(executor, nullptr);
+  const qint64 firstPid = executor->pid();
+  ::kill(static_cast<pid_t>(firstPid), SIGKILL);
+  ASSERT_TRUE(QTest::qWaitFor([&] { return !c().linkHealth().children.empty(); }, 10'000));
+  EXPECT_EQ(c().linkHealth().children.front().name, "pats-executor");
+  EXPECT_EQ(c().linkHealth().children.front().message, "crashed");
+  auto* restart = app_->window().statusStrip().findChild<QToolButton*>("restartButton");
+  ASSERT_NE(restart, nullptr);
+  ASSERT_TRUE(QTest::qWaitFor([&] { return restart->isVisible(); }, 2'000));
+  // The liveliness lease runs out: the strip says the link is lost.
+  ASSERT_TRUE(QTest::qWaitFor([&] { return !app_->link().executorAlive(); }, 15'000));
+  EXPECT_TRUE(QTest::qWaitFor(
+      [&] { return app_->window().statusStrip().executorText().contains("reconnecting"); }, 2'000));
+  QTest::mouseClick(restart, Qt::LeftButton);
+  EXPECT_TRUE(executor->running());
+  EXPECT_NE(executor->pid(), firstPid);
+  EXPECT_EQ(executor->unexpectedExits(), 1);
+  ASSERT_TRUE(QTest::qWaitFor([&] { return app_->link().executorAlive(); }, kReadyMs));
+  EXPECT_TRUE(QTest::qWaitFor([&] { return c().linkHealth().children.empty(); }, 2'000));
+  EXPECT_FALSE(restart->isVisible());
 }
 
 }  // namespace

@@ -103,8 +103,9 @@ void StatusStrip::refresh() {
     topics_->addWidget(chip);
     chip->show();  // a child added to a visible parent stays hidden until shown
   }
-  roundTrip_->setText(h.roundTripMs ? QString("RTT %1 ms").arg(*h.roundTripMs, 0, 'f', 1)
-                                    : QString("RTT –"));
+  roundTrip_->setText(h.roundTripMs ? QString("request→plan %1 ms").arg(*h.roundTripMs, 0, 'f', 0)
+                                    : QString("request→plan –"));
+  roundTrip_->setToolTip("Time from sending the last request to the robot's answer (includes planning)");
   roundTrip_->setStyleSheet(chipStyle("#232F3E", "#C9D4E0", "#33414F"));
   simBadge_->setVisible(h.simulatedRobot);
   if (!h.children.empty()) {

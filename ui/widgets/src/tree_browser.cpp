@@ -129,7 +129,10 @@ void TreeBrowser::rebuild() {
 
   std::vector<vision::NodeId> ladder = show ? selection->scaleLadder() : std::vector<vision::NodeId>{};
   const vision::NodeId active = show ? selection->activeNode() : vision::kNoNode;
-  for (auto* w : rowWidgets_) w->deleteLater();
+  for (auto* w : rowWidgets_) {
+    w->hide();  // at once: deleteLater waits for the event loop
+    w->deleteLater();
+  }
   rowWidgets_.clear();
   ladder_ = ladder;
   empty_->setVisible(ladder.empty());
