@@ -3,6 +3,7 @@
 #include <unistd.h>
 #include <CLI/CLI.hpp>
 
+#include <csignal>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -72,7 +73,12 @@ fs::path program(const std::string& given, const std::string& name) {
   return found;
 }
 
+void onStopSignal(int) { trial::requestTrialStop(); }
+
 int runTrial(const TrialArgs& a) {
+  // Ctrl-C / SIGTERM end the trial cleanly: the children are terminated, not orphaned.
+  std::signal(SIGINT, onStopSignal);
+  std::signal(SIGTERM, onStopSignal);
   const std::vector<std::string> scenes = a.all ? kScenes : std::vector<std::string>{a.scene};
   trial::TrialOptions options;
   options.objects = a.objects;

@@ -8,6 +8,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <csignal>
 #include <cstdio>
 #include <fstream>
 #include <memory>
@@ -32,6 +33,8 @@
 namespace pats::cli::trial {
 namespace {
 
+volatile std::sig_atomic_t g_stop_requested = 0;
+
 namespace fs = std::filesystem;
 using session::WorkflowState;
 using SteadyClock = std::chrono::steady_clock;
@@ -42,7 +45,7 @@ constexpr auto kFrameTimeout = std::chrono::seconds(30);
 constexpr auto kStopGrace = std::chrono::seconds(10);
 constexpr int kMinVisiblePixels = 50;  // fewer: the operator cannot see the object to tap it
 constexpr int kSelectionClicks = 10;   // the operator's patience while refining one selection
-constexpr int kPlaceTargets = 3;       // place taps tried when the robot rejects a target
+constexpr int kPlaceTargets = 6;       // place taps tried when the robot rejects a target
 // The operator's taps come at least this long after the frame they are made on: the robot's
 // cloud of that instant (large, so later than the colour image) must have reached the executor.
 constexpr auto kCloudLag = std::chrono::milliseconds(600);
@@ -182,6 +185,7 @@ class SceneRun {
   }
 
   void checkChildren() {
+    if (g_stop_requested != 0) throw std::runtime_error("interrupted");
     for (ChildProcess* child : {sim_.get(), executor_.get()}) {
       if (child != nullptr && !child->running()) {
         throw std::runtime_error(child->name() + " exited (status " +
@@ -339,6 +343,40 @@ class SceneRun {
     backToLive();
   }
 
+  static std::vector<cv::Point> graspCandidates(const TruthObject& object,
+                                                const session::Selection& selection, int number) {
+    std::vector<cv::Point> front_face;
+    if (object.front_face) {
+      const cv::Point f = *object.front_face;
+      int top = f.y;
+      int bottom = f.y;
+      while (top > 0 && object.mask(top - 1, f.x) != 0) --top;
+      while (bottom + 1 < object.mask.rows && object.mask(bottom + 1, f.x) != 0) ++bottom;
+      front_face = {f, cv::Point(f.x, f.y + (bottom - f.y) / 2),
+                    cv::Point(f.x, f.y - (f.y - top) / 2)};
+    }
+    std::vector<cv::Point> ordered;
+    if (number % 2 == 1) {
+      ordered = front_face;
+      ordered.push_back(object.interior);
+    } else {
+      ordered.push_back(object.interior);
+      ordered.insert(ordered.end(), front_face.rbegin(), front_face.rend());
+    }
+    std::vector<cv::Point> points;
+    for (const cv::Point& p : ordered) {
+      if (selection.contains(p.x, p.y) && object.mask(p) != 0 &&
+          std::find(points.begin(), points.end(), p) == points.end()) {
+        points.push_back(p);
+      }
+    }
+    if (points.empty()) {
+      const cv::Mat1b both = selection.mask() & object.mask;
+      if (cv::countNonZero(both) > 0) points.push_back(session::farthestInteriorPoint(both));
+    }
+    return points;
+  }
+
   TryRecord attempt(const std::string& name, int number) {
     const auto started = SteadyClock::now();
     TryRecord record;
@@ -375,6 +413,22 @@ class SceneRun {
     if (object == nullptr) {
       obs.workflow_error = "object not in the scene";
       return finish();
+    }
+    workflow_->update();
+    if (workflow_->state() == WorkflowState::kHolding && obs.before.held_object != name) {
+      // The robot believes it holds something this object's try cannot use (it slipped out,
+      // or another object): the operator puts "it" down first, which opens the hand.
+      const PlaceOutcome put_down = placeHeld(obs.before);
+      say(name + " try " + std::to_string(number) + ": the robot reports holding " +
+          obs.before.held_object.value_or("nothing") + "; put down " +
+          (put_down.error.empty() ? std::string("done") : "failed: " + put_down.error));
+      backToLive();
+      obs.before = requestTruth();
+      object = obs.before.find(name);
+      if (object == nullptr) {
+        obs.workflow_error = "object not in the scene";
+        return finish();
+      }
     }
     if (workflow_->state() != WorkflowState::kHolding) {
       if (obs.before.held_object == name) {
@@ -416,43 +470,50 @@ class SceneRun {
       record.selection_clicks = static_cast<int>(trace.actions.size());
       record.selection_iou = session::iou(selection->mask(), object->mask);
       selection_copy = std::make_unique<session::Selection>(*selection);
-      // The grasp point: the object's front face (a side grasp), else its interior.
-      for (const auto& candidate :
-           {object->front_face, std::optional<cv::Point>(object->interior)}) {
-        if (candidate && selection->contains(candidate->x, candidate->y)) {
-          grasp_pixel = candidate;
-          break;
-        }
-      }
-      if (!grasp_pixel) {
-        cv::Mat1b both = selection->mask() & object->mask;
-        if (cv::countNonZero(both) == 0) {
-          obs.workflow_error = "the selection misses the object";
-          return finish();
-        }
-        grasp_pixel = session::farthestInteriorPoint(both);
+      // Grasp points as an operator picks them: the object's front face (a side grasp), the
+      // same face lower and higher, its interior; another one when the robot rejects a point.
+      // The second try starts from the interior (a try that repeats the first one's taps would
+      // only repeat its rejection).
+      const std::vector<cv::Point> points = graspCandidates(*object, *selection, number);
+      if (points.empty()) {
+        obs.workflow_error = "the selection misses the object";
+        return finish();
       }
       say(name + " try " + std::to_string(number) + ": selection " +
           std::to_string(record.selection_clicks) + " click(s), IoU " +
-          std::to_string(record.selection_iou).substr(0, 4) + ", grasp at (" +
-          std::to_string(grasp_pixel->x) + ", " + std::to_string(grasp_pixel->y) + ")");
+          std::to_string(record.selection_iou).substr(0, 4));
       const auto since_frame = SteadyClock::now() - frame_taken;
       if (since_frame < kCloudLag) std::this_thread::sleep_for(kCloudLag - since_frame);
-      workflow_->chooseGraspPoint(grasp_pixel->x, grasp_pixel->y);
-      if (const auto r = workflow_->requestGrasp(); !r) {
-        obs.workflow_error = "grasp request refused: " + r.message;
+      std::string rejections;
+      bool proposed = false;
+      for (const cv::Point& point : points) {
+        grasp_pixel = point;
+        ++record.grasp_points;
+        workflow_->chooseGraspPoint(point.x, point.y);
+        if (const auto r = workflow_->requestGrasp(); !r) {
+          rejections += "grasp request refused: " + r.message + "; ";
+          continue;
+        }
+        const bool answered = pump(
+            [](WorkflowState s) {
+              return s == WorkflowState::kGraspProposalShown || s == WorkflowState::kGraspRejected;
+            },
+            options_.plan_timeout_s);
+        if (answered && workflow_->state() == WorkflowState::kGraspProposalShown) {
+          proposed = true;
+          break;
+        }
+        rejections += (answered ? "grasp at (" + std::to_string(point.x) + ", " +
+                                      std::to_string(point.y) + ") rejected: " + workflow_->reason()
+                                : std::string("no grasp proposal")) +
+                      "; ";
+      }
+      if (!proposed) {
+        obs.workflow_error = rejections.substr(0, rejections.size() - 2);
         return finish();
       }
-      const bool answered = pump(
-          [](WorkflowState s) {
-            return s == WorkflowState::kGraspProposalShown || s == WorkflowState::kGraspRejected;
-          },
-          options_.plan_timeout_s);
-      if (!answered || workflow_->state() != WorkflowState::kGraspProposalShown) {
-        obs.workflow_error =
-            answered ? "grasp rejected: " + workflow_->reason() : "no grasp proposal";
-        return finish();
-      }
+      say(name + " try " + std::to_string(number) + ": grasp at (" +
+          std::to_string(grasp_pixel->x) + ", " + std::to_string(grasp_pixel->y) + ") proposed");
       if (const auto r = workflow_->confirm(); !r) {
         obs.workflow_error = "grasp confirm refused: " + r.message;
         return finish();
@@ -471,8 +532,9 @@ class SceneRun {
       obs.after_grasp = requestTruth();
       say(name + " try " + std::to_string(number) + ": holding");
     } else if (obs.before.held_object != name) {
-      obs.workflow_error = "the hand holds " + obs.before.held_object.value_or("nothing") +
-                           " instead (a put-down failed)";
+      obs.workflow_error = "the robot reports holding, the hand holds " +
+                           obs.before.held_object.value_or("nothing") +
+                           " (the object slipped out or a put-down failed)";
       return finish();
     } else {
       obs.after_grasp = obs.before;  // still held from the previous try
@@ -507,6 +569,8 @@ class SceneRun {
 };
 
 }  // namespace
+
+void requestTrialStop() { g_stop_requested = 1; }
 
 std::vector<ObjectResult> runScene(const std::string& scene, const TrialOptions& options) {
   comms::useLoopbackConfigUnlessUserSet();

@@ -37,6 +37,10 @@ struct TrialOptions {
   std::function<void(const std::string&)> progress;  ///< one line per step (may be empty)
 };
 
+/// Asks a running runScene() to stop soon: it then throws, and its child programs are
+/// terminated on the way out. Async-signal-safe (a SIGINT / SIGTERM handler may call it).
+void requestTrialStop();
+
 /// Runs every (selected) object of `scene`. \throws std::runtime_error when a program cannot be
 /// started or dies, or the truth cannot be read (then the scene cannot be judged at all).
 std::vector<ObjectResult> runScene(const std::string& scene, const TrialOptions& options);

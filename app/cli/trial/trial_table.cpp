@@ -112,6 +112,7 @@ nlohmann::ordered_json toJson(const std::vector<ObjectResult>& results) {
       tj["disturbed"] = t.verdict.disturbed;
       tj["selection_clicks"] = t.selection_clicks;
       tj["selection_iou"] = t.selection_iou;
+      tj["grasp_points"] = t.grasp_points;
       tj["image"] = t.image;
       tj["seconds"] = t.seconds;
       tries.push_back(std::move(tj));

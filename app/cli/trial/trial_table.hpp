@@ -20,6 +20,7 @@ struct TryRecord {
   double seconds = 0.0;      ///< wall time of the try
   int selection_clicks = 0;  ///< operator clicks on the selection (tap + refinements)
   double selection_iou = 0.0;  ///< selection vs the truth mask when the grasp was requested
+  int grasp_points = 0;        ///< grasp points tapped (another one after each rejection)
 };
 
 struct ObjectResult {
