@@ -6,6 +6,8 @@
 #include <gtest/gtest.h>
 
 #include <QAbstractButton>
+#include <QApplication>
+#include <QWindow>
 #include <QTest>
 #include <QToolButton>
 
@@ -13,6 +15,7 @@
 
 #include "harness.hpp"
 #include "pats/ui/control_panel.hpp"
+#include "pats/ui/help_overlay.hpp"
 #include "pats/ui/operator_actions.hpp"
 #include "pats/ui/status_strip.hpp"
 #include "pats/ui/test/golden.hpp"
@@ -199,6 +202,38 @@ TEST_F(WidgetsGolden, LinkLost) {
   h_->window.update();
   EXPECT_TRUE(h_->window.statusStrip().executorText().contains("reconnecting"));
   EXPECT_TRUE(matchesGolden(h_->grab(), "operator_link_lost"));
+}
+
+// Every action has a keyboard shortcut, and the help overlay lists them: keys drive the same
+// workflow as the buttons (tool, scale, undo, STOP), F1 shows the overlay, a key closes it.
+TEST_F(WidgetsGolden, KeyboardShortcutsAndHelpOverlay) {
+  for (QAction* a : h_->window.actions().all())
+    EXPECT_FALSE(a->shortcut().isEmpty()) << a->text().toStdString();
+  selectA();
+  // No window manager under Xvfb: make the window the active one by hand (window shortcuts
+  // need it; STOP is an application-wide shortcut).
+  h_->window.windowHandle()->requestActivate();
+  ASSERT_TRUE(QTest::qWaitForWindowActive(&h_->window));
+  QWidget* focus = &h_->window;
+  QTest::keyClick(focus, Qt::Key_A);
+  EXPECT_EQ(h_->controller.tool(), Tool::kAdd);
+  QTest::keyClick(focus, Qt::Key_X);
+  EXPECT_EQ(h_->controller.tool(), Tool::kSubtract);
+  const auto* sel = h_->controller.workflow().selection();
+  const vision::NodeId before = sel->activeNode();
+  QTest::keyClick(focus, Qt::Key_PageUp);
+  EXPECT_NE(sel->activeNode(), before);
+  QTest::keyClick(focus, Qt::Key_Z, Qt::ControlModifier);
+  EXPECT_EQ(sel->activeNode(), before);
+  QTest::keyClick(focus, Qt::Key_F1);
+  test::settle(20);
+  EXPECT_TRUE(h_->window.helpOverlay().isVisible());
+  EXPECT_TRUE(matchesGolden(h_->grab(), "operator_help_overlay"));
+  QTest::keyClick(&h_->window.helpOverlay(), Qt::Key_Escape);
+  EXPECT_FALSE(h_->window.helpOverlay().isVisible());
+  QTest::keyClick(focus, Qt::Key_Space);  // STOP, from anywhere
+  EXPECT_EQ(h_->link.stops, 1);
+  EXPECT_EQ(h_->controller.state(), WorkflowState::kStopped);
 }
 
 }  // namespace

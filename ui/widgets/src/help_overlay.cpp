@@ -34,6 +34,22 @@ bool HelpOverlay::eventFilter(QObject* watched, QEvent* e) {
   return QWidget::eventFilter(watched, e);
 }
 
+bool HelpOverlay::event(QEvent* e) {
+  // While shown, a key closes the overlay instead of triggering its shortcut — except STOP.
+  if (e->type() == QEvent::ShortcutOverride && isVisible()) {
+    auto* k = static_cast<QKeyEvent*>(e);
+    const QKeySequence pressed(k->keyCombination());
+    bool isStop = false;
+    for (const QKeySequence& s : actions_.stop->shortcuts())
+      if (s.matches(pressed) == QKeySequence::ExactMatch) isStop = true;
+    if (!isStop) {
+      e->accept();
+      return true;
+    }
+  }
+  return QWidget::event(e);
+}
+
 void HelpOverlay::mousePressEvent(QMouseEvent*) { hide(); }
 
 void HelpOverlay::keyPressEvent(QKeyEvent*) { hide(); }

@@ -40,8 +40,7 @@ OperatorActions::OperatorActions(OperatorController& controller, QWidget& window
   select = make("select", "Select", "Tap selects the most salient segment", {Qt::Key_S});
   add = make("add", "Add", "Tap adds a part to the selection", {Qt::Key_A});
   subtract = make("subtract", "Subtract", "Tap removes a part from the selection", {Qt::Key_X});
-  graspPoint = make("grasp", "Grasp", "Tap the grasp point on the selection: the robot "
-                    "answers with a proposal", {Qt::Key_G});
+  graspPoint = make("grasp", "Grasp", "Tap the grasp point: the robot proposes a grasp", {Qt::Key_G});
   for (QAction* a : {select, add, subtract, graspPoint}) a->setCheckable(true);
   auto* tools = new QActionGroup(this);
   tools->setExclusive(true);
@@ -52,8 +51,8 @@ OperatorActions::OperatorActions(OperatorController& controller, QWidget& window
               {Qt::Key_PageDown, Qt::Key_Down});
   remove = make("delete", "Delete", "Remove the active segment",
                 {Qt::Key_Delete, Qt::Key_Backspace});
-  undo = make("undo", "Undo", "Undo", {QKeySequence::Undo});
-  redo = make("redo", "Redo", "Redo", {QKeySequence(Qt::CTRL | Qt::Key_Y),
+  undo = make("undo", "Undo", "Undo the last edit", {QKeySequence::Undo});
+  redo = make("redo", "Redo", "Redo the undone edit", {QKeySequence(Qt::CTRL | Qt::Key_Y),
                                        QKeySequence(Qt::CTRL | Qt::SHIFT | Qt::Key_Z)});
   reset = make("reset", "Reset", "Clear the selection (undoable)", {Qt::Key_R});
   confirm = make("confirm", "Confirm", "Execute the proposal shown",

@@ -19,6 +19,7 @@ class HelpOverlay : public QWidget {
   void toggle();
 
  protected:
+  bool event(QEvent* e) override;
   bool eventFilter(QObject* watched, QEvent* e) override;
   void paintEvent(QPaintEvent* e) override;
   void mousePressEvent(QMouseEvent* e) override;
