@@ -130,7 +130,9 @@ PlanOutcome<PlannedGrasp> TaskPlanner::planGrasp(const CameraCloud& cloud, const
   const motion::EnvironmentCloud env = environment(cloud, base_from_camera, start, &mask.data);
   const Eigen::Isometry3d grasp_in_base = base_from_camera * out.geometry.tcpPose;
   scene.setTargetIgnored(false);
-  scene.setEnvironmentCloud(env, grasp_in_base.translation());
+  motion::EnvironmentParams env_params;
+  env_params.targetContactRadius = options_.targetContactRadius;
+  scene.setEnvironmentCloud(env, grasp_in_base.translation(), env_params);
 
   motion::GraspMotionRequest request;
   request.start = start;

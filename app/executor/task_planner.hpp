@@ -51,6 +51,9 @@ struct TaskPlannerOptions {
   /// not to its full aperture, and the collision model's fingers stand at that opening (a
   /// fully open hand would touch neighbouring objects that the closing hand never reaches).
   double preshapeClearance = 0.02;
+  /// m, target-object points this close to the grasp point are no obstacle on the approach
+  /// (where the fingers touch it); the rest of the object is, until it is held.
+  double targetContactRadius = motion::EnvironmentParams{}.targetContactRadius;
   double aperture = 0.08;          ///< m, the hand's widest opening
   /// The finger joint whose position is half the opening (Panda: panda_finger_joint1; the other
   /// finger mimics it); empty for a robot without one (the model's own finger positions are used).

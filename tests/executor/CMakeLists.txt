@@ -29,6 +29,14 @@ if(TARGET pats_sim_app AND TARGET pats::sim)
       SOURCES executor_sim_test.cpp
       LIBS pats_executor_core pats::sim)
   add_dependencies(pats_executor_integration_tests pats_sim_app pats_executor_app)
+  # Planning figures on the simulator's three scenes: prints, asserts nothing.
+  add_executable(executor_sim_planning_bench executor_sim_planning_bench.cpp)
+  target_link_libraries(executor_sim_planning_bench PRIVATE pats_executor_core pats::sim)
+  target_compile_definitions(executor_sim_planning_bench PRIVATE PATS_SHARED_DATA_DIR="${PATS_SHARED_DATA_DIR}")
+  pats_warnings(executor_sim_planning_bench)
+  set_target_properties(executor_sim_planning_bench PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/tests)
+  add_test(NAME executor_sim_planning_bench COMMAND executor_sim_planning_bench)
+  set_tests_properties(executor_sim_planning_bench PROPERTIES LABELS bench TIMEOUT 600)
   target_include_directories(pats_executor_integration_tests PRIVATE ${PROJECT_SOURCE_DIR}/tests/comms)
   target_compile_definitions(pats_executor_integration_tests PRIVATE
       PATS_SIM_EXE="$<TARGET_FILE:pats_sim_app>"

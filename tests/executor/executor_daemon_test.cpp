@@ -237,6 +237,15 @@ TEST_F(ExecutorDaemon, TakesTheCameraPoseFromTfStaticAndAnswersBadInputWithReaso
     std::printf("request %s rejected: %s\n", e.id, std::string(comms::viewString((*plan)->reason_)).c_str());
   }
 
+  // Each rejection also ends in the status (after its Plan): wait for the last one, so that it
+  // cannot overwrite the cancel's answer in this keep-last-1 reader.
+  bool last_rejected = false;
+  const auto settle = std::chrono::steady_clock::now() + 10s;
+  while (!last_rejected && std::chrono::steady_clock::now() < settle) {
+    auto s = status_->take(200ms);
+    last_rejected = s && comms::viewString((*s)->last_request_id_) == "14";
+  }
+  ASSERT_TRUE(last_rejected);
   // A cancel of a request nobody knows: refused in the status, and the daemon is still there.
   comms::Message<comms::msg::Command> cancel;
   comms::setHeader(cancel->header_, Clock::now(), "");

@@ -11,7 +11,7 @@
 // and `--base-lateral` left of the point under the camera. Prints figures; asserts nothing.
 //
 // Usage: executor_planning_bench [--repeat N] [--base-forward M] [--base-lateral M] [--seed S]
-//                                [--preshape-clearance M] [--explain]
+//                                [--preshape-clearance M] [--contact-radius M] [--explain]
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
@@ -71,12 +71,14 @@ int main(int argc, char** argv) {
   std::uint32_t seed = 1;
   bool explain = false;
   double clearance = pats::executor::TaskPlannerOptions{}.preshapeClearance;
+  double contact = pats::executor::TaskPlannerOptions{}.targetContactRadius;
   for (int i = 1; i < argc; ++i) explain = explain || std::strcmp(argv[i], "--explain") == 0;
   for (int i = 1; i + 1 < argc; i += 2) {
     if (std::strcmp(argv[i], "--repeat") == 0) repeat = std::max(1, std::atoi(argv[i + 1]));
     else if (std::strcmp(argv[i], "--base-forward") == 0) forward = std::atof(argv[i + 1]);
     else if (std::strcmp(argv[i], "--base-lateral") == 0) lateral = std::atof(argv[i + 1]);
     else if (std::strcmp(argv[i], "--preshape-clearance") == 0) clearance = std::atof(argv[i + 1]);
+    else if (std::strcmp(argv[i], "--contact-radius") == 0) contact = std::atof(argv[i + 1]);
     else if (std::strcmp(argv[i], "--seed") == 0) seed = static_cast<std::uint32_t>(std::atoi(argv[i + 1]));
   }
   if (!fs::exists(kMosdDir)) {
@@ -87,6 +89,7 @@ int main(int argc, char** argv) {
   pats::executor::TaskPlannerOptions options;
   options.seed = seed;
   options.preshapeClearance = clearance;
+  options.targetContactRadius = contact;
   pats::executor::TaskPlanner planner(model, options);
   const pats::grasp::GraspPlanner geometry;
   const auto ready = model->namedStates().find("ready");

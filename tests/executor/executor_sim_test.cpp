@@ -272,6 +272,14 @@ TEST_F(ExecutorOnSim, RejectsStopsGraspsAndPlacesAnObjectOfTheSimulatedScene) {
   EXPECT_FALSE((*expired)->accepted_);
   EXPECT_EQ((*expired)->reject_code_, pats_msgs_msg_dds__Plan_Constants_REJECT_EXPIRED_);
   EXPECT_FALSE(comms::viewString((*expired)->reason_).empty());
+  // The request ends with a status naming it (the Plan comes first; wait for the status, or it
+  // could overwrite the next one in this keep-last-1 reader).
+  ASSERT_TRUE(statusUntil(
+                  [](const comms::msg::ExecutorStatus& s) {
+                    return comms::viewString(s.last_request_id_) == "1" && s.last_result_ == kResultRejected;
+                  },
+                  10s)
+                  .has_value());
   // A confirm of a request the executor does not know is refused.
   sendCommand("99", pats_msgs_msg_dds__Command_Constants_ACTION_CONFIRM_);
   auto unknown = statusUntil(
