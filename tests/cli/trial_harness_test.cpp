@@ -140,7 +140,7 @@ TEST(JudgeAttempt, EachFailedStepGivesItsReason) {
 
   o = goodAttempt();
   o.after_place = truth(2, {0.50, 0.57, -0.03}, false);  // lying on its side
-  EXPECT_EQ(judgeAttempt(o).reason, "fell over");
+  EXPECT_EQ(judgeAttempt(o).reason, "fell over, lies at (0.50, 0.57, -0.03)");
 
   o = goodAttempt();
   o.after_place = truth(2, {0.50, 0.70, -0.01});  // 12 cm beside the target

@@ -12,6 +12,12 @@ std::string metres(double value) {
   return text;
 }
 
+std::string where(const Vec3& p) {
+  char text[64];
+  std::snprintf(text, sizeof text, "(%.2f, %.2f, %.2f)", p[0], p[1], p[2]);
+  return text;
+}
+
 double horizontal(const Vec3& a, const Vec3& b) { return std::hypot(a[0] - b[0], a[1] - b[1]); }
 
 }  // namespace
@@ -62,10 +68,10 @@ Verdict judgeAttempt(const AttemptObservation& o, const JudgeTolerances& tol) {
     v.target_error_m = horizontal(end->position, *o.target);
     v.at_target = *v.target_error_m <= tol.target_radius_m;
   }
-  if (!v.upright) return fail("fell over");
+  if (!v.upright) return fail("fell over, lies at " + where(end->position));
   if (!v.on_table) {
-    return fail("not on the table (bottom " + metres(bottom - o.after_place->table_height) +
-                " from its top)");
+    return fail("not on the table (at " + where(end->position) + ", bottom " +
+                metres(bottom - o.after_place->table_height) + " from its top)");
   }
   if (!o.target) return fail("no place target");
   if (!v.at_target) return fail(metres(*v.target_error_m) + " from the target");

@@ -49,6 +49,7 @@ constexpr int kPlaceTargets = 6;       // place taps tried when the robot reject
 // The operator's taps come at least this long after the frame they are made on: the robot's
 // cloud of that instant (large, so later than the colour image) must have reached the executor.
 constexpr auto kCloudLag = std::chrono::milliseconds(600);
+constexpr double kStatusWait = 2.0;  // s for the robot's status after a STOP
 // A request stays valid this long: the operator waits for a slow planner on a loaded machine.
 constexpr session::TimeNs kRequestTimeToLive = 60'000'000'000;
 
@@ -334,13 +335,36 @@ class SceneRun {
 
   // After an object's last try the hand may still hold it: put it down anywhere (not judged)
   // so the next object starts with an empty hand.
+  // The workflow holds: when the simulator finds the hand empty (the object slipped out), the
+  // operator presses STOP and dismisses — the executor then reads the gripper again; when it
+  // holds an object, the operator puts it down on the table (not judged).
+  void clearHand(const SceneTruthFile& truth, const std::string& who) {
+    if (!truth.held_object) {
+      workflow_->stop();
+      pump([](WorkflowState) { return false; }, kStatusWait);
+      backToLive();
+      say(who + ": the robot reported holding, the hand was empty: STOP, now " +
+          session::toString(workflow_->state()));
+      if (workflow_->state() == WorkflowState::kLive) return;
+    }
+    const PlaceOutcome put_down = placeHeld(truth);
+    say(who + ": put down what the hand holds: " +
+        (put_down.error.empty() ? std::string("done") : "failed: " + put_down.error));
+    backToLive();
+    workflow_->update();
+    if (workflow_->state() == WorkflowState::kHolding) {
+      workflow_->stop();
+      pump([](WorkflowState) { return false; }, kStatusWait);
+      backToLive();
+    }
+  }
+
+  // After an object's last try the hand may still hold it: clear it so the next object starts
+  // with an empty hand.
   void releaseLeftover(const std::string& name) {
     workflow_->update();
     if (workflow_->state() != WorkflowState::kHolding) return;
-    const PlaceOutcome place = placeHeld(requestTruth());
-    say(name + ": still held after its last try; put down " +
-        (place.error.empty() ? std::string("on the table") : "failed: " + place.error));
-    backToLive();
+    clearHand(requestTruth(), name + " (after its last try)");
   }
 
   static std::vector<cv::Point> graspCandidates(const TruthObject& object,
@@ -416,13 +440,9 @@ class SceneRun {
     }
     workflow_->update();
     if (workflow_->state() == WorkflowState::kHolding && obs.before.held_object != name) {
-      // The robot believes it holds something this object's try cannot use (it slipped out,
-      // or another object): the operator puts "it" down first, which opens the hand.
-      const PlaceOutcome put_down = placeHeld(obs.before);
-      say(name + " try " + std::to_string(number) + ": the robot reports holding " +
-          obs.before.held_object.value_or("nothing") + "; put down " +
-          (put_down.error.empty() ? std::string("done") : "failed: " + put_down.error));
-      backToLive();
+      // The robot believes it holds something this object's try cannot use: the operator
+      // clears that first (STOP when the hand is empty, else a put-down).
+      clearHand(obs.before, name + " try " + std::to_string(number));
       obs.before = requestTruth();
       object = obs.before.find(name);
       if (object == nullptr) {
