@@ -25,6 +25,7 @@ constexpr int kTickMs = 50;
 constexpr long kMinVisiblePixels = 400;
 constexpr double kPlaceToleranceM = 0.06;
 constexpr int kMaxRefinements = 8;
+constexpr int kMaxPicks = 3;  ///< executions tried before the demo gives up
 }  // namespace
 
 DemoScript::DemoScript(OperatorApp& app, DemoOptions options, QObject* parent)
@@ -227,8 +228,16 @@ void DemoScript::tick() {
         screenshot("05_holding");
         go(Step::kPlaceTap, "holding the object");
       } else if (s == WorkflowState::kFailed || s == WorkflowState::kStopped) {
-        fail("the pick ended " + QString(session::toString(s)) + ": " +
-             QString::fromStdString(c.workflow().reason()));
+        const QString why = QString(session::toString(s)) + ": " +
+                            QString::fromStdString(c.workflow().reason());
+        screenshot(QString("05_pick_failed_%1").arg(++failedPicks_));
+        c.back();  // dismiss → live (or holding, if the robot says it holds something)
+        if (failedPicks_ >= kMaxPicks || c.state() != WorkflowState::kLive || !nextObject()) {
+          fail("the pick ended " + why);
+          return;
+        }
+        shotExecuting_ = false;
+        go(Step::kSelect, "the pick ended " + why + "; trying " + QString::fromStdString(pickedName_));
       } else if (timedOut(options_.motionTimeoutS)) {
         fail("the pick did not finish");
       }

@@ -72,6 +72,7 @@ class DemoScript : public QObject {
   cv::Point pickPixel_;
   long truthSequenceAsked_ = -1;
   bool shotExecuting_ = false, shotPlacing_ = false;
+  int failedPicks_ = 0;
   bool ok_ = false;
   QString failure_;
   std::vector<QString> shots_;

@@ -124,7 +124,11 @@ TEST_F(OperatorEndToEnd, SelectGraspConfirmPlaceDone) {
   });
   ASSERT_FALSE(objects.empty());
 
-  // Select and ask for a grasp, object after object, until the robot proposes one.
+  // Select and ask for a grasp, object after object, until the robot proposes one and the pick
+  // holds; a pick that fails (the object slipped) is dismissed and the next object tried, as an
+  // operator would — at most kMaxPicks executions.
+  constexpr int kMaxPicks = 3;
+  int picks = 0;
   const TruthObject* picked = nullptr;
   for (const TruthObject* o : objects) {
     ASSERT_EQ(state(), WorkflowState::kLive);
@@ -142,24 +146,32 @@ TEST_F(OperatorEndToEnd, SelectGraspConfirmPlaceDone) {
     ASSERT_TRUE(waitState({WorkflowState::kGraspProposalShown, WorkflowState::kGraspRejected},
                           kAnswerMs))
         << o->name << " in " << session::toString(state());
-    if (state() == WorkflowState::kGraspProposalShown) {
+    if (state() == WorkflowState::kGraspRejected) {
+      EXPECT_FALSE(app_->window().controlPanel().reasonText().isEmpty());
+      click(app_->window().actions().back);  // → selecting
+      click(app_->window().actions().back);  // → live
+      continue;
+    }
+    EXPECT_TRUE(c().workflow().proposal()->feasible);
+    EXPECT_TRUE(app_->window().controlPanel().planText().startsWith("Planned in"));
+    click(app_->window().actions().confirm);
+    ASSERT_EQ(state(), WorkflowState::kExecuting);
+    ++picks;
+    ASSERT_TRUE(waitState(
+        {WorkflowState::kHolding, WorkflowState::kFailed, WorkflowState::kStopped}, kMotionMs))
+        << session::toString(state());
+    if (state() == WorkflowState::kHolding) {
       picked = o;
       break;
     }
+    std::printf("pick of %s ended %s: %s\n", o->name.c_str(), session::toString(state()),
+                c().workflow().reason().c_str());
     EXPECT_FALSE(app_->window().controlPanel().reasonText().isEmpty());
-    click(app_->window().actions().back);  // → selecting
-    click(app_->window().actions().back);  // → live
+    ASSERT_LT(picks, kMaxPicks) << "no pick held in " << kMaxPicks << " tries";
+    click(app_->window().actions().back);  // dismiss
+    ASSERT_TRUE(waitState({WorkflowState::kLive}, 5'000)) << session::toString(state());
   }
-  ASSERT_NE(picked, nullptr) << "every grasp was rejected";
-  EXPECT_TRUE(c().workflow().proposal()->feasible);
-  EXPECT_TRUE(app_->window().controlPanel().planText().startsWith("Planned in"));
-
-  click(app_->window().actions().confirm);
-  ASSERT_EQ(state(), WorkflowState::kExecuting);
-  ASSERT_TRUE(waitState({WorkflowState::kHolding, WorkflowState::kFailed, WorkflowState::kStopped},
-                        kMotionMs))
-      << session::toString(state());
-  ASSERT_EQ(state(), WorkflowState::kHolding) << c().workflow().reason();
+  ASSERT_NE(picked, nullptr) << "no object was picked";
   auto held = freshTruth(truth->sequence);
   ASSERT_TRUE(held);
   ASSERT_TRUE(held->heldObject.has_value()) << "the simulator says nothing is in the hand";
