@@ -50,6 +50,7 @@ constexpr int kPlaceTargets = 6;       // place taps tried when the robot reject
 // cloud of that instant (large, so later than the colour image) must have reached the executor.
 constexpr auto kCloudLag = std::chrono::milliseconds(600);
 constexpr double kStatusWait = 2.0;  // s for the robot's status after a STOP
+constexpr int kShelfInsetPx = 3;     // put-down tap above the lowest pixel of the object's mask
 // A request stays valid this long: the operator waits for a slow planner on a loaded machine.
 constexpr session::TimeNs kRequestTimeToLive = 60'000'000'000;
 
@@ -156,6 +157,13 @@ class SceneRun {
     // The first truth comes with the first camera frame: the simulator is up.
     initial_ = requestTruth(wall(options_.start_timeout_s));
     // The executor plans with the same seed (0 would mean "not deterministic").
+    startExecutor();
+    say("pats-executor ready");
+  }
+
+  // The executor plans with the same seed as the scene (0 would mean "not deterministic").
+  void startExecutor() {
+    const std::string domain = std::to_string(options_.domain);
     executor_ = std::make_unique<ChildProcess>(
         "pats-executor",
         std::vector<std::string>{options_.executor_exe.string(), "--domain", domain, "--loopback",
@@ -174,7 +182,6 @@ class SceneRun {
       checkChildren();
       std::this_thread::sleep_for(kPoll);
     }
-    say("pats-executor ready");
   }
 
   void stop() {
@@ -284,15 +291,20 @@ class SceneRun {
 
   // Places the held object on a free spot of `truth`, tapping another spot when the robot
   // rejects one (up to kPlaceTargets).
-  PlaceOutcome placeHeld(const SceneTruthFile& truth) {
+  // `extra`: further targets tried after the table's spots (a put-down's "where it came from").
+  PlaceOutcome placeHeld(const SceneTruthFile& truth, int max_targets = kPlaceTargets,
+                         const std::vector<TruthSpot>& extra = {}) {
     PlaceOutcome out;
     std::string rejections;
-    const auto spots = reachableFirst(truth.free_spots);
+    auto spots = reachableFirst(truth.free_spots);
+    if (static_cast<int>(spots.size()) > max_targets)
+      spots.resize(static_cast<std::size_t>(max_targets));
+    spots.insert(spots.end(), extra.begin(), extra.end());
     if (spots.empty()) {
       out.error = "no free spot on the table";
       return out;
     }
-    for (int k = 0; k < kPlaceTargets && k < static_cast<int>(spots.size()); ++k) {
+    for (int k = 0; k < static_cast<int>(spots.size()); ++k) {
       const TruthSpot& spot = spots[static_cast<std::size_t>(k)];
       const comms::ColorFrame live = freshFrame();
       std::this_thread::sleep_for(kCloudLag);
@@ -340,14 +352,34 @@ class SceneRun {
   // holds an object, the operator puts it down on the table (not judged).
   void clearHand(const SceneTruthFile& truth, const std::string& who) {
     if (!truth.held_object) {
+      // pats-executor keeps its "holding" after a STOP while idle (it re-reads the gripper only
+      // for a request it stops), so a robot whose object slipped out refuses every grasp; the
+      // operator restarts the executor daemon, which starts from the gripper's real state.
       workflow_->stop();
       pump([](WorkflowState) { return false; }, kStatusWait);
       backToLive();
-      say(who + ": the robot reported holding, the hand was empty: STOP, now " +
+      executor_->terminate(kStopGrace);
+      startExecutor();
+      workflow_->stop();  // the new executor's status (not holding) decides the dismiss
+      pump([](WorkflowState) { return false; }, kStatusWait);
+      backToLive();
+      ++executor_restarts_;
+      notes_.push_back("pats-executor restarted (it kept holding an object that had slipped out)");
+      say(who +
+          ": the robot reported holding, the hand was empty: STOP and executor restart, now " +
           session::toString(workflow_->state()));
       if (workflow_->state() == WorkflowState::kLive) return;
     }
-    const PlaceOutcome put_down = placeHeld(truth);
+    // Every table spot, then back where the object stood: the shelf just behind the lowest
+    // pixel of its first seen mask (the shelf is visible there once the object is gone).
+    std::vector<TruthSpot> back;
+    if (const TruthObject* was = truth.held_object ? initial_.find(*truth.held_object) : nullptr) {
+      const int u = was->interior.x;
+      int v = was->interior.y;
+      while (v + 1 < was->mask.rows && was->mask(v + 1, u) != 0) ++v;
+      back.push_back(TruthSpot{cv::Point(u, std::max(0, v - kShelfInsetPx)), was->position, 0.0});
+    }
+    const PlaceOutcome put_down = placeHeld(truth, static_cast<int>(truth.free_spots.size()), back);
     say(who + ": put down what the hand holds: " +
         (put_down.error.empty() ? std::string("done") : "failed: " + put_down.error));
     backToLive();
@@ -413,6 +445,8 @@ class SceneRun {
     std::unique_ptr<session::Selection> selection_copy;
     const auto finish = [&] {
       record.verdict = judgeAttempt(obs, options_.tolerances);
+      record.verdict.disturbed.insert(record.verdict.disturbed.end(), notes_.begin(), notes_.end());
+      notes_.clear();
       record.seconds = std::chrono::duration<double>(SteadyClock::now() - started).count();
       record.image = scene_ + "/" + name + "_try" + std::to_string(number) + ".png";
       std::string caption = scene_ + " / " + name + " / try " + std::to_string(number) + ": " +
@@ -576,6 +610,8 @@ class SceneRun {
   fs::path dir_;
   fs::path truth_path_;
   std::uint64_t next_truth_ = 0;
+  int executor_restarts_ = 0;
+  std::vector<std::string> notes_;  ///< added to the next try's notes
   SceneTruthFile initial_;
   comms::Clock::time_point truth_written_{};
   session::SystemClock clock_;
