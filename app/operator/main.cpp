@@ -16,6 +16,7 @@
 
 #include "demo_script.hpp"
 #include "operator_app.hpp"
+#include "pats/ui/scene_view.hpp"
 #include "pats/ui/theme.hpp"
 #ifdef PATS_UI_HAS_CLOUD
 #include "pats/ui/cloud_view.hpp"
@@ -52,6 +53,14 @@ void printFigures(pats::operator_app::OperatorApp& app) {
   std::printf("figure: longest GUI event-loop stall during the pick-and-place: %.1f ms wall, "
               "longest GUI-thread busy stretch %.1f ms CPU (screenshots excluded)\n",
               app.stalls().maxStallMs(), app.stalls().maxBusyMs());
+  const auto& paint = app.window().sceneView().paintStats();
+  std::printf("figure: scene view paints: %ld, mean %.1f ms, max %.1f ms (GUI thread)\n",
+              paint.paints, paint.paints > 0 ? paint.totalMs / static_cast<double>(paint.paints) : 0.0,
+              paint.maxMs);
+#ifdef PATS_UI_HAS_CLOUD
+  if (const auto* cloud = app.window().cloudView())
+    std::printf("figure: 3D view last frame %.1f ms\n", cloud->lastFrameMs());
+#endif
   auto stalls = app.stalls().longStalls();
   std::printf("figure: stalls > %.0f ms: %zu%s; the longest", pats::operator_app::StallMonitor::kReportMs,
               stalls.size(), stalls.size() >= pats::operator_app::StallMonitor::kMaxReports ? "+" : "");

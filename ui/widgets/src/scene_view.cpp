@@ -355,6 +355,8 @@ void SceneView::leaveEvent(QEvent* e) {
 // --- painting ---
 
 void SceneView::paintEvent(QPaintEvent*) {
+  QElapsedTimer timer;
+  timer.start();
   const std::uint64_t revision = controller_.revision();
   refreshImage();
   refreshOverlay();
@@ -387,6 +389,10 @@ void SceneView::paintEvent(QPaintEvent*) {
   paintBadges(p);
   paintHint(p);
   controller_.notePainted(revision);
+  const double ms = static_cast<double>(timer.nsecsElapsed()) * 1e-6;
+  ++paintStats_.paints;
+  paintStats_.totalMs += ms;
+  paintStats_.maxMs = std::max(paintStats_.maxMs, ms);
 }
 
 void SceneView::paintSelection(QPainter& p, const QTransform& t) {

@@ -24,6 +24,15 @@ QString ageText(double s) {
   return QString("%1 min").arg(static_cast<int>(s / 60));
 }
 
+/// Re-polishing a widget parses its style sheet: done only when the sheet really changes (the
+/// strip refreshes four times a second).
+void applySheet(QLabel* label, const QString& sheet) {
+  if (label->styleSheet() != sheet) label->setStyleSheet(sheet);
+}
+void applyText(QLabel* label, const QString& text) {
+  if (label->text() != text) label->setText(text);
+}
+
 }  // namespace
 
 StatusStrip::StatusStrip(OperatorController& controller, QWidget* parent)
@@ -73,9 +82,9 @@ void StatusStrip::refresh() {
   const LinkHealth& h = controller_.linkHealth();
   const auto& status = controller_.workflow().robotStatus();
   if (!h.executorAlive) {
-    executor_->setText(h.everConnected ? "EXECUTOR · reconnecting…" : "EXECUTOR · connecting…");
-    executor_->setStyleSheet(chipStyle("#4A3A12", "#F5B83D", "#F5B83D"));
-    message_->setText(h.everConnected ? "robot silent" : "waiting for the executor");
+    applyText(executor_, h.everConnected ? "EXECUTOR · reconnecting…" : "EXECUTOR · connecting…");
+    applySheet(executor_, chipStyle("#4A3A12", "#F5B83D", "#F5B83D"));
+    applyText(message_, h.everConnected ? "robot silent" : "waiting for the executor");
     message_->setToolTip(h.everConnected
                              ? "No status from the robot: commands wait until it is back"
                              : "Waiting for the robot's executor to answer");
@@ -83,34 +92,40 @@ void StatusStrip::refresh() {
     const QString phase = status ? QString::fromLatin1(session::toString(status->phase)) : "idle";
     QString text = "EXECUTOR · " + phase.toUpper();
     if (status && status->holding) text += " · HOLDING";
-    executor_->setText(text);
-    executor_->setStyleSheet(chipStyle("#1F3A2B", "#3FD07A", "#2E7D4F"));
-    message_->setText(status ? QString::fromStdString(status->message) : QString());
+    applyText(executor_, text);
+    applySheet(executor_, chipStyle("#1F3A2B", "#3FD07A", "#2E7D4F"));
+    applyText(message_, status ? QString::fromStdString(status->message) : QString());
   }
-  // Topic chips: recreated (a handful).
-  while (QLayoutItem* item = topics_->takeAt(0)) {
-    delete item->widget();
-    delete item;
+  // Topic chips: one per topic, kept; text and style change in place.
+  while (chips_.size() > h.topics.size()) {
+    delete chips_.back();
+    chips_.pop_back();
   }
-  for (const auto& t : h.topics) {
-    auto* chip = new QLabel(QString("%1 %2 Hz · %3")
-                                .arg(QString::fromStdString(t.name))
-                                .arg(t.rateHz, 0, 'f', t.rateHz < 10 ? 1 : 0)
-                                .arg(ageText(t.ageSeconds)));
-    chip->setStyleSheet(t.stale ? chipStyle("#161C24", "#4E5A68", "#232C37")
-                                : chipStyle("#232F3E", "#C9D4E0", "#33414F"));
-    chip->setToolTip(t.stale ? "stale: no recent data on this topic" : "receiving");
+  while (chips_.size() < h.topics.size()) {
+    auto* chip = new QLabel;
     topics_->addWidget(chip);
     chip->show();  // a child added to a visible parent stays hidden until shown
+    chips_.push_back(chip);
   }
-  roundTrip_->setText(h.roundTripMs ? QString("request→plan %1 ms").arg(*h.roundTripMs, 0, 'f', 0)
+  for (std::size_t i = 0; i < h.topics.size(); ++i) {
+    const auto& t = h.topics[i];
+    QLabel* chip = chips_[i];
+    applyText(chip, QString("%1 %2 Hz · %3")
+                      .arg(QString::fromStdString(t.name))
+                      .arg(t.rateHz, 0, 'f', t.rateHz < 10 ? 1 : 0)
+                      .arg(ageText(t.ageSeconds)));
+    applySheet(chip, t.stale ? chipStyle("#161C24", "#4E5A68", "#232C37")
+                           : chipStyle("#232F3E", "#C9D4E0", "#33414F"));
+    chip->setToolTip(t.stale ? "stale: no recent data on this topic" : "receiving");
+  }
+  applyText(roundTrip_, h.roundTripMs ? QString("request→plan %1 ms").arg(*h.roundTripMs, 0, 'f', 0)
                                     : QString("request→plan –"));
   roundTrip_->setToolTip("Time from sending the last request to the robot's answer (includes planning)");
-  roundTrip_->setStyleSheet(chipStyle("#232F3E", "#C9D4E0", "#33414F"));
+  applySheet(roundTrip_, chipStyle("#232F3E", "#C9D4E0", "#33414F"));
   simBadge_->setVisible(h.simulatedRobot);
   if (!h.children.empty()) {
     const auto& c = h.children.front();
-    problem_->setText(QString::fromStdString(c.name + " " + c.message));
+    applyText(problem_, QString::fromStdString(c.name + " " + c.message));
     restartName_ = QString::fromStdString(c.name);
     problem_->show();
     restart_->show();

@@ -44,6 +44,14 @@ class SceneView : public QWidget {
   /// Size of the shown image (pixels); empty before the first frame.
   QSize imageSize() const { return shown_.size(); }
 
+  /// Time spent in paintEvent (GUI thread), for the figures.
+  struct PaintStats {
+    long paints = 0;
+    double totalMs = 0, maxMs = 0;
+  };
+  const PaintStats& paintStats() const { return paintStats_; }
+  void resetPaintStats() { paintStats_ = {}; }
+
   QSize sizeHint() const override { return {720, 540}; }
   QSize minimumSizeHint() const override { return {320, 240}; }
 
@@ -96,6 +104,7 @@ class SceneView : public QWidget {
   bool gestureActive_ = false;
   QPointF pressPos_, lastPos_;
   QTimer holdTimer_;
+  PaintStats paintStats_;
 };
 
 }  // namespace pats::ui

@@ -6,6 +6,7 @@
 /// button. GUI thread only.
 
 #include <QFrame>
+#include <vector>
 #include <QString>
 
 class QHBoxLayout;
@@ -36,6 +37,7 @@ class StatusStrip : public QFrame {
   QLabel* executor_ = nullptr;
   QLabel* message_ = nullptr;
   QHBoxLayout* topics_ = nullptr;
+  std::vector<QLabel*> chips_;
   QLabel* roundTrip_ = nullptr;
   QLabel* simBadge_ = nullptr;
   QLabel* problem_ = nullptr;
