@@ -204,6 +204,28 @@ TEST_F(WidgetsGolden, LinkLost) {
   EXPECT_TRUE(matchesGolden(h_->grab(), "operator_link_lost"));
 }
 
+// Hover (mouse) previews what a tap would select — dashed outline and a label — without changing
+// the selection; press-and-hold does the same for touch.
+TEST_F(WidgetsGolden, HoverPreview) {
+  selectA();
+  const auto* sel = h_->controller.workflow().selection();
+  const std::uint64_t revision = sel->revision();
+  h_->window.actions().add->trigger();
+  const cv::Rect boxB = cv::boundingRect(scene_->labelled.objectMask(objectB()));
+  const cv::Point over(boxB.x + boxB.width / 2, boxB.y + boxB.height / 6);
+  SceneView& view = h_->window.sceneView();
+  QTest::mouseMove(&view, view.widgetPointOf(over).toPoint());
+  test::settle(30);
+  EXPECT_EQ(sel->revision(), revision) << "a hover must not edit";
+  EXPECT_TRUE(matchesGolden(h_->grab(), "operator_hover_preview"));
+  // Press and hold, then release without moving: the preview goes, the tap adds.
+  QTest::mousePress(&view, Qt::LeftButton, Qt::NoModifier, view.widgetPointOf(over).toPoint());
+  test::settle(600);
+  QTest::mouseRelease(&view, Qt::LeftButton, Qt::NoModifier, view.widgetPointOf(over).toPoint());
+  test::settle(20);
+  EXPECT_EQ(sel->parts().size(), 2u);
+}
+
 // Every action has a keyboard shortcut, and the help overlay lists them: keys drive the same
 // workflow as the buttons (tool, scale, undo, STOP), F1 shows the overlay, a key closes it.
 TEST_F(WidgetsGolden, KeyboardShortcutsAndHelpOverlay) {
