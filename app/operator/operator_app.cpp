@@ -5,7 +5,9 @@
 #include <cmath>
 #include <cstdio>
 #include <stdexcept>
+#include <chrono>
 #include <ctime>
+#include <thread>
 #include <unistd.h>
 
 #include "child_process.hpp"
@@ -22,6 +24,8 @@ constexpr int kStallTickMs = 5;
 /// Private domains of the embedded default: 100 … 199 by process id, away from the usual 0.
 constexpr int kPrivateDomainBase = 100;
 constexpr int kPrivateDomainCount = 100;
+constexpr int kDomainProbes = 8;
+constexpr int kDomainProbeMs = 300;
 
 /// Short labels of OperatorFeeds::health(), in its order.
 const char* const kTopicLabels[] = {"camera", "info", "joints", "cloud", "status"};
@@ -32,6 +36,21 @@ QString programIn(const QString& dir, const char* name) {
     throw std::runtime_error(std::string(name) + " not found at " + path.toStdString() +
                              " (build it, or give --bin-dir)");
   return path;
+}
+
+/// True when something already publishes pats' camera or status topics on `domain` (another
+/// station's embedded robot on this host): listened to for `ms`.
+bool domainInUse(int domain, const std::string& robotNamespace, int ms) {
+  const comms::Participant participant(domain);
+  const comms::TopicCatalog topics(robotNamespace);
+  const comms::OperatorFeeds probe(participant, topics);
+  const auto until = std::chrono::steady_clock::now() + std::chrono::milliseconds(ms);
+  while (std::chrono::steady_clock::now() < until) {
+    for (const auto& t : probe.health())
+      if (t.samples > 0) return true;
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  }
+  return false;
 }
 
 }  // namespace
@@ -89,8 +108,20 @@ OperatorApp::OperatorApp(AppOptions options, QObject* parent)
   const bool embedded = !options_.joinRobot;
   if (embedded) {
     comms::useLoopbackConfigUnlessUserSet();  // children inherit it
-    domain_ = options_.domain ? comms::resolveDomainId(options_.domain)
-                              : kPrivateDomainBase + static_cast<int>(getpid() % kPrivateDomainCount);
+    if (options_.domain) {
+      domain_ = comms::resolveDomainId(options_.domain);
+    } else {
+      // A private domain: by process id, skipping one where another embedded robot already
+      // publishes (several stations or test runs on one host). Probed before the window shows.
+      const int first = static_cast<int>(getpid() % kPrivateDomainCount);
+      domain_ = -1;
+      for (int i = 0; i < kDomainProbes && domain_ < 0; ++i) {
+        const int d = kPrivateDomainBase + (first + i * 7) % kPrivateDomainCount;
+        if (!domainInUse(d, options_.robotNamespace, kDomainProbeMs)) domain_ = d;
+        else std::printf("pats-operator: DDS domain %d is in use, trying another\n", d);
+      }
+      if (domain_ < 0) throw std::runtime_error("no free private DDS domain found");
+    }
   } else {
     domain_ = comms::resolveDomainId(options_.domain);
   }

@@ -16,6 +16,7 @@
 #include <unistd.h>
 
 #include "child_process.hpp"
+#include "pats/comms/dds_environment.hpp"
 #include "operator_app.hpp"
 #include "pats/ui/control_panel.hpp"
 #include "pats/ui/operator_actions.hpp"
@@ -242,6 +243,32 @@ TEST_F(OperatorEndToEnd, CrashedExecutorIsReportedAndRestarted) {
   ASSERT_TRUE(QTest::qWaitFor([&] { return app_->link().executorAlive(); }, kReadyMs));
   EXPECT_TRUE(QTest::qWaitFor([&] { return c().linkHealth().children.empty(); }, 2'000));
   EXPECT_FALSE(restart->isVisible());
+}
+
+// The private domain is chosen by process id; when another embedded robot already publishes
+// there (a second station or test run on this host), the app takes another one.
+TEST(OperatorDomain, SkipsADomainAnotherRobotUses) {
+  comms::useLoopbackConfigUnlessUserSet();
+  const int first = 100 + static_cast<int>(getpid() % 100);
+  ChildProcess other("other pats-sim", QString(PATS_BIN_DIR) + "/pats-sim",
+                     {"--scene", "tabletop", "--domain", QString::number(first), "--loopback"});
+  ASSERT_TRUE(other.start());
+  {
+    // Wait until it publishes camera frames on that domain.
+    const comms::Participant participant(first);
+    const comms::TopicCatalog topics;
+    const comms::OperatorFeeds feeds(participant, topics);
+    ASSERT_TRUE(QTest::qWaitFor([&] { return feeds.latestColor().has_value(); }, 60'000));
+  }
+  AppOptions o;
+  o.binDir = PATS_BIN_DIR;
+  OperatorApp app(o);
+  EXPECT_NE(app.domainId(), first);
+  EXPECT_GE(app.domainId(), 100);
+  EXPECT_LT(app.domainId(), 200);
+  app.stopChildren();
+  other.stop();
+  EXPECT_FALSE(other.running());
 }
 
 }  // namespace
