@@ -65,6 +65,9 @@ TEST_P(SceneTruthOf, TapsLandOnTheObjectsAndSpotsOnTheFreeTable) {
     const Eigen::Vector3d front_base = frame.info.base_from_camera * Eigen::Vector3d(f.x, f.y, f.z);
     EXPECT_LE(std::abs(front_base.z() - object.base_from_object.translation().z()), kFrontBandM)
         << object.name;
+    const double centre_depth =
+        (frame.info.base_from_camera.inverse() * object.base_from_object.translation()).z();
+    EXPECT_LT(f.z, centre_depth) << object.name << ": the front face is nearer than the centre";
   }
   ASSERT_FALSE(truth.free_spots.empty());
   const double table = sim->surfaceHeight(kPlaceTableGeom);

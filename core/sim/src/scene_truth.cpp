@@ -231,12 +231,19 @@ SceneTruth captureSceneTruth(Simulator& simulator, const FreeSpotOptions& option
       visible.interior = *interior;
       // The side facing the camera: visible surface at the object's centre height.
       std::vector<std::uint8_t> band(mask.size(), 0);
+      const double centre_depth =
+          (frame.info.base_from_camera.inverse() * visible.position_base).z();
       for (std::size_t i = 0; i < mask.size(); ++i) {
         const auto& p = frame.cloud[i];
         if (mask[i] == 0 || !std::isfinite(p.z)) continue;
         const Eigen::Vector3d in_base =
             frame.info.base_from_camera * Eigen::Vector3d(p.x, p.y, p.z);
-        if (std::abs(in_base.z() - visible.position_base.z()) <= kFrontBandM) band[i] = kMaskOn;
+        // The half nearer the camera than the object's centre: through a hollow object's open
+        // top the camera also sees its inner back wall at the same height.
+        const bool front_half = p.z < centre_depth;
+        if (front_half && std::abs(in_base.z() - visible.position_base.z()) <= kFrontBandM) {
+          band[i] = kMaskOn;
+        }
       }
       visible.front_face = farthestInteriorPixel(band, labels.width, labels.height);
     } else {

@@ -54,8 +54,9 @@ struct VisibleObject {
   PixelBox box;                    ///< bounding box of the visible pixels
   InteriorPixel interior;          ///< farthest-from-border pixel of the visible mask
   /// Where an operator taps for a side grasp: the farthest-from-border pixel of the visible
-  /// mask's part whose surface lies within kFrontBandM of the object's centre height (the side
-  /// facing the camera); nullopt when the camera sees no such part (e.g. only the top).
+  /// mask's part whose surface lies within kFrontBandM of the object's centre height and nearer
+  /// the camera than its centre (the side facing the camera, not a hollow object's inner back
+  /// wall); nullopt when the camera sees no such part (e.g. only the top).
   std::optional<InteriorPixel> front_face;
   Eigen::Vector3d position_base = Eigen::Vector3d::Zero();  ///< body origin in base (m)
   Eigen::Vector3d half_extents = Eigen::Vector3d::Zero();   ///< of its box, own frame (m)
