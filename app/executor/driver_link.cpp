@@ -12,20 +12,36 @@ DriverLink::DriverLink(const comms::Participant& participant, const comms::Topic
                        std::vector<std::string> joint_names)
     : joint_names_(std::move(joint_names)),
       trajectories_(participant, topics.armTrajectory(), comms::reliableQos()),
-      gripper_commands_(participant, topics.gripperCommand(), comms::commandQos()) {}
+      gripper_commands_(participant, topics.gripperCommand(), comms::commandQos()),
+      gripper_id_prefix_("executor-" + std::to_string(getpid()) + "-") {}
 
-void DriverLink::onJointState(const comms::msg::JointState& message) {
+bool DriverLink::admit(Source& bound, PublisherId from, const char* topic) {
+  if (from == 0) return true;
+  const auto now = std::chrono::steady_clock::now();
+  if (bound.id == 0 || bound.id == from || now - bound.last > kDriverSilence) {
+    bound.id = from;
+    bound.last = now;
+    return true;
+  }
+  conflict_ = std::string("a second driver publishes ") + topic +
+              " on this DDS domain (another robot or simulator answers our commands too)";
+  conflict_at_ = now;
+  return false;
+}
+
+void DriverLink::onJointState(const comms::msg::JointState& message, PublisherId from) {
   auto state = armStateFromJointState(message, joint_names_);
   if (!state) return;  // another arm's joints, or a malformed sample
   {
     const std::lock_guard<std::mutex> lock(mutex_);
+    if (!admit(joint_source_, from, "/joint_states")) return;
     if (!first_arm_) first_arm_ = *state;
     arm_ = std::move(state);
   }
   changed_.notify_all();
 }
 
-void DriverLink::onGripperState(const comms::msg::GripperState& message) {
+void DriverLink::onGripperState(const comms::msg::GripperState& message, PublisherId from) {
   GripperReading reading;
   reading.width = message.width_;
   reading.moving = message.moving_;
@@ -34,6 +50,7 @@ void DriverLink::onGripperState(const comms::msg::GripperState& message) {
   reading.lastResult = message.last_result_;
   {
     const std::lock_guard<std::mutex> lock(mutex_);
+    if (!admit(gripper_source_, from, "/gripper/state")) return;
     gripper_ = std::move(reading);
   }
   changed_.notify_all();
@@ -54,7 +71,7 @@ std::string DriverLink::sendGripper(std::uint8_t mode, double width, double spee
   std::string id;
   {
     const std::lock_guard<std::mutex> lock(mutex_);
-    id = "executor-" + std::to_string(getpid()) + "-" + std::to_string(next_gripper_id_++);
+    id = gripper_id_prefix_ + std::to_string(next_gripper_id_++);
   }
   comms::Message<comms::msg::GripperCommand> command;
   const auto now = comms::Clock::now();
@@ -82,6 +99,21 @@ std::optional<GripperReading> DriverLink::gripper() const {
 std::optional<ArmState> DriverLink::firstArm() const {
   const std::lock_guard<std::mutex> lock(mutex_);
   return first_arm_;
+}
+
+std::optional<std::string> DriverLink::driverConflict() const {
+  const std::lock_guard<std::mutex> lock(mutex_);
+  if (conflict_.empty() || std::chrono::steady_clock::now() - conflict_at_ > kConflictMemory) return std::nullopt;
+  return conflict_;
+}
+
+bool DriverLink::sentGripperCommand(const std::string& request_id) const {
+  const std::lock_guard<std::mutex> lock(mutex_);
+  if (request_id.size() <= gripper_id_prefix_.size() || request_id.compare(0, gripper_id_prefix_.size(), gripper_id_prefix_) != 0)
+    return false;
+  const std::string number = request_id.substr(gripper_id_prefix_.size());
+  if (number.size() > 18 || number.find_first_not_of("0123456789") != std::string::npos) return false;
+  return std::stoull(number) < next_gripper_id_;
 }
 
 WaitResult DriverLink::waitForArrival(const Eigen::VectorXd& goal, const ArrivalTolerance& tolerance,

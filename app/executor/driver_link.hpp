@@ -7,6 +7,12 @@
 /// arrives on a listener thread while the execution thread waits); the wait functions block
 /// the calling thread on a condition variable that every new state and every interrupt()
 /// wakes.
+///
+/// One driver: the link binds /joint_states and /gripper/state each to the writer it first
+/// hears and ignores samples of any other writer while the bound one keeps publishing (a second
+/// robot or simulator on the same DDS domain, e.g. two test runs on one host, would otherwise
+/// interleave its arm and hand with ours); driverConflict() reports such a second writer. A
+/// bound writer silent for kDriverSilence is replaced by the next one (a restarted driver).
 
 #include <chrono>
 #include <condition_variable>
@@ -36,6 +42,15 @@ struct GripperReading {
   std::uint8_t lastResult = 0;  ///< GripperState RESULT_*
 };
 
+/// \brief Identity of the DDS writer a state came from (comms::SampleMeta::publication);
+/// 0 = unknown (accepted from anyone).
+using PublisherId = std::uint64_t;
+
+/// \brief A bound writer silent this long may be replaced by another (a restarted driver).
+inline constexpr std::chrono::milliseconds kDriverSilence{1000};
+/// \brief driverConflict() reports a second writer for this long after its last sample.
+inline constexpr std::chrono::milliseconds kConflictMemory{3000};
+
 /// \brief How a wait ended.
 enum class WaitResult { kDone, kTimeout, kAborted };
 
@@ -46,8 +61,10 @@ class DriverLink {
              std::vector<std::string> joint_names);
 
   // ---- inputs (listener threads) ----
-  void onJointState(const comms::msg::JointState& message);
-  void onGripperState(const comms::msg::GripperState& message);
+  /// \param from the writer of the sample (see the class comment); samples of a second
+  /// writer are dropped and recorded for driverConflict().
+  void onJointState(const comms::msg::JointState& message, PublisherId from = 0);
+  void onGripperState(const comms::msg::GripperState& message, PublisherId from = 0);
 
   // ---- commands ----
   /// \brief Sends `trajectory` (from the arm's current position; see toJointTrajectory).
@@ -63,6 +80,12 @@ class DriverLink {
   std::optional<GripperReading> gripper() const;
   /// \brief The first arm state received (the configuration the driver started in).
   std::optional<ArmState> firstArm() const;
+  /// \brief Set while a second writer of /joint_states or /gripper/state was heard within the
+  /// last kConflictMemory: what was heard (the commands of this link reach that driver too).
+  std::optional<std::string> driverConflict() const;
+  /// \brief Whether `request_id` (e.g. GripperReading::lastRequestId) names a gripper command
+  /// this link sent (ids are "executor-<pid>-<n>").
+  bool sentGripperCommand(const std::string& request_id) const;
 
   /// \brief Waits until the arm arrives at `goal` (hasArrived), `timeout` passes, or `abort()`
   /// returns true (checked at every wake-up).
@@ -88,6 +111,18 @@ class DriverLink {
   std::optional<ArmState> first_arm_;
   std::optional<GripperReading> gripper_;
   std::uint64_t next_gripper_id_ = 1;
+  std::string gripper_id_prefix_;  // "executor-<pid>-"
+
+  struct Source {
+    PublisherId id = 0;
+    std::chrono::steady_clock::time_point last{};
+  };
+  /// True when a sample of `from` may update the state bound to `bound` (mutex_ held).
+  bool admit(Source& bound, PublisherId from, const char* topic);
+  Source joint_source_;
+  Source gripper_source_;
+  std::string conflict_;
+  std::chrono::steady_clock::time_point conflict_at_{};
 };
 
 }  // namespace pats::executor

@@ -142,10 +142,12 @@ struct Executor::Impl {
         [](const comms::msg::CameraInfo&, const SampleMeta&) {});
     joint_reader = std::make_unique<comms::Reader<comms::msg::JointState>>(
         participant, topics.jointStates(), comms::sensorQos(),
-        [this](const comms::msg::JointState& m, const SampleMeta&) { driver.onJointState(m); });
+        [this](const comms::msg::JointState& m, const SampleMeta& meta) { driver.onJointState(m, meta.publication); });
     gripper_reader = std::make_unique<comms::Reader<comms::msg::GripperState>>(
         participant, topics.gripperState(), comms::reliableQos(),
-        [this](const comms::msg::GripperState& m, const SampleMeta&) { driver.onGripperState(m); });
+        [this](const comms::msg::GripperState& m, const SampleMeta& meta) {
+          driver.onGripperState(m, meta.publication);
+        });
     tf_reader = std::make_unique<comms::Reader<comms::msg::TFMessage>>(
         participant, topics.tfStatic(), comms::latchedQos(),
         [this](const comms::msg::TFMessage& m, const SampleMeta&) { onTf(m); });
@@ -587,6 +589,16 @@ struct Executor::Impl {
     }
   }
 
+  // A second driver on the domain follows our commands too and its states are not ours to
+  // judge by: the execution stops rather than move two robots.
+  std::optional<StepFailure> driverConflictFailure(const std::string& what) {
+    const auto conflict = driver.driverConflict();
+    if (!conflict) return std::nullopt;
+    driver.stopAll();
+    log("driver conflict: " + *conflict);
+    return StepFailure{kResultFailed, *conflict + "; stopped during " + what};
+  }
+
   std::optional<StepFailure> runGripper(const ExecutionStep& step) {
     const std::string command = driver.sendGripper(step.gripperMode, step.gripperWidth, step.gripperSpeed,
                                                    step.gripperForce);
@@ -614,15 +626,27 @@ struct Executor::Impl {
         job.kind == kKindGrasp ? graspSteps(std::get<PlannedGrasp>(job.plan), options.gripper)
                                : placeSteps(std::get<PlannedPlace>(job.plan), options.gripper);
     std::optional<StepFailure> failure;
+    bool sent_gripper = false;
     for (std::size_t i = 0; i < steps.size() && !failure; ++i) {
       const ExecutionStep& step = steps[i];
       if ((failure = abortFailure(step.what))) break;
+      if ((failure = driverConflictFailure(step.what))) break;
       board.executing(job.id, step.phase, progressAt(steps, i, 0.0));
       log("request " + job.id + ": " + std::string(step.phase) + " (" + step.what + ")");
       failure = step.kind == ExecutionStep::Kind::kTrajectory ? runTrajectory(job.id, steps, i) : runGripper(step);
+      sent_gripper = sent_gripper || step.kind == ExecutionStep::Kind::kGripper;
+      if (!failure) failure = driverConflictFailure(step.what);
       if (!failure && step.mustStillHold) {
         const auto hand = driver.gripper();
-        if (!hand || !hand->grasped) {
+        // After a gripper command of this job the hand must still report one of ours (a
+        // restarted executor may carry on with a hand a predecessor closed: not judged then).
+        if (hand && sent_gripper && !driver.sentGripperCommand(hand->lastRequestId)) {
+          // The hand's last command is not the one we sent: someone else commands it.
+          driver.stopAll();
+          failure = StepFailure{kResultFailed, "the hand took a gripper command that is not ours (" +
+                                                   hand->lastRequestId + ") during " + step.what +
+                                                   ": another client commands this robot; stopped"};
+        } else if (!hand || !hand->grasped) {
           failure = StepFailure{kResultFailed, "the object slipped out of the hand during " + step.what};
         }
       }

@@ -36,7 +36,7 @@ using namespace std::chrono_literals;
 using comms::Clock;
 using comms::testing::ChildProcess;
 
-constexpr int kDomain = 152;  // private to this test
+constexpr int kDomain = 72;  // private to this test, outside the operator's 100-199 and the trial's 200-229
 constexpr std::uint32_t kW = 64;
 constexpr std::uint32_t kH = 48;
 constexpr const char* kCameraFrame = "camera_color_optical_frame";

@@ -48,7 +48,9 @@ using namespace std::chrono_literals;
 using comms::Clock;
 using comms::testing::ChildProcess;
 
-constexpr int kDomain = 151;  // private to this test
+// Private to this test, outside the operator's pid-chosen 100-199 and the trial's 200-229
+// (an OperatorEndToEnd that draws this id would answer this test's commands and vice versa).
+constexpr int kDomain = 71;
 constexpr const char* kScene = "cabinet1";
 constexpr const char* kSeed = "3";
 constexpr auto kStartTimeout = 40s;
