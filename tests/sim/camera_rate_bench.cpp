@@ -102,11 +102,11 @@ void measure(const std::vector<std::string>& extra, const char* label, dds_domai
   EXPECT_GT(images_n, 0U);
 }
 
-TEST(CameraRateBench, ColourAndCloudDefault) { measure({}, "default", 120); }
-TEST(CameraRateBench, ColourAndCloudWithShadows) { measure({"--shadows"}, "--shadows", 121); }
-TEST(CameraRateBench, ColourOnly) { measure({"--no-cloud"}, "--no-cloud", 122); }
+TEST(CameraRateBench, ColourAndCloudDefault) { measure({}, "default", 93); }
+TEST(CameraRateBench, ColourAndCloudWithShadows) { measure({"--shadows"}, "--shadows", 94); }
+TEST(CameraRateBench, ColourOnly) { measure({"--no-cloud"}, "--no-cloud", 95); }
 // The ceiling: asked for 30 Hz (an Xtion's rate), how many frames does the pipeline deliver?
-TEST(CameraRateBench, AskedFor30Hz) { measure({"--camera-rate", "30"}, "--camera-rate 30", 123); }
+TEST(CameraRateBench, AskedFor30Hz) { measure({"--camera-rate", "30"}, "--camera-rate 30", 96); }
 
 }  // namespace
 }  // namespace pats::sim

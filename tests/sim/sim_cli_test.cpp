@@ -15,7 +15,7 @@ namespace {
 
 using namespace std::chrono_literals;
 namespace fs = std::filesystem;
-constexpr const char* kDomain = "119";  // private to this test
+constexpr const char* kDomain = "92";  // private to this test (outside the operator's 100-199 and the trial's 200-229)
 
 nlohmann::json readJson(const fs::path& path) {
   std::ifstream in(path);

@@ -21,8 +21,8 @@ namespace {
 using namespace std::chrono_literals;
 using comms::msg::GripperCommand;
 using comms::msg::GripperState;
-constexpr dds_domainid_t kTestDomain = 117;  // private to this suite (one id per test case:
-constexpr dds_domainid_t kTfTestDomain = 118;  // CTest runs the cases in parallel)
+constexpr dds_domainid_t kTestDomain = 90;   // private to this suite (one id per test case:
+constexpr dds_domainid_t kTfTestDomain = 91;   // CTest runs the cases in parallel)
 constexpr auto kMatchTimeout = 10s;
 constexpr auto kSampleTimeout = 5s;
 
