@@ -15,3 +15,8 @@ pats_warnings(pats_ui_widgets_test_scene)
 pats_add_ui_test(ui_widgets_golden_tests LABELS unit TIMEOUT 120
   SOURCES widgets_golden_test.cpp
   LIBS pats::ui pats::session_test_support pats_ui_widgets_test_scene Qt6::Test)
+
+# OperatorController's speculative segmentation of live frames (no window; real scene).
+pats_add_ui_test(ui_speculation_tests LABELS unit TIMEOUT 120
+  SOURCES speculation_test.cpp
+  LIBS pats::ui pats::session_test_support pats_ui_widgets_test_scene)

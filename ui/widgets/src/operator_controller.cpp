@@ -1,5 +1,6 @@
 #include "pats/ui/operator_controller.hpp"
 
+#include <cstring>
 #include <exception>
 #include <utility>
 
@@ -45,6 +46,37 @@ double secondsBetween(session::TimeNs from, session::TimeNs to) {
   return static_cast<double>(to - from) * 1e-9;
 }
 
+/// Same size, type and pixels (the same buffer is the cheap case; otherwise ~1 MB compared).
+bool samePixels(const cv::Mat& a, const cv::Mat& b) {
+  if (a.size() != b.size() || a.type() != b.type()) return false;
+  if (a.data == b.data && a.step == b.step) return true;
+  const std::size_t rowBytes = static_cast<std::size_t>(a.cols) * a.elemSize();
+  for (int r = 0; r < a.rows; ++r)
+    if (std::memcmp(a.ptr(r), b.ptr(r), rowBytes) != 0) return false;
+  return true;
+}
+
+/// The snapshot of `frame` given the segmentation of a frame with the same pixels: the tree is
+/// the same, the stamp and image are the tapped frame's.
+std::shared_ptr<const session::Snapshot> snapshotOf(
+    const LiveFrame& frame, const std::shared_ptr<const session::Snapshot>& seg) {
+  if (seg->stamp == frame.stamp && seg->image.data == frame.image.data) return seg;
+  return session::makeSnapshot(frame.stamp, frame.image, seg->tree, seg->saliency);
+}
+
+std::shared_ptr<const session::Snapshot> segmentFrame(const LiveFrame& frame,
+                                                      const vision::SegmenterOptions& options,
+                                                      QString& error) {
+  try {
+    auto seg = vision::segment(frame.image, options);
+    return session::makeSnapshot(frame.stamp, frame.image, std::move(seg.tree),
+                                 std::move(seg.saliency));
+  } catch (const std::exception& e) {
+    error = QString("segmentation failed: ") + e.what();
+  }
+  return nullptr;
+}
+
 }  // namespace
 
 OperatorController::OperatorController(session::RobotLink& link, const session::Clock& clock,
@@ -56,6 +88,7 @@ OperatorController::OperatorController(session::RobotLink& link, const session::
       workflow_(link, clock, options_.workflow),
       wakeup_(this, [this] { pump(); }) {
   pool_.setMaxThreadCount(1);
+  specPool_.setMaxThreadCount(1);
   workflow_.setStateObserver(
       [this](WorkflowState from, WorkflowState to) { onStateChange(from, to); });
   workflow_.setLogSink([this](const session::LogEntry& entry) {
@@ -72,6 +105,7 @@ OperatorController::~OperatorController() {
   link_.setWakeup({});
   wakeup_.disarm();
   pool_.waitForDone();
+  specPool_.waitForDone();
 }
 
 // --- inputs ---
@@ -79,8 +113,59 @@ OperatorController::~OperatorController() {
 void OperatorController::setLiveFrame(LiveFrame frame) {
   if (frame.image.empty() || frame.image.type() != CV_8UC3) return;
   live_ = std::move(frame);
+  ++liveSeq_;
   if (!showsSnapshot()) bump();
+  speculate();
   emit liveFrameChanged();
+}
+
+// --- speculative segmentation ---
+
+bool OperatorController::speculationAllowed() const {
+  const WorkflowState s = state();
+  return s == WorkflowState::kLive || isFinished(s);
+}
+
+bool OperatorController::liveFrameSegmented() const {
+  return live_ && specReady_ && specReadyFrame_ &&
+         samePixels(specReadyFrame_->frame.image, live_->image);
+}
+
+void OperatorController::speculate() {
+  if (!options_.speculate || !live_ || specInFlight_ || segmenting_ || !speculationAllowed())
+    return;
+  if (liveFrameSegmented()) return;  // the kept tree is this frame's already
+  specInFlight_ = SpecFrame{liveSeq_, *live_};
+  ++segmentationsStarted_;
+  const std::uint64_t seq = liveSeq_;
+  const LiveFrame frame = *live_;
+  const vision::SegmenterOptions segmenter = options_.segmenter;
+  specPool_.start([this, seq, frame, segmenter] {
+    QString error;
+    auto snapshot = segmentFrame(frame, segmenter, error);
+    QMetaObject::invokeMethod(
+        this, [this, seq, snapshot, error] { onSpeculated(seq, snapshot, error); },
+        Qt::QueuedConnection);
+  });
+}
+
+void OperatorController::onSpeculated(std::uint64_t seq,
+                                      std::shared_ptr<const session::Snapshot> snapshot,
+                                      QString error) {
+  std::optional<SpecFrame> done;
+  if (specInFlight_ && specInFlight_->seq == seq) done = std::move(specInFlight_);
+  specInFlight_.reset();
+  if (snapshot && done) {
+    specReadyFrame_ = std::move(done);
+    specReady_ = snapshot;
+  }
+  if (waitingTap_ && waitingTap_->seq == seq) {
+    WaitingTap tap = std::move(*waitingTap_);
+    waitingTap_.reset();
+    onSegmented(snapshot ? snapshotOf(tap.frame, snapshot) : nullptr, tap.px, tap.tapTime,
+                error);
+  }
+  speculate();  // the newest frame, if it is not the one just segmented
 }
 
 void OperatorController::setPreviewCloud(std::shared_ptr<const session::PreviewCloud> cloud) {
@@ -149,25 +234,28 @@ ActionResult OperatorController::startLiveSelection(cv::Point px) {
   const cv::Mat& image = live_->image;
   if (px.x < 0 || px.y < 0 || px.x >= image.cols || px.y >= image.rows)
     return refuse("the tap is not on the image");
+  const auto tapTime = Clock::now();
+  const LiveFrame frame = *live_;  // the frame on screen: what is frozen, whatever tree is used
+  if (liveFrameSegmented()) {      // speculation already has this frame's tree
+    auto result = workflow_.beginSelection(snapshotOf(frame, specReady_), px.x, px.y);
+    if (result) awaitPaint(tapTime, true);
+    return report(result);
+  }
   segmenting_ = true;
   pendingTap_ = px;
-  const auto tapTime = Clock::now();
-  const LiveFrame frame = *live_;
-  const vision::SegmenterOptions segmenter = options_.segmenter;
-  pool_.start([this, frame, segmenter, px, tapTime] {
-    std::shared_ptr<const session::Snapshot> snapshot;
-    QString error;
-    try {
-      auto seg = vision::segment(frame.image, segmenter);
-      snapshot = session::makeSnapshot(frame.stamp, frame.image, std::move(seg.tree),
-                                       std::move(seg.saliency));
-    } catch (const std::exception& e) {
-      error = QString("segmentation failed: ") + e.what();
-    }
-    QMetaObject::invokeMethod(
-        this, [this, snapshot, px, tapTime, error] { onSegmented(snapshot, px, tapTime, error); },
-        Qt::QueuedConnection);
-  });
+  if (specInFlight_ && samePixels(specInFlight_->frame.image, frame.image)) {
+    waitingTap_ = WaitingTap{specInFlight_->seq, frame, px, tapTime};  // onSpeculated goes on
+  } else {
+    ++segmentationsStarted_;
+    const vision::SegmenterOptions segmenter = options_.segmenter;
+    pool_.start([this, frame, segmenter, px, tapTime] {
+      QString error;
+      auto snapshot = segmentFrame(frame, segmenter, error);
+      QMetaObject::invokeMethod(
+          this, [this, snapshot, px, tapTime, error] { onSegmented(snapshot, px, tapTime, error); },
+          Qt::QueuedConnection);
+    });
+  }
   bump();
   emit changed();
   return {true, "segmenting the snapshot"};
@@ -179,11 +267,13 @@ void OperatorController::onSegmented(std::shared_ptr<const session::Snapshot> sn
   pendingTap_.reset();
   if (!snapshot) {
     refuse(error);
+    speculate();
     return;
   }
   if (state() != WorkflowState::kLive) {  // e.g. STOP was pressed meanwhile
     bump();
     emit changed();
+    speculate();
     return;
   }
   auto result = workflow_.beginSelection(std::move(snapshot), px.x, px.y);
@@ -339,6 +429,7 @@ void OperatorController::onStateChange(WorkflowState from, WorkflowState to) {
   if (to == WorkflowState::kLive || to == WorkflowState::kHolding) tool_ = Tool::kSelect;
   syncSelectionMode();
   bump();
+  speculate();  // back where a tap selects: segment the frame shown
 }
 
 void OperatorController::trackPhase() {

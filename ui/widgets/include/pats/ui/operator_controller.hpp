@@ -6,7 +6,21 @@
 ///
 /// Threading: lives on the GUI thread; every public member must be called there. The RobotLink's
 /// wakeup (any thread) is turned into a queued Workflow::update() on the GUI thread. Segmentation
-/// runs on a private one-thread pool; its result is handed back with a queued invocation.
+/// runs on two private one-thread pools (speculative, and on-tap); each job gets its own copy of
+/// the frame header (the pixels are shared read-only, see LiveFrame) and hands its result back
+/// with a queued invocation; all bookkeeping (which frame is in flight, which tree is ready) is
+/// touched on the GUI thread only.
+///
+/// Speculative segmentation (ControllerOptions::speculate): while a tap would start a selection
+/// (state kLive, or done / failed / stopped, which a tap dismisses into kLive) the newest live
+/// frame is segmented in the background, one job at a time, coalesced: a frame arriving while a
+/// job runs is not queued, the newest frame is taken when the job ends. The tree of the most
+/// recently segmented frame is kept. On a tap the frozen snapshot is always the live frame on
+/// screen at the tap (never an older one): if that frame's pixels are those of the kept tree's
+/// frame, the selection starts at once (the snapshot carries the tapped frame's stamp); if they
+/// are those of the frame in flight, the tap waits for that job; otherwise the frame is
+/// segmented on the on-tap pool as without speculation. No speculation in any other state, so
+/// the CPU is left to the robot side during execution.
 
 #include <QObject>
 #include <QThreadPool>
@@ -43,6 +57,8 @@ struct ControllerOptions {
   vision::SegmenterOptions segmenter;
   /// Period of expiry checks and of the elapsed-time refresh while the robot moves.
   std::chrono::milliseconds tickPeriod{100};
+  /// Segment live frames in the background while a tap would start a selection (see above).
+  bool speculate = true;
 };
 
 /// One measured tap: from the input event to the end of the first paint showing its result.
@@ -101,6 +117,12 @@ class OperatorController : public QObject {
   bool showsSnapshot() const;
   /// A snapshot is being segmented after a live tap.
   bool segmenting() const { return segmenting_; }
+  /// A speculative segmentation of a live frame is running.
+  bool speculating() const { return specInFlight_.has_value(); }
+  /// The live frame shown now already has its tree: a tap selects without segmenting.
+  bool liveFrameSegmented() const;
+  /// Segmentations started so far (speculative and on-tap), for tests and figures.
+  std::uint64_t segmentationsStarted() const { return segmentationsStarted_; }
   std::optional<cv::Point> pendingTap() const;
   const std::optional<LiveFrame>& liveFrame() const { return live_; }
   /// Age of the shown image on the robot clock (now − stamp), seconds: the live frame's, or the
@@ -148,6 +170,10 @@ class OperatorController : public QObject {
   session::ActionResult startLiveSelection(cv::Point px);
   void onSegmented(std::shared_ptr<const session::Snapshot> snapshot, cv::Point px,
                    Clock::time_point tapTime, QString error);
+  void speculate();
+  void onSpeculated(std::uint64_t seq, std::shared_ptr<const session::Snapshot> snapshot,
+                    QString error);
+  bool speculationAllowed() const;
   void pump();
   void onTick();
   void onStateChange(session::WorkflowState from, session::WorkflowState to);
@@ -162,12 +188,29 @@ class OperatorController : public QObject {
   ControllerOptions options_;
   session::Workflow workflow_;
   QueuedWakeup wakeup_;
-  QThreadPool pool_;
+  QThreadPool pool_;      ///< on-tap segmentation
+  QThreadPool specPool_;  ///< speculative segmentation
   QTimer tick_;
   Tool tool_ = Tool::kSelect;
   bool segmenting_ = false;
   std::optional<cv::Point> pendingTap_;
   std::optional<LiveFrame> live_;
+  std::uint64_t liveSeq_ = 0;  ///< bumps with every accepted live frame
+  struct SpecFrame {
+    std::uint64_t seq = 0;
+    LiveFrame frame;
+  };
+  std::optional<SpecFrame> specInFlight_;               ///< frame being segmented speculatively
+  std::optional<SpecFrame> specReadyFrame_;             ///< frame of specReady_
+  std::shared_ptr<const session::Snapshot> specReady_;  ///< tree of the last segmented frame
+  struct WaitingTap {
+    std::uint64_t seq = 0;  ///< the in-flight job the tap waits for
+    LiveFrame frame;        ///< the frame tapped (what is frozen)
+    cv::Point px;
+    Clock::time_point tapTime;
+  };
+  std::optional<WaitingTap> waitingTap_;
+  std::uint64_t segmentationsStarted_ = 0;
   std::shared_ptr<const session::PreviewCloud> cloud_;
   LinkHealth health_;
   /// On the session clock (so elapsed times follow the injected clock, as the workflow does).
