@@ -45,6 +45,20 @@ struct TaskPlanner::Rig {
   motion::InverseKinematics ik;
 };
 
+std::vector<Eigen::Isometry3d> releaseCandidates(const Eigen::Isometry3d& release, grasp::GraspType type) {
+  constexpr double kSideHeadingStep = M_PI / 6.0;
+  const std::vector<double> yaws = type == grasp::GraspType::Top
+                                       ? std::vector<double>{0.0, M_PI}
+                                       : std::vector<double>{0.0, kSideHeadingStep, -kSideHeadingStep};
+  std::vector<Eigen::Isometry3d> out;
+  for (const double yaw : yaws) {
+    Eigen::Isometry3d pose = release;
+    pose.linear() = Eigen::AngleAxisd(yaw, Eigen::Vector3d::UnitZ()).toRotationMatrix() * release.linear();
+    out.push_back(pose);
+  }
+  return out;
+}
+
 TaskPlanner::TaskPlanner(std::shared_ptr<const motion::ArmModel> model, TaskPlannerOptions options)
     : model_(std::move(model)),
       options_(options),
@@ -214,8 +228,10 @@ PlanOutcome<PlannedPlace> TaskPlanner::planPlace(const CameraCloud& cloud, grasp
     return noPath("the arm's current configuration is in collision (" + report.describe() + ")");
   }
 
-  std::vector<Eigen::Isometry3d> releases{release,
-                                          release * Eigen::AngleAxisd(M_PI, Eigen::Vector3d::UnitZ())};
+  // Alternatives turn the hand and the object it holds about the vertical through the TCP only,
+  // so the object stays upright (a turn about the tool axis would roll a side-grasped object over):
+  // top grasps the other way round, side grasps a heading 30° either side.
+  const std::vector<Eigen::Isometry3d> releases = releaseCandidates(release, held.type);
   if (planner_params_.seed != 0) ik.reseed(planner_params_.seed);
   comms::Rejection last = noPath("the pre-place pose is out of the arm's reach");
   bool any_ik = false;
@@ -238,7 +254,8 @@ PlanOutcome<PlannedPlace> TaskPlanner::planPlace(const CameraCloud& cloud, grasp
           continue;
         }
         Eigen::Isometry3d away = pose;
-        away.translation() = retreat_point;
+        away.translation() = pose.translation() + (retreat_point - release.translation()).norm() *
+                                                      -pose.linear().col(2);
         auto r = planner.planCartesianLine(l->waypoints.back(), away, "the retreat");
         if (!r) {
           last = noPath(r.rejection().reason);

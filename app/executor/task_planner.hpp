@@ -89,6 +89,11 @@ struct PlannedPlace {
   Eigen::VectorXd start;
 };
 
+/// \brief The release poses tried for a place, in `base` (z up), the first being `release`: the hand
+/// and the object it holds turned about the vertical through the TCP only, so the object stands as
+/// at the grasp (top grasps: also the other way round; side grasps: the heading ±30°).
+std::vector<Eigen::Isometry3d> releaseCandidates(const Eigen::Isometry3d& release, grasp::GraspType type);
+
 class TaskPlanner {
  public:
   TaskPlanner(std::shared_ptr<const motion::ArmModel> model, TaskPlannerOptions options);

@@ -1,9 +1,12 @@
 #include "execution_steps.hpp"
 
+#include <cmath>
+
 #include <gtest/gtest.h>
 
 #include "pats/comms/executor_protocol.hpp"
 #include "pats/comms/messages.hpp"
+#include "task_planner.hpp"
 
 namespace pats::executor {
 namespace {
@@ -81,6 +84,40 @@ TEST(ExecutionSteps, ProgressGrowsWithTheSteps) {
     const float p = progressAt(steps, i, 0.5);
     EXPECT_GT(p, previous);
     previous = p;
+  }
+}
+
+
+// A side grasp pitched 20° down (tool axis into the shelf, jaws horizontal): every release pose
+// tried for the place must hold the object as it stood at the grasp, i.e. keep "up" in the hand's
+// frame. A turn of 180° about the tool axis (the former alternative) stands it on its head.
+TEST(PlaceReleaseCandidates, KeepTheHeldObjectUpright) {
+  const double pitch = 20.0 * M_PI / 180.0;
+  const Eigen::Vector3d z(std::cos(pitch), 0.0, -std::sin(pitch));  // approach: +x and down
+  const Eigen::Vector3d y(0.0, 1.0, 0.0);                            // jaws close along y
+  Eigen::Isometry3d side = Eigen::Isometry3d::Identity();
+  side.linear().col(0) = y.cross(z);
+  side.linear().col(1) = y;
+  side.linear().col(2) = z;
+  side.translation() = Eigen::Vector3d(0.5, 0.1, 0.2);
+  Eigen::Isometry3d top = Eigen::Isometry3d::Identity();
+  top.linear() = Eigen::AngleAxisd(M_PI, Eigen::Vector3d::UnitX()).toRotationMatrix() *
+                 Eigen::AngleAxisd(0.3, Eigen::Vector3d::UnitY()).toRotationMatrix();
+  const Eigen::Vector3d up = Eigen::Vector3d::UnitZ();
+  for (const auto type : {grasp::GraspType::Side, grasp::GraspType::Top}) {
+    const Eigen::Isometry3d& release = type == grasp::GraspType::Side ? side : top;
+    const auto candidates = releaseCandidates(release, type);
+    ASSERT_GE(candidates.size(), 2U);
+    EXPECT_TRUE(candidates.front().isApprox(release));
+    const Eigen::Vector3d upInHand = release.linear().transpose() * up;
+    for (std::size_t i = 0; i < candidates.size(); ++i) {
+      const auto& c = candidates[i];
+      EXPECT_LT((c.linear().transpose() * up - upInHand).norm(), 1e-9) << "candidate " << i;
+      EXPECT_LT((c.translation() - release.translation()).norm(), 1e-12) << "candidate " << i;
+      for (std::size_t j = 0; j < i; ++j) {
+        EXPECT_GT((c.linear() - candidates[j].linear()).norm(), 0.1) << i << " repeats " << j;
+      }
+    }
   }
 }
 

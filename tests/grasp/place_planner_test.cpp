@@ -66,7 +66,7 @@ TEST(PlacePlanner, TiltedSurfaceIsNotAPlaceTarget) {
   EXPECT_EQ(result.rejection().reason, "target not on a horizontal surface (tilted 30°)");
 }
 
-TEST(PlacePlanner, SideGraspKeepsItsHeadingAndLevelsTheJaws) {
+TEST(PlacePlanner, SideGraspKeepsItsHeadingAndTheJawsLevel) {
   // Camera looking horizontally (gravity +y) at a table top 0.3 m below it.
   const Eigen::Vector3d gravity(0.0, 1.0, 0.0);
   auto cloud = test::renderBoxes({{{-1.0, 0.3, 0.3}, {1.0, 0.35, 3.0}, 1}});
@@ -83,6 +83,48 @@ TEST(PlacePlanner, SideGraspKeepsItsHeadingAndLevelsTheJaws) {
   EXPECT_NEAR(r.col(1).dot(gravity), 0.0, 1e-9);
   EXPECT_NEAR(result->tcpPose.translation().y(), 0.3 - 0.05 - PlaceParams{}.placeClearance, 1e-3);
   EXPECT_NEAR(result->retreatPoint.z(), result->tcpPose.translation().z() - 0.12, 1e-9);
+}
+
+// The hand held the object pitched (a side grasp on a face seen from above, a top grasp on a face
+// tilted towards the camera): the release must hold it the same way, or the object is put down
+// tilted by that angle (the trial's "lies on its side"). Its bottom is then the recorded height
+// below the TCP along gravity.
+TEST(PlacePlanner, ReleaseHoldsTheObjectAsAtTheGrasp) {
+  const Eigen::Vector3d gravity(0.0, 1.0, 0.0);  // camera looking horizontally
+  auto cloud = test::renderBoxes({{{-1.0, 0.3, 0.3}, {1.0, 0.35, 3.0}, 1}});
+  for (const auto type : {GraspType::Side, GraspType::Top}) {
+    HeldObject held;
+    held.type = type;
+    held.tcpHeightAboveBottom = 0.05;
+    // Side: tool axis forward (+z) and 20° down (+y); top: tool axis down, 20° forward.
+    const double pitch = 20.0 * M_PI / 180.0;
+    const Eigen::Vector3d z = type == GraspType::Side
+                                  ? Eigen::Vector3d(0, std::sin(pitch), std::cos(pitch))
+                                  : Eigen::Vector3d(0, std::cos(pitch), std::sin(pitch));
+    const Eigen::Vector3d y(1, 0, 0);
+    held.tcpOrientation.col(0) = y.cross(z);
+    held.tcpOrientation.col(1) = y;
+    held.tcpOrientation.col(2) = z;
+    const auto result = PlacePlanner().planPlace(cloud, test::project({0.0, 0.3, 1.2}), gravity, held);
+    ASSERT_TRUE(result.ok()) << result.rejection().reason;
+    const Eigen::Matrix3d r = result->tcpPose.linear();
+    // The object's up direction, seen from the hand, is the same as at the grasp.
+    const Eigen::Vector3d up = -gravity;
+    EXPECT_LT((r.transpose() * up - held.tcpOrientation.transpose() * up).norm(), 1e-9)
+        << (type == GraspType::Side ? "side" : "top");
+    EXPECT_NEAR(result->tcpPose.translation().y(), 0.3 - 0.05 - PlaceParams{}.placeClearance, 1e-3);
+    // Retreat backwards along the tool axis.
+    EXPECT_LT((result->retreatPoint - (result->tcpPose.translation() - 0.12 * z)).norm(), 1e-9);
+  }
+}
+
+TEST(PlacePlanner, HeldOrientationMustBeARotation) {
+  auto cloud = tableCloud();
+  HeldObject held = topHeld(0.05);
+  held.tcpOrientation = Eigen::Vector3d(1.0, 1.0, -1.0).asDiagonal();  // a mirror, not a rotation
+  const auto result = PlacePlanner().planPlace(cloud, {320, 240}, kGravity, held);
+  ASSERT_FALSE(result.ok());
+  EXPECT_EQ(result.rejection().code, RejectionCode::InvalidInput);
 }
 
 }  // namespace

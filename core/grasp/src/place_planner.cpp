@@ -4,13 +4,14 @@
 #include <limits>
 #include <string>
 
+#include <Eigen/SVD>
+
 #include "request_checks.hpp"
 
 namespace pats::grasp {
 
 namespace {
 constexpr double kDegreesPerRadian = 180.0 / M_PI;
-using detail::kParallelEpsilon;
 }  // namespace
 
 HeldObject HeldObject::fromProposal(const GraspProposal& proposal) {
@@ -79,26 +80,17 @@ Outcome<PlaceProposal> PlacePlanner::planPlace(const OrganizedCloud& cloud, Pixe
   }
   place.targetPoint = surface.project(target);
 
-  // Orientation: top grasps come straight down keeping their yaw; side grasps keep their heading,
-  // levelled so the jaws stay horizontal.
+  // Orientation: the hand comes back exactly as it held the object at the grasp (the nearest
+  // rotation to held.tcpOrientation), so the object stands as it stood and its bottom lies
+  // tcpHeightAboveBottom below the TCP along gravity. Levelling the tool axis instead (or turning
+  // the hand about it) tilts the held object by the grasp's pitch, or turns it upside down.
   Eigen::Matrix3d rotation;
-  if (held.type == GraspType::Top) {
-    const Eigen::Vector3d z = down;
-    Eigen::Vector3d y = held.tcpOrientation.col(1) - held.tcpOrientation.col(1).dot(z) * z;
-    if (y.norm() < kParallelEpsilon) y = z.unitOrthogonal();
-    y.normalize();
-    rotation.col(0) = y.cross(z);
-    rotation.col(1) = y;
-    rotation.col(2) = z;
-  } else {
-    Eigen::Vector3d z = held.tcpOrientation.col(2) - held.tcpOrientation.col(2).dot(down) * down;
-    if (z.norm() < kParallelEpsilon) z = down.unitOrthogonal();
-    z.normalize();
-    Eigen::Vector3d y = z.cross(down).normalized();
-    if (y.dot(held.tcpOrientation.col(1)) < 0.0) y = -y;
-    rotation.col(0) = y.cross(z);
-    rotation.col(1) = y;
-    rotation.col(2) = z;
+  {
+    const Eigen::JacobiSVD<Eigen::Matrix3d> svd(held.tcpOrientation, Eigen::ComputeFullU | Eigen::ComputeFullV);
+    rotation = svd.matrixU() * svd.matrixV().transpose();
+    if (!rotation.allFinite() || rotation.determinant() < 0.5) {
+      return reject(RejectionCode::InvalidInput, "the held object's grasp orientation is not a rotation");
+    }
   }
   place.tcpPose = Eigen::Isometry3d::Identity();
   place.tcpPose.linear() = rotation;

@@ -17,8 +17,9 @@ namespace pats::grasp {
 struct HeldObject {
   GraspType type = GraspType::Top;
   double tcpHeightAboveBottom = 0.0;  ///< m, TCP above the object's lowest point
-  /// TCP orientation at the grasp (columns x, y, z), in the frame of the place cloud; used to keep
-  /// the yaw (top) or the approach heading (side). Need not be exact.
+  /// TCP orientation at the grasp as executed (columns x, y, z), in the frame of the place cloud.
+  /// The release keeps it (nearest rotation if not exactly orthonormal), so the object stands as it
+  /// stood at the grasp; callers may turn it about gravity only.
   Eigen::Matrix3d tcpOrientation = Eigen::Matrix3d::Identity();
 
   /// \brief From a proposal made in the same frame as the place cloud.
@@ -55,6 +56,8 @@ class PlacePlanner {
 
   /// \brief Where and how to release `held` at the tapped `pixel` of `cloud`.
   /// \param gravity in the cloud's frame (any length > 0).
+  /// The release pose keeps held.tcpOrientation; its TCP is tcpHeightAboveBottom + placeClearance
+  /// above the target along -gravity.
   /// \return the proposal or a rejection ("no valid depth under the tap",
   ///         "target not on a horizontal surface (tilted 35°)", …).
   [[nodiscard]] Outcome<PlaceProposal> planPlace(const OrganizedCloud& cloud, Pixel pixel,
