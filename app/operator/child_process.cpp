@@ -1,5 +1,8 @@
 #include "child_process.hpp"
 
+#include <fcntl.h>
+#include <unistd.h>
+
 #include <csignal>
 #include <cstdio>
 
@@ -23,6 +26,14 @@ bool ChildProcess::start() {
   process_->setProgram(program_);
   process_->setArguments(arguments_);
   process_->setProcessChannelMode(QProcess::ForwardedChannels);
+  // Cyclone DDS does not open its sockets close-on-exec: without this the child would keep this
+  // process's DDS sockets bound (alive after we exit). Runs in the forked child before exec, so
+  // only async-signal-safe calls; Qt's own start-up pipe is close-on-exec already.
+  process_->setChildProcessModifier([] {
+    const long limit = ::sysconf(_SC_OPEN_MAX);
+    const int last = limit > 0 && limit < 65536 ? static_cast<int>(limit) : 65536;
+    for (int fd = 3; fd < last; ++fd) ::fcntl(fd, F_SETFD, FD_CLOEXEC);
+  });
   connect(process_, &QProcess::finished, this, &ChildProcess::onFinished);
   connect(process_, &QProcess::errorOccurred, this, &ChildProcess::onError);
   stopping_ = false;
