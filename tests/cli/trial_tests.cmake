@@ -5,7 +5,7 @@ pats_add_gtest(pats_trial_harness_tests LABELS unit
 
 # One object through the whole trial: pats-sim and pats-executor as child processes.
 if(TARGET pats_sim_app AND TARGET pats_executor_app)
-  pats_add_gtest(pats_trial_cli_tests LABELS integration
+  pats_add_gtest(pats_trial_cli_tests LABELS integration physics
       SOURCES trial_cli_test.cpp
       LIBS nlohmann_json::nlohmann_json
       TIMEOUT 300)

@@ -26,7 +26,7 @@ if(TARGET pats_sim_app AND TARGET pats::sim)
   pats_add_gtest(pats_executor_sim_planning_tests LABELS integration TIMEOUT 200
       SOURCES task_planner_sim_test.cpp
       LIBS pats_executor_core pats::sim)
-  pats_add_gtest(pats_executor_integration_tests LABELS integration TIMEOUT 180
+  pats_add_gtest(pats_executor_integration_tests LABELS integration physics TIMEOUT 180
       SOURCES executor_sim_test.cpp
       LIBS pats_executor_core pats::sim)
   add_dependencies(pats_executor_integration_tests pats_sim_app pats_executor_app)

@@ -5,7 +5,7 @@ if(NOT TARGET pats_operator_core OR NOT TARGET pats_sim_app OR NOT TARGET pats_e
   return()
 endif()
 find_package(Qt6 REQUIRED COMPONENTS Test)
-pats_add_ui_test(operator_e2e_test LABELS integration TIMEOUT 300
+pats_add_ui_test(operator_e2e_test LABELS integration physics TIMEOUT 300
   SOURCES operator_e2e_test.cpp
   LIBS pats_operator_core Qt6::Test)
 target_compile_definitions(operator_e2e_test PRIVATE
