@@ -27,10 +27,6 @@ std::optional<SceneTruthFile> readTruthFile(const std::string& path) {
       const auto& ip = o.at("interior_pixel");
       x.interior = {ip.at("u").get<int>(), ip.at("v").get<int>()};
       x.interiorDistancePx = ip.at("distance_px").get<double>();
-      if (o.contains("front_face_pixel") && o.at("front_face_pixel").is_object()) {
-        const auto& f = o.at("front_face_pixel");
-        x.frontFace = cv::Point(f.at("u").get<int>(), f.at("v").get<int>());
-      }
       const auto& b = o.at("bbox");
       x.box = cv::Rect(cv::Point(b.at("u_min").get<int>(), b.at("v_min").get<int>()),
                        cv::Point(b.at("u_max").get<int>() + 1, b.at("v_max").get<int>() + 1));

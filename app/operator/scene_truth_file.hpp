@@ -17,9 +17,6 @@ struct TruthObject {
   long visiblePixels = 0;
   cv::Point interior;          ///< pixel farthest from the visible mask's border
   double interiorDistancePx = 0;
-  /// The visible side facing the camera at the object's centre height (where an operator taps
-  /// for a side grasp); absent when the camera sees no such side.
-  std::optional<cv::Point> frontFace;
   cv::Rect box;                ///< visible bounding box
   cv::Vec3d positionBase;      ///< m, frame base
   bool upright = false;

@@ -143,10 +143,7 @@ TEST_F(OperatorEndToEnd, SelectGraspConfirmPlaceDone) {
       click(app_->window().actions().down);
     EXPECT_LT(sel->area(), 3.0 * static_cast<double>(o->visiblePixels)) << o->name;
     click(app_->window().actions().graspPoint);
-    // The grasp point: the object's front face, as an operator taps for a side grasp inside the
-    // cabinet (a top grasp has no room under the shelf above); the interior when none is seen.
-    const bool front = o->frontFace && sel->contains(o->frontFace->x, o->frontFace->y);
-    tap(front ? *o->frontFace : o->interior);
+    tap(o->interior);
     ASSERT_TRUE(waitState({WorkflowState::kGraspProposalShown, WorkflowState::kGraspRejected},
                           kAnswerMs))
         << o->name << " in " << session::toString(state());
