@@ -23,12 +23,18 @@ function(pats_add_gtest name)
     set(ARG_TIMEOUT 300)
   endif()
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT ${ARG_TIMEOUT})
-  # Labels are set after discovery: gtest_discover_tests flattens a list-valued property, so
-  # "integration;physics" would keep only the first label. Runs after the discovered-tests file.
+  pats_label_discovered_tests(${name} ${ARG_LABELS})
+endfunction()
+
+# pats_label_discovered_tests(<gtest target> <label>...)
+# Gives every case gtest_discover_tests found in <target> the labels. Set after discovery, because
+# gtest_discover_tests flattens a list-valued property ("integration;physics" would keep only the
+# first label). Call after gtest_discover_tests: the file runs after the discovered-tests file.
+function(pats_label_discovered_tests name)
   set(labels_file ${CMAKE_CURRENT_BINARY_DIR}/${name}_labels.cmake)
   file(WRITE ${labels_file}
        "if(${name}_TESTS)\n"
-       "  set_tests_properties(\${${name}_TESTS} PROPERTIES LABELS \"${ARG_LABELS}\")\n"
+       "  set_tests_properties(\${${name}_TESTS} PROPERTIES LABELS \"${ARGN}\")\n"
        "endif()\n")
   set_property(DIRECTORY APPEND PROPERTY TEST_INCLUDE_FILES ${labels_file})
 endfunction()

@@ -29,12 +29,5 @@ function(pats_add_ui_test name)
     set(ARG_TIMEOUT 300)
   endif()
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 120 PROPERTIES TIMEOUT ${ARG_TIMEOUT})
-  # Labels are set after discovery: gtest_discover_tests flattens a list-valued property, so
-  # "ui;unit" would not survive as one LABELS value. Runs after the discovered-tests file.
-  set(labels_file ${CMAKE_CURRENT_BINARY_DIR}/${name}_labels.cmake)
-  file(WRITE ${labels_file}
-       "if(${name}_TESTS)\n"
-       "  set_tests_properties(\${${name}_TESTS} PROPERTIES LABELS \"ui;${ARG_LABELS}\")\n"
-       "endif()\n")
-  set_property(DIRECTORY APPEND PROPERTY TEST_INCLUDE_FILES ${labels_file})
+  pats_label_discovered_tests(${name} ui ${ARG_LABELS})
 endfunction()
