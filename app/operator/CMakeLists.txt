@@ -16,7 +16,9 @@ add_library(pats_operator_core STATIC
   operator_app.cpp
   operator_app.hpp
   scene_truth_file.cpp
-  scene_truth_file.hpp)
+  scene_truth_file.hpp
+  stall_monitor.cpp
+  stall_monitor.hpp)
 set_target_properties(pats_operator_core PROPERTIES AUTOMOC ON)
 target_include_directories(pats_operator_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(pats_operator_core PUBLIC pats::ui pats::comms_link Qt6::Widgets

@@ -8,7 +8,9 @@
 #include <atomic>
 #include <csignal>
 #include <cstdio>
+#include <map>
 #include <numeric>
+#include <string>
 #include <optional>
 #include <vector>
 
@@ -34,6 +36,8 @@ double median(std::vector<double> v) {
   return n % 2 == 1 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
 }
 
+using pats::operator_app::DispatchLabel;
+
 void printFigures(pats::operator_app::OperatorApp& app) {
   std::vector<double> segmented, edits;
   for (const auto& t : app.controller().tapLatencies())
@@ -50,9 +54,17 @@ void printFigures(pats::operator_app::OperatorApp& app) {
        segmented);
   line("tap -> highlighted result on screen, tap on the frozen snapshot (edits, grasp / place)",
        edits);
-  std::printf("figure: longest GUI event-loop stall during the pick-and-place: %.1f ms wall, "
-              "longest GUI-thread busy stretch %.1f ms CPU (screenshots excluded)\n",
-              app.stalls().maxStallMs(), app.stalls().maxBusyMs());
+  const auto& st = app.stalls();
+  using pats::operator_app::percentile;
+  using pats::operator_app::StallMonitor;
+  std::printf("figure: GUI event-loop gaps during the pick-and-place (%d ms timer, time beyond the "
+              "period; screenshots excluded): %zu gaps, p50 %.1f ms, p90 %.1f ms, p99 %.1f ms, "
+              "max %.1f ms wall; %zu gaps > %.0f ms\n",
+              StallMonitor::kTickMs, st.gapsMs().size(), percentile(st.gapsMs(), 50),
+              percentile(st.gapsMs(), 90), percentile(st.gapsMs(), 99), st.maxStallMs(),
+              st.longCount(), StallMonitor::kReportMs);
+  std::printf("figure: GUI-thread CPU time per gap: p50 %.1f ms, p99 %.1f ms, max %.1f ms\n",
+              percentile(st.gapsCpuMs(), 50), percentile(st.gapsCpuMs(), 99), st.maxBusyMs());
   const auto& paint = app.window().sceneView().paintStats();
   std::printf("figure: scene view paints: %ld, mean %.1f ms, max %.1f ms (GUI thread)\n",
               paint.paints, paint.paints > 0 ? paint.totalMs / static_cast<double>(paint.paints) : 0.0,
@@ -61,15 +73,40 @@ void printFigures(pats::operator_app::OperatorApp& app) {
   if (const auto* cloud = app.window().cloudView())
     std::printf("figure: 3D view last frame %.1f ms\n", cloud->lastFrameMs());
 #endif
-  auto stalls = app.stalls().longStalls();
-  std::printf("figure: stalls > %.0f ms: %zu%s; the longest", pats::operator_app::StallMonitor::kReportMs,
-              stalls.size(), stalls.size() >= pats::operator_app::StallMonitor::kMaxReports ? "+" : "");
+  // What ran in the long gaps: the longest dispatch of each, grouped.
+  auto stalls = st.longStalls();
+  struct Group {
+    std::size_t count = 0;
+    double wallMs = 0, dispatchMs = 0, maxMs = 0;
+  };
+  std::map<std::string, Group> groups;
+  for (const auto& s : stalls) {
+    // A dispatch that took less than half the gap did not make it: the loop was waiting.
+    const std::string key = s.topWallMs >= 0.5 * s.wallMs ? s.top.text() : DispatchLabel{}.text();
+    Group& g = groups[key];
+    ++g.count;
+    g.wallMs += s.wallMs;
+    g.dispatchMs += s.topWallMs;
+    g.maxMs = std::max(g.maxMs, s.wallMs);
+  }
+  std::vector<std::pair<std::string, Group>> sorted(groups.begin(), groups.end());
+  std::sort(sorted.begin(), sorted.end(),
+            [](const auto& a, const auto& b) { return a.second.wallMs > b.second.wallMs; });
+  std::printf("stalls > %.0f ms by what ran (%zu of %zu recorded):\n", StallMonitor::kReportMs,
+              stalls.size(), st.longCount());
+  for (const auto& [what, g] : sorted)
+    std::printf("  %3zu × %-60s gaps total %7.1f ms, max %6.1f ms\n", g.count, what.c_str(),
+                g.wallMs, g.maxMs);
   std::sort(stalls.begin(), stalls.end(),
             [](const auto& a, const auto& b) { return a.wallMs > b.wallMs; });
-  for (std::size_t i = 0; i < stalls.size() && i < 8; ++i)
-    std::printf("%s%.1f ms (%.1f ms CPU) at %.1f s", i == 0 ? " (" : ", ", stalls[i].wallMs,
-                stalls[i].busyMs, stalls[i].atMs / 1000.0);
-  std::printf("%s\n", stalls.empty() ? "" : ")");
+  for (std::size_t i = 0; i < stalls.size() && i < 10; ++i) {
+    const auto& s = stalls[i];
+    std::printf("  stall %.1f ms (%.1f ms CPU) at %.1f s: %s %.1f ms (%.1f ms CPU)", s.wallMs,
+                s.busyMs, s.atMs / 1000.0, s.top.text().c_str(), s.topWallMs, s.topCpuMs);
+    if (s.innerWallMs > 0)
+      std::printf("; inside: %s %.1f ms", s.inner.text().c_str(), s.innerWallMs);
+    std::printf("\n");
+  }
   std::fflush(stdout);
 }
 
@@ -118,7 +155,8 @@ int main(int argc, char** argv) {
 #ifdef PATS_UI_HAS_CLOUD
   pats::ui::configureDefaultSurfaceFormat();  // before the QApplication (OPERATOR_UI.md)
 #endif
-  QApplication qapp(argc, argv);
+  // notify() tells the stall monitor what each event dispatch is (the demo's figures).
+  pats::operator_app::ProfilingApplication qapp(argc, argv);
   QApplication::setApplicationName("pats-operator");
   if (!pats::ui::applyTheme(qapp))
     std::fprintf(stderr, "pats-operator: theme resources missing, using Qt's defaults\n");

@@ -20,7 +20,6 @@ namespace {
 
 constexpr int kHealthPeriodMs = 250;
 constexpr qint64 kCloudPeriodMs = 1000;
-constexpr int kStallTickMs = 5;
 /// Private domains of the embedded default: 100 … 199 by process id, away from the usual 0.
 constexpr int kPrivateDomainBase = 100;
 constexpr int kPrivateDomainCount = 100;
@@ -54,52 +53,6 @@ bool domainInUse(int domain, const std::string& robotNamespace, int ms) {
 }
 
 }  // namespace
-
-// --- stall monitor ---
-
-StallMonitor::StallMonitor(QObject* parent) : QObject(parent) {
-  timer_.setTimerType(Qt::PreciseTimer);
-  timer_.setInterval(kStallTickMs);
-  connect(&timer_, &QTimer::timeout, this, &StallMonitor::onTick);
-  clock_.start();
-  timer_.start();
-}
-
-namespace {
-std::int64_t threadCpuNs() {
-  timespec ts{};
-  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
-  return static_cast<std::int64_t>(ts.tv_sec) * 1'000'000'000 + ts.tv_nsec;
-}
-}  // namespace
-
-void StallMonitor::reset() {
-  lastNs_ = -1;
-  lastCpuNs_ = -1;
-  maxBusyMs_ = 0;
-  maxStallMs_ = totalMs_ = 0;
-  ticks_ = 0;
-  long_.clear();
-  resetNs_ = clock_.nsecsElapsed();
-}
-
-void StallMonitor::onTick() {
-  const qint64 now = clock_.nsecsElapsed();
-  const std::int64_t cpu = threadCpuNs();
-  if (lastNs_ >= 0 && lastCpuNs_ >= 0) {
-    const double gapMs = static_cast<double>(now - lastNs_) * 1e-6;
-    const double stall = gapMs - kStallTickMs;
-    const double busy = static_cast<double>(cpu - lastCpuNs_) * 1e-6;
-    maxStallMs_ = std::max(maxStallMs_, stall);
-    maxBusyMs_ = std::max(maxBusyMs_, busy);
-    if (stall > kReportMs && long_.size() < kMaxReports)
-      long_.push_back({static_cast<double>(now - resetNs_) * 1e-6, stall, busy});
-    totalMs_ += gapMs;
-    ++ticks_;
-  }
-  lastNs_ = now;
-  lastCpuNs_ = cpu;
-}
 
 // --- app ---
 

@@ -22,6 +22,7 @@
 #include "pats/ui/main_window.hpp"
 #include "pats/ui/operator_controller.hpp"
 #include "pats/ui/queued_wakeup.hpp"
+#include "stall_monitor.hpp"
 
 namespace pats::operator_app {
 
@@ -43,45 +44,6 @@ struct AppOptions {
   bool verboseChildren = false;
   /// false: no 3D cloud view (slow software GL).
   bool with3d = true;
-};
-
-/// Longest gap between 5 ms ticks of a GUI-thread timer, minus the period: how long the event
-/// loop was busy with something else.
-class StallMonitor : public QObject {
-  Q_OBJECT
- public:
-  explicit StallMonitor(QObject* parent = nullptr);
-  void reset();
-  /// Forgets the gap in progress: work the caller does on purpose (a demo screenshot) is not a
-  /// stall of the product.
-  void skipCurrentGap() {
-    lastNs_ = -1;
-    lastCpuNs_ = -1;
-  }
-  double maxStallMs() const { return maxStallMs_; }
-  /// The longest gap's share of GUI-thread CPU time: the work the GUI thread itself did, as
-  /// opposed to waiting for a core on a loaded machine.
-  double maxBusyMs() const { return maxBusyMs_; }
-  /// Stalls longer than kReportMs: (ms since reset, stall ms, GUI-thread CPU ms in it).
-  static constexpr double kReportMs = 16;
-  static constexpr std::size_t kMaxReports = 200;
-  struct Stall {
-    double atMs = 0, wallMs = 0, busyMs = 0;
-  };
-  const std::vector<Stall>& longStalls() const { return long_; }
-  double meanTickMs() const { return ticks_ > 0 ? totalMs_ / ticks_ : 0; }
-
- private:
-  void onTick();
-  QTimer timer_;
-  QElapsedTimer clock_;
-  qint64 lastNs_ = -1;
-  double maxStallMs_ = 0, totalMs_ = 0;
-  qint64 resetNs_ = 0;
-  std::int64_t lastCpuNs_ = -1;
-  double maxBusyMs_ = 0;
-  std::vector<Stall> long_;
-  long ticks_ = 0;
 };
 
 class OperatorApp : public QObject {

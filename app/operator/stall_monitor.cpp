@@ -1,0 +1,151 @@
+#include "stall_monitor.hpp"
+
+#include <QEvent>
+#include <QMetaEnum>
+#include <algorithm>
+#include <cmath>
+#include <ctime>
+
+namespace pats::operator_app {
+
+namespace {
+
+StallMonitor* g_active = nullptr;
+
+std::int64_t threadCpuNs() {
+  timespec ts{};
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
+  return static_cast<std::int64_t>(ts.tv_sec) * 1'000'000'000 + ts.tv_nsec;
+}
+
+}  // namespace
+
+std::string DispatchLabel::text() const {
+  if (receiverClass == nullptr) return "(no dispatch: waiting in the event loop)";
+  std::string s = receiverClass;
+  if (ownerClass != nullptr) s += std::string(" of ") + ownerClass;
+  const char* type = QMetaEnum::fromType<QEvent::Type>().valueToKey(eventType);
+  s += " / ";
+  s += type != nullptr ? type : std::to_string(eventType);
+  return s;
+}
+
+StallMonitor::StallMonitor(QObject* parent) : QObject(parent) {
+  timer_.setTimerType(Qt::PreciseTimer);
+  timer_.setInterval(kTickMs);
+  connect(&timer_, &QTimer::timeout, this, &StallMonitor::onTick);
+  clock_.start();
+  timer_.start();
+  g_active = this;
+}
+
+StallMonitor::~StallMonitor() {
+  if (g_active == this) g_active = nullptr;
+}
+
+void StallMonitor::reset() {
+  skipCurrentGap();
+  maxBusyMs_ = maxStallMs_ = totalMs_ = 0;
+  ticks_ = 0;
+  longCount_ = 0;
+  long_.clear();
+  gaps_.clear();
+  gapsCpu_.clear();
+  resetNs_ = clock_.nsecsElapsed();
+}
+
+void StallMonitor::skipCurrentGap() {
+  lastNs_ = -1;
+  lastCpuNs_ = -1;
+}
+
+void StallMonitor::startGap() {
+  current_ = Stall{};
+  // Dispatches still running (the tick's own, or an outer one the tick is nested in) restart
+  // their clocks: their time so far belongs to the gap just closed.
+  const qint64 now = clock_.nsecsElapsed();
+  const std::int64_t cpu = threadCpuNs();
+  for (Frame& f : stack_) {
+    f.startNs = now;
+    f.startCpuNs = cpu;
+  }
+}
+
+void StallMonitor::onTick() {
+  const qint64 now = clock_.nsecsElapsed();
+  const std::int64_t cpu = threadCpuNs();
+  if (lastNs_ >= 0 && lastCpuNs_ >= 0) {
+    const double gapMs = static_cast<double>(now - lastNs_) * 1e-6;
+    const double stall = std::max(0.0, gapMs - kTickMs);
+    const double busy = static_cast<double>(cpu - lastCpuNs_) * 1e-6;
+    maxStallMs_ = std::max(maxStallMs_, stall);
+    maxBusyMs_ = std::max(maxBusyMs_, busy);
+    gaps_.push_back(static_cast<float>(stall));
+    gapsCpu_.push_back(static_cast<float>(busy));
+    if (stall > kReportMs) {
+      ++longCount_;
+      if (long_.size() < kMaxReports) {
+        Stall s = current_;
+        s.atMs = static_cast<double>(now - resetNs_) * 1e-6;
+        s.wallMs = stall;
+        s.busyMs = busy;
+        long_.push_back(s);
+      }
+    }
+    totalMs_ += gapMs;
+    ++ticks_;
+  }
+  lastNs_ = now;
+  lastCpuNs_ = cpu;
+  startGap();
+}
+
+void StallMonitor::enter(QObject* receiver, QEvent* event) {
+  StallMonitor* m = g_active;
+  if (m == nullptr) return;
+  Frame f;
+  const QMetaObject* meta = receiver != nullptr ? receiver->metaObject() : nullptr;
+  f.label.receiverClass = meta != nullptr ? meta->className() : "?";
+  if (receiver != nullptr && receiver->parent() != nullptr)
+    f.label.ownerClass = receiver->parent()->metaObject()->className();
+  f.label.eventType = static_cast<int>(event->type());
+  f.startNs = m->clock_.nsecsElapsed();
+  f.startCpuNs = threadCpuNs();
+  m->stack_.push_back(f);
+}
+
+void StallMonitor::leave() {
+  StallMonitor* m = g_active;
+  if (m == nullptr || m->stack_.empty()) return;
+  const Frame f = m->stack_.back();
+  m->stack_.pop_back();
+  const double wall = static_cast<double>(m->clock_.nsecsElapsed() - f.startNs) * 1e-6;
+  if (m->stack_.empty()) {
+    if (wall > m->current_.topWallMs) {
+      m->current_.top = f.label;
+      m->current_.topWallMs = wall;
+      m->current_.topCpuMs = static_cast<double>(threadCpuNs() - f.startCpuNs) * 1e-6;
+    }
+  } else if (wall > m->current_.innerWallMs) {
+    m->current_.inner = f.label;
+    m->current_.innerWallMs = wall;
+  }
+}
+
+bool ProfilingApplication::notify(QObject* receiver, QEvent* event) {
+  StallMonitor::enter(receiver, event);
+  struct Leave {
+    ~Leave() { StallMonitor::leave(); }
+  } leave;
+  return QApplication::notify(receiver, event);
+}
+
+double percentile(std::vector<float> v, double p) {
+  if (v.empty()) return 0;
+  std::sort(v.begin(), v.end());
+  const double rank = std::ceil(p / 100.0 * static_cast<double>(v.size()));
+  const auto i = static_cast<std::size_t>(std::clamp(rank, 1.0, static_cast<double>(v.size())));
+  return v[i - 1];
+}
+
+}  // namespace pats::operator_app

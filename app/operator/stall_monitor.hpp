@@ -1,0 +1,102 @@
+#pragma once
+/// \file
+/// \brief GUI event-loop stall measurement for pats-operator: a 5 ms precise timer whose gaps
+/// (minus the period) are how long the event loop did not get round to it, with the GUI thread's
+/// CPU time in each gap, every gap kept for percentiles, and — when the QApplication is a
+/// ProfilingApplication — which event dispatch was running in a long gap. GUI thread only.
+
+#include <QApplication>
+#include <QElapsedTimer>
+#include <QObject>
+#include <QTimer>
+#include <cstdint>
+#include <string>
+#include <vector>
+
+namespace pats::operator_app {
+
+/// One event dispatch as seen by QApplication::notify: the receiver's class (for a QTimer, its
+/// parent's, which says whose timer it is) and the event type. Static strings, no allocation.
+struct DispatchLabel {
+  const char* receiverClass = nullptr;
+  const char* ownerClass = nullptr;  ///< the receiver's parent's class, or nullptr
+  int eventType = 0;
+  std::string text() const;
+};
+
+class StallMonitor : public QObject {
+  Q_OBJECT
+ public:
+  explicit StallMonitor(QObject* parent = nullptr);
+  ~StallMonitor() override;
+  /// Starts a new measurement (forgets every gap so far).
+  void reset();
+  /// Forgets the gap in progress: work the caller does on purpose (a demo screenshot) is not a
+  /// stall of the product.
+  void skipCurrentGap();
+
+  /// The timer's period, ms, and the gap beyond it reported as a stall.
+  static constexpr int kTickMs = 5;
+  static constexpr double kReportMs = 16;
+  static constexpr std::size_t kMaxReports = 400;
+
+  /// One gap between ticks: wall ms beyond the period, GUI-thread CPU ms in the gap, and the
+  /// longest event dispatch (top level of notify) in it and the longest nested one (a widget's
+  /// paint inside the window's update request, say).
+  struct Stall {
+    double atMs = 0, wallMs = 0, busyMs = 0;
+    DispatchLabel top;
+    double topWallMs = 0, topCpuMs = 0;
+    DispatchLabel inner;
+    double innerWallMs = 0;
+  };
+  /// Gaps longer than kReportMs (the first kMaxReports of them).
+  const std::vector<Stall>& longStalls() const { return long_; }
+  /// Every gap's stall (wall ms beyond the period) and CPU ms since reset, in order.
+  const std::vector<float>& gapsMs() const { return gaps_; }
+  const std::vector<float>& gapsCpuMs() const { return gapsCpu_; }
+  double maxStallMs() const { return maxStallMs_; }
+  /// The largest GUI-thread CPU time in any one gap.
+  double maxBusyMs() const { return maxBusyMs_; }
+  /// Gaps over kReportMs (all of them, not only the reported ones).
+  std::size_t longCount() const { return longCount_; }
+  double meanTickMs() const { return ticks_ > 0 ? totalMs_ / static_cast<double>(ticks_) : 0; }
+
+  /// Called by ProfilingApplication around every dispatch on the GUI thread.
+  static void enter(QObject* receiver, QEvent* event);
+  static void leave();
+
+ private:
+  void onTick();
+  void startGap();
+  QTimer timer_;
+  QElapsedTimer clock_;
+  qint64 lastNs_ = -1;
+  std::int64_t lastCpuNs_ = -1;
+  qint64 resetNs_ = 0;
+  double maxStallMs_ = 0, maxBusyMs_ = 0, totalMs_ = 0;
+  long ticks_ = 0;
+  std::size_t longCount_ = 0;
+  std::vector<Stall> long_;
+  std::vector<float> gaps_, gapsCpu_;
+  /// Dispatches of the gap in progress.
+  struct Frame {
+    DispatchLabel label;
+    qint64 startNs = 0;
+    std::int64_t startCpuNs = 0;
+  };
+  std::vector<Frame> stack_;
+  Stall current_;
+};
+
+/// A QApplication whose notify() tells the active StallMonitor (if any) what it dispatches.
+class ProfilingApplication : public QApplication {
+ public:
+  using QApplication::QApplication;
+  bool notify(QObject* receiver, QEvent* event) override;
+};
+
+/// p-th percentile (0…100) of `v` (nearest rank); 0 when empty.
+double percentile(std::vector<float> v, double p);
+
+}  // namespace pats::operator_app
