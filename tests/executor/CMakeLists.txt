@@ -38,6 +38,17 @@ if(TARGET pats_sim_app AND TARGET pats::sim)
   set_target_properties(executor_sim_planning_bench PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/tests)
   add_test(NAME executor_sim_planning_bench COMMAND executor_sim_planning_bench)
   set_tests_properties(executor_sim_planning_bench PROPERTIES LABELS bench TIMEOUT 600)
+  # Whole pick-and-places in-process, as fast as the CPU allows (the trial's operator, planner,
+  # steps and judge; no DDS): prints per object and per scene, asserts nothing.
+  if(TARGET pats_cli_trial)
+    add_executable(executor_sim_pick_bench executor_sim_pick_bench.cpp)
+    target_link_libraries(executor_sim_pick_bench PRIVATE pats_executor_core pats::sim pats_cli_trial)
+    target_compile_definitions(executor_sim_pick_bench PRIVATE PATS_SHARED_DATA_DIR="${PATS_SHARED_DATA_DIR}")
+    pats_warnings(executor_sim_pick_bench)
+    set_target_properties(executor_sim_pick_bench PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/tests)
+    add_test(NAME executor_sim_pick_bench COMMAND executor_sim_pick_bench)
+    set_tests_properties(executor_sim_pick_bench PROPERTIES LABELS bench TIMEOUT 1800)
+  endif()
   target_include_directories(pats_executor_integration_tests PRIVATE ${PROJECT_SOURCE_DIR}/tests/comms)
   target_compile_definitions(pats_executor_integration_tests PRIVATE
       PATS_SIM_EXE="$<TARGET_FILE:pats_sim_app>"

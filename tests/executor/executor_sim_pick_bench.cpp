@@ -1,0 +1,431 @@
+// Whole pick-and-places on the simulator's scenes, in-process and as fast as the CPU allows (no
+// DDS, no real-time pacing): per object, the trial's simulated operator (app/cli/trial) and the
+// executor's own planning (TaskPlanner) and step lists (graspSteps / placeSteps) run against
+// pats::sim::Simulator, and the attempt is judged by the trial's judge (attempt_judge.hpp) from
+// the simulator's truth. Objects that fail stay where they are, like in the trial.
+//
+// Grasp points as the trial taps them: the front face, the same face lower and higher, the
+// interior, the next one when the planner rejects one. Place: the free table spots of the truth,
+// nearest the robot's base first, up to 6 on rejection.
+//
+// Prints per object the outcome and the reason of a failure (planning rejection, the step during
+// which the object slipped out, fell over, off target), the object's slip in the hand (its
+// displacement relative to the TCP from the close to the end of each step), and per scene and
+// overall the number of successes. Asserts nothing.
+//
+// Usage: executor_sim_pick_bench [--scene S] [--object NAME] [--seed N] [--speed-limit-scale X]
+//                                [--grasp-force N] [--verbose]
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "attempt_judge.hpp"
+#include "execution_steps.hpp"
+#include "pats/comms/messages.hpp"
+#include "pats/motion/robot_configs.hpp"
+#include "pats/sim/scene_truth.hpp"
+#include "pats/sim/sim_error.hpp"
+#include "pats/sim/simulator.hpp"
+#include "scene_truth_file.hpp"
+#include "task_planner.hpp"
+#include "trajectory_building.hpp"
+
+namespace {
+
+namespace sim = pats::sim;
+namespace ex = pats::executor;
+namespace trial = pats::cli::trial;
+using Clock = std::chrono::steady_clock;
+
+// As pats-sim in a trial: its default jitter, no shadows (pats-sim's default).
+constexpr double kJitterM = 0.005;
+constexpr double kJitterYaw = 0.1;
+constexpr int kMinVisiblePixels = 50;  // trial_runner.cpp
+constexpr int kPlaceTargets = 6;       // trial_runner.cpp
+constexpr double kTick = 0.01;         // s of simulation between checks (the driver's ~100 Hz states)
+constexpr double kGripperSettleS = 0.1;       // app/sim/sim_driver.cpp
+constexpr double kMoveWidthTolerance = 0.005;  // app/sim/sim_driver.cpp
+constexpr double kGripperTimeoutS = 15.0;      // ExecutorOptions::gripperTimeout
+constexpr double kTrajectorySlackS = 10.0;     // ExecutorOptions::trajectorySlack
+constexpr double kBetweenRequestsS = 1.0;      // holding at home between grasp and place
+constexpr double kSettleS = 1.0;               // TrialOptions::settle_s
+
+struct Options {
+  std::vector<std::string> scenes = {"cabinet1", "cabinet2", "tabletop"};
+  std::string object;
+  std::uint64_t seed = 1;
+  ex::TaskPlannerOptions planner;
+  ex::GripperSettings gripper;
+  bool verbose = false;
+};
+
+trial::SceneTruthFile truthNow(sim::Simulator& s) {
+  return trial::parseSceneTruth(sim::toJson(sim::captureSceneTruth(s)));
+}
+
+ex::CameraCloud cloudOf(const sim::RgbdFrame& frame) {
+  ex::CameraCloud cloud;
+  cloud.frameId = frame.info.frame_id;
+  cloud.cloud.width = frame.color.width;
+  cloud.cloud.height = frame.color.height;
+  for (const auto& p : frame.cloud) cloud.cloud.points.emplace_back(p.x, p.y, p.z);
+  return cloud;
+}
+
+Eigen::VectorXd armOf(const sim::Simulator& s) {
+  const auto joints = s.jointState();
+  Eigen::VectorXd q(static_cast<Eigen::Index>(sim::kArmJointCount));
+  for (std::size_t i = 0; i < sim::kArmJointCount; ++i) q[static_cast<Eigen::Index>(i)] = joints.positions[i];
+  return q;
+}
+
+// The executor's step list run against the simulator, as pats-executor runs it against pats-sim:
+// a trajectory step ends when the arm is at its last point (the executor's arrival tolerance),
+// a gripper step when the hand's command has a result (pats-sim's rule); the hand must still
+// report a grasp after a step that says so. Also measures how far the object moves in the hand.
+class StepRunner {
+ public:
+  StepRunner(sim::Simulator& s, std::vector<std::string> joint_names, bool verbose)
+      : sim_(s), names_(std::move(joint_names)), verbose_(verbose) {}
+
+  // Empty when every step ran; else why it stopped (the executor's wording).
+  std::string run(const std::vector<ex::ExecutionStep>& steps) {
+    for (const auto& step : steps) {
+      std::string failure =
+          step.kind == ex::ExecutionStep::Kind::kTrajectory ? trajectory(step) : gripper(step);
+      if (failure.empty() && step.mustStillHold && !sim_.gripperState().grasping) {
+        failure = "the object slipped out of the hand during " + step.what;
+      }
+      noteSlip(step.what);
+      if (!failure.empty()) return failure;
+    }
+    return {};
+  }
+
+  // The object whose offset from the TCP is tracked (after the close), or none.
+  void track(std::optional<std::string> object) {
+    tracked_ = std::move(object);
+    if (tracked_) reference_ = tcpFromObject();
+    max_slip_ = 0.0;
+    slip_where_.clear();
+  }
+  double maxSlip() const { return max_slip_; }
+  const std::string& slipWhere() const { return slip_where_; }
+
+ private:
+  Eigen::Isometry3d tcpFromObject() const {
+    return sim_.tcpPose().inverse() * sim_.object(*tracked_).base_from_object;
+  }
+
+  void noteSlip(const std::string& what) {
+    if (!tracked_) return;
+    const double slip = (tcpFromObject().translation() - reference_.translation()).norm();
+    if (verbose_) std::printf("      after %s: object %.1f mm from where the hand closed on it\n", what.c_str(), 1e3 * slip);
+    if (slip > max_slip_) {
+      max_slip_ = slip;
+      slip_where_ = what;
+    }
+  }
+
+  std::string trajectory(const ex::ExecutionStep& step) {
+    const auto& t = step.trajectory;
+    if (t.positions.empty()) return {};
+    sim::JointTrajectory command;
+    command.joint_names = names_;
+    for (std::size_t i = 0; i < t.positions.size(); ++i) {
+      if (i >= t.times.size() || t.times[i] <= 0.0) continue;  // as toJointTrajectory
+      sim::JointTrajectoryPoint point;
+      point.positions.assign(t.positions[i].data(), t.positions[i].data() + t.positions[i].size());
+      if (i < t.velocities.size()) {
+        point.velocities.assign(t.velocities[i].data(), t.velocities[i].data() + t.velocities[i].size());
+      }
+      point.time_from_start = t.times[i];
+      command.points.push_back(std::move(point));
+    }
+    try {
+      sim_.followTrajectory(command);
+    } catch (const sim::SimError& e) {
+      return "the driver refused " + step.what + ": " + e.what();
+    }
+    const Eigen::VectorXd& goal = t.positions.back();
+    const double limit = 2.0 * t.duration() + kTrajectorySlackS;
+    const ex::ArrivalTolerance tolerance;
+    for (double elapsed = 0.0;; elapsed += kTick) {
+      const auto joints = sim_.jointState();
+      ex::ArmState arm;
+      arm.positions.resize(static_cast<Eigen::Index>(sim::kArmJointCount));
+      arm.velocities.resize(static_cast<Eigen::Index>(sim::kArmJointCount));
+      for (std::size_t i = 0; i < sim::kArmJointCount; ++i) {
+        arm.positions[static_cast<Eigen::Index>(i)] = joints.positions[i];
+        arm.velocities[static_cast<Eigen::Index>(i)] = joints.velocities[i];
+      }
+      if (ex::hasArrived(arm, goal, tolerance)) return {};
+      const auto result = sim_.trajectoryResult();
+      if (elapsed > limit || result.status == sim::TrajectoryStatus::kAborted) {
+        sim_.stop();
+        char text[300];
+        std::snprintf(text, sizeof text, "the arm did not reach the end of %s (a joint still %.3f rad away; driver: %s %s)",
+                      step.what.c_str(), ex::maxJointDistance(arm.positions, goal), sim::toString(result.status),
+                      result.message.c_str());
+        return text;
+      }
+      sim_.advance(kTick);
+    }
+  }
+
+  std::string gripper(const ex::ExecutionStep& step) {
+    double target = 0.0;
+    try {
+      if (step.gripperMode == pats_msgs_msg_dds__GripperCommand_Constants_MODE_MOVE_) {
+        tracked_.reset();  // an opening hand lets go: the slip is measured while it holds
+        sim_.gripperMove(step.gripperWidth, step.gripperSpeed);
+        target = step.gripperWidth;
+      } else if (step.gripperMode == pats_msgs_msg_dds__GripperCommand_Constants_MODE_GRASP_) {
+        sim_.gripperGrasp(step.gripperForce, step.gripperSpeed);
+      } else {
+        sim_.gripperStop();
+        return {};
+      }
+    } catch (const sim::SimError&) {
+      return "the hand refused the command while " + step.what;
+    }
+    const bool grasp = step.gripperMode == pats_msgs_msg_dds__GripperCommand_Constants_MODE_GRASP_;
+    for (double elapsed = 0.0; elapsed <= kGripperTimeoutS; elapsed += kTick) {
+      sim_.advance(kTick);
+      const auto state = sim_.gripperState();
+      if (elapsed + kTick < kGripperSettleS || state.moving) continue;
+      if (grasp) {
+        if (!state.grasping) return "nothing between the fingers: the hand closed on empty space";
+        track(sim_.heldObject());
+      } else if (std::abs(state.width_m - target) > kMoveWidthTolerance) {
+        return "the hand did not reach its opening while " + step.what;
+      }
+      return {};
+    }
+    sim_.stop();
+    return "the hand did not answer while " + step.what + "; stopped";
+  }
+
+  sim::Simulator& sim_;
+  std::vector<std::string> names_;
+  bool verbose_;
+  std::optional<std::string> tracked_;
+  Eigen::Isometry3d reference_ = Eigen::Isometry3d::Identity();
+  double max_slip_ = 0.0;
+  std::string slip_where_;
+};
+
+// The trial's grasp points: front face, the same face lower and higher (half-way to the mask's
+// edge in the column), the interior; each inside the mask, no repeats.
+std::vector<pats::grasp::Pixel> graspCandidates(const trial::TruthObject& object) {
+  std::vector<cv::Point> ordered;
+  if (object.front_face) {
+    const cv::Point f = *object.front_face;
+    int top = f.y;
+    int bottom = f.y;
+    while (top > 0 && object.mask(top - 1, f.x) != 0) --top;
+    while (bottom + 1 < object.mask.rows && object.mask(bottom + 1, f.x) != 0) ++bottom;
+    ordered = {f, cv::Point(f.x, f.y + (bottom - f.y) / 2), cv::Point(f.x, f.y - (f.y - top) / 2)};
+  }
+  ordered.push_back(object.interior);
+  std::vector<pats::grasp::Pixel> out;
+  std::vector<cv::Point> seen;
+  for (const cv::Point& p : ordered) {
+    if (object.mask(p) == 0 || std::find(seen.begin(), seen.end(), p) != seen.end()) continue;
+    seen.push_back(p);
+    out.push_back({p.x, p.y});
+  }
+  return out;
+}
+
+struct Result {
+  bool success = false;
+  std::string text;
+};
+
+Result pickAndPlace(sim::Simulator& s, ex::TaskPlanner& planner, const Options& options, const std::string& name,
+                    const Eigen::VectorXd& home) {
+  trial::AttemptObservation obs;
+  obs.object = name;
+  obs.before = truthNow(s);
+  const trial::TruthObject* object = obs.before.find(name);
+  const auto judged = [&](std::string extra) {
+    const trial::Verdict v = trial::judgeAttempt(obs);
+    return Result{v.success, (v.success ? std::string("OK") : "FAIL: " + v.reason) + extra};
+  };
+  if (object == nullptr || object->visible_pixels < kMinVisiblePixels) {
+    obs.workflow_error = "not visible";
+    return judged("");
+  }
+  StepRunner runner(s, planner.jointNames(), options.verbose);
+
+  // Grasp.
+  const sim::RgbdFrame frame = s.renderRgbd();
+  const ex::CameraCloud cloud = cloudOf(frame);
+  pats::grasp::Mask mask;
+  mask.width = object->mask.cols;
+  mask.height = object->mask.rows;
+  mask.data.assign(object->mask.begin(), object->mask.end());
+  const Eigen::VectorXd start = armOf(s);
+  std::optional<ex::PlannedGrasp> grasp;
+  std::string rejections;
+  for (const auto& pixel : graspCandidates(*object)) {
+    auto planned = planner.planGrasp(cloud, mask, pixel, frame.info.base_from_camera, start, home);
+    if (planned) {
+      grasp = std::move(planned.value());
+      if (options.verbose) {
+        std::printf("      grasp at (%d, %d): %s, %.1f cm wide\n", pixel.u, pixel.v,
+                    pats::grasp::toString(grasp->geometry.type), 100.0 * grasp->geometry.width);
+      }
+      break;
+    }
+    rejections += "grasp at (" + std::to_string(pixel.u) + ", " + std::to_string(pixel.v) +
+                  ") rejected: " + planned.rejection().reason + "; ";
+  }
+  if (!grasp) {
+    obs.workflow_error = rejections.empty() ? "no grasp point" : rejections.substr(0, rejections.size() - 2);
+    return judged("");
+  }
+  char slip[160] = "";
+  const auto slipText = [&] {
+    if (runner.slipWhere().empty()) return std::string();
+    std::snprintf(slip, sizeof slip, " [%s grasp; slip in the hand up to %.1f mm, at %s]",
+                  pats::grasp::toString(grasp->geometry.type), 1e3 * runner.maxSlip(), runner.slipWhere().c_str());
+    return std::string(slip);
+  };
+  if (std::string failure = runner.run(ex::graspSteps(*grasp, options.gripper)); !failure.empty()) {
+    obs.workflow_error = "grasp failed: " + failure;
+    obs.after_grasp = truthNow(s);
+    return judged(slipText());
+  }
+  s.advance(kBetweenRequestsS);  // the operator looks and taps the target
+  obs.after_grasp = truthNow(s);
+
+  // Place: free spots nearest the base first.
+  auto spots = obs.after_grasp->free_spots;
+  std::stable_sort(spots.begin(), spots.end(), [](const trial::TruthSpot& a, const trial::TruthSpot& b) {
+    return std::hypot(a.point[0], a.point[1]) < std::hypot(b.point[0], b.point[1]);
+  });
+  if (static_cast<int>(spots.size()) > kPlaceTargets) spots.resize(kPlaceTargets);
+  const sim::RgbdFrame place_frame = s.renderRgbd();
+  const ex::CameraCloud place_cloud = cloudOf(place_frame);
+  const Eigen::VectorXd place_start = armOf(s);
+  std::optional<ex::PlannedPlace> place;
+  rejections.clear();
+  for (const auto& spot : spots) {
+    auto planned = planner.planPlace(place_cloud, {spot.pixel.x, spot.pixel.y}, place_frame.info.base_from_camera,
+                                     grasp->held, place_start, home, grasp->preshape);
+    if (planned) {
+      place = std::move(planned.value());
+      obs.target = spot.point;
+      break;
+    }
+    rejections += "place at (" + std::to_string(spot.pixel.x) + ", " + std::to_string(spot.pixel.y) +
+                  ") rejected: " + planned.rejection().reason + "; ";
+  }
+  if (!place) {
+    obs.workflow_error = spots.empty() ? "no free spot on the table" : rejections.substr(0, rejections.size() - 2);
+    obs.after_place = truthNow(s);
+    return judged(slipText());
+  }
+  if (std::string failure = runner.run(ex::placeSteps(*place, options.gripper)); !failure.empty()) {
+    obs.workflow_error = "place failed: " + failure;
+  }
+  s.advance(kSettleS);
+  obs.after_place = truthNow(s);
+  return judged(slipText());
+}
+
+bool parse(int argc, char** argv, Options& o) {
+  for (int i = 1; i < argc; ++i) {
+    const std::string arg = argv[i];
+    const auto value = [&]() -> const char* {
+      if (i + 1 >= argc) throw std::invalid_argument(arg + " needs a value");
+      return argv[++i];
+    };
+    if (arg == "--scene") {
+      o.scenes = {value()};
+    } else if (arg == "--object") {
+      o.object = value();
+    } else if (arg == "--seed") {
+      o.seed = std::strtoull(value(), nullptr, 10);
+    } else if (arg == "--speed-limit-scale") {
+      o.planner.speedLimitScale = std::atof(value());
+    } else if (arg == "--grasp-force") {
+      o.gripper.graspForce = std::atof(value());
+    } else if (arg == "--verbose") {
+      o.verbose = true;
+    } else {
+      std::fprintf(stderr,
+                   "usage: executor_sim_pick_bench [--scene S] [--object NAME] [--seed N] "
+                   "[--speed-limit-scale X] [--grasp-force N] [--verbose]\n");
+      return false;
+    }
+  }
+  return true;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  Options options;
+  try {
+    if (!parse(argc, argv, options)) return 2;
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "executor_sim_pick_bench: %s\n", e.what());
+    return 2;
+  }
+  std::printf("seed %llu, speed limit scale %.2f, grasp force %.0f N\n", static_cast<unsigned long long>(options.seed),
+              options.planner.speedLimitScale, options.gripper.graspForce);
+  const auto model = pats::motion::ArmModel::load(pats::motion::pandaConfig(PATS_SHARED_DATA_DIR "/robots"));
+  int all = 0, all_ok = 0;
+  const auto t_all = Clock::now();
+  for (const auto& scene : options.scenes) {
+    sim::SimulatorOptions sim_options;
+    sim_options.seed = options.seed;
+    sim_options.object_position_jitter_m = kJitterM;
+    sim_options.object_yaw_jitter_rad = kJitterYaw;
+    sim_options.camera_shadows = false;
+    std::unique_ptr<sim::Simulator> s;
+    try {
+      s = sim::Simulator::loadScene(scene, sim_options);
+    } catch (const std::exception& e) {
+      std::fprintf(stderr, "executor_sim_pick_bench: %s\n", e.what());
+      return 2;
+    }
+    ex::TaskPlannerOptions planner_options = options.planner;
+    planner_options.seed = static_cast<std::uint32_t>(options.seed + 1);  // as the trial seeds the executor
+    ex::TaskPlanner planner(model, planner_options);
+    const Eigen::VectorXd home = armOf(*s);
+    int count = 0, ok = 0;
+    const auto t_scene = Clock::now();
+    for (const auto& object : s->objects()) {
+      if (!options.object.empty() && object.name != options.object) continue;
+      const auto t0 = Clock::now();
+      const double sim_t0 = s->time();
+      Result r;
+      try {
+        r = pickAndPlace(*s, planner, options, object.name, home);
+      } catch (const std::exception& e) {
+        r = {false, std::string("FAIL: error: ") + e.what()};
+      }
+      ++count;
+      ok += r.success ? 1 : 0;
+      std::printf("%-9s %-18s %s (%.1f s, %.1f s simulated)\n", scene.c_str(), object.name.c_str(), r.text.c_str(),
+                  std::chrono::duration<double>(Clock::now() - t0).count(), s->time() - sim_t0);
+      std::fflush(stdout);
+    }
+    std::printf("%s: %d of %d picked and placed (%.0f s)\n\n", scene.c_str(), ok, count,
+                std::chrono::duration<double>(Clock::now() - t_scene).count());
+    all += count;
+    all_ok += ok;
+  }
+  std::printf("overall: %d of %d picked and placed at the first try (%.0f s)\n", all_ok, all,
+              std::chrono::duration<double>(Clock::now() - t_all).count());
+  return 0;
+}
