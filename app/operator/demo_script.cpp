@@ -148,6 +148,7 @@ void DemoScript::tick() {
       screenshot("01_live");
       nextObject();
       app_.stalls().reset();  // the figure covers the pick-and-place, not the start-up
+      measuring_ = true;
       app_.window().sceneView().resetPaintStats();
       go(Step::kSelect, QString("ready: %1 objects visible, %2 free spots")
                             .arg(candidates_.size())

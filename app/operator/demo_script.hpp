@@ -38,6 +38,8 @@ class DemoScript : public QObject {
   DemoScript(OperatorApp& app, DemoOptions options, QObject* parent = nullptr);
   void start();
   bool succeeded() const { return ok_; }
+  /// True from the first tap on (what the figures cover; not the start-up).
+  bool measuring() const { return measuring_; }
   const QString& failure() const { return failure_; }
   const std::vector<QString>& screenshots() const { return shots_; }
 
@@ -74,6 +76,7 @@ class DemoScript : public QObject {
   bool shotExecuting_ = false, shotPlacing_ = false;
   int failedPicks_ = 0;
   bool ok_ = false;
+  bool measuring_ = false;
   QString failure_;
   std::vector<QString> shots_;
 };

@@ -38,6 +38,9 @@ double median(std::vector<double> v) {
 
 using pats::operator_app::DispatchLabel;
 
+/// Render times of the 3D view's frames during the pick-and-place.
+std::vector<float> cloudFrameMs;
+
 void printFigures(pats::operator_app::OperatorApp& app) {
   std::vector<double> segmented, edits;
   for (const auto& t : app.controller().tapLatencies())
@@ -69,24 +72,29 @@ void printFigures(pats::operator_app::OperatorApp& app) {
   std::printf("figure: scene view paints: %ld, mean %.1f ms, max %.1f ms (GUI thread)\n",
               paint.paints, paint.paints > 0 ? paint.totalMs / static_cast<double>(paint.paints) : 0.0,
               paint.maxMs);
-#ifdef PATS_UI_HAS_CLOUD
-  if (const auto* cloud = app.window().cloudView())
-    std::printf("figure: 3D view last frame %.1f ms\n", cloud->lastFrameMs());
-#endif
+  if (!cloudFrameMs.empty())
+    std::printf("figure: 3D view frames (render thread: VTK render + read-back): %zu, median "
+                "%.1f ms, p90 %.1f ms, max %.1f ms\n",
+                cloudFrameMs.size(), percentile(cloudFrameMs, 50), percentile(cloudFrameMs, 90),
+                percentile(cloudFrameMs, 100));
   // What ran in the long gaps: the longest dispatch of each, grouped.
   auto stalls = st.longStalls();
   struct Group {
     std::size_t count = 0;
-    double wallMs = 0, dispatchMs = 0, maxMs = 0;
+    double wallMs = 0, maxMs = 0;
   };
   std::map<std::string, Group> groups;
   for (const auto& s : stalls) {
-    // A dispatch that took less than half the gap did not make it: the loop was waiting.
-    const std::string key = s.topWallMs >= 0.5 * s.wallMs ? s.top.text() : DispatchLabel{}.text();
+    // The longest dispatch in the gap, top level or nested (window-system events reach the
+    // widgets nested in the platform's own dispatch); one that took less than half the gap did
+    // not make it: the loop was waiting (for the X server, or for a core on a loaded host).
+    const bool innerLonger = s.innerWallMs > s.topWallMs;
+    const double ms = innerLonger ? s.innerWallMs : s.topWallMs;
+    const std::string key = ms >= 0.5 * s.wallMs ? (innerLonger ? s.inner : s.top).text()
+                                                 : DispatchLabel{}.text();
     Group& g = groups[key];
     ++g.count;
     g.wallMs += s.wallMs;
-    g.dispatchMs += s.topWallMs;
     g.maxMs = std::max(g.maxMs, s.wallMs);
   }
   std::vector<std::pair<std::string, Group>> sorted(groups.begin(), groups.end());
@@ -136,8 +144,8 @@ int main(int argc, char** argv) {
   cli.add_flag("--verbose-children", options.verboseChildren, "the executor logs on stderr");
   bool no3d = false;
   cli.add_flag("--no-3d", no3d,
-               "leave out the 3D cloud view (for slow software OpenGL: with it every repaint of "
-               "the window is a GL composition)");
+               "leave out the 3D cloud view (saves the CPU its render thread takes with software "
+               "OpenGL)");
   CLI11_PARSE(cli, argc, argv);
   if (demo && options.joinRobot) {
     std::fprintf(stderr, "pats-operator: --demo runs on the embedded robot; drop --robot\n");
@@ -180,6 +188,12 @@ int main(int argc, char** argv) {
                                                           options.truthJson});
       QObject::connect(&*script, &pats::operator_app::DemoScript::finished,
                        [](bool ok) { QApplication::exit(ok ? 0 : 1); });
+#ifdef PATS_UI_HAS_CLOUD
+      if (auto* cloud = app.window().cloudView())
+        QObject::connect(cloud, &pats::ui::CloudView::frameRendered, [&script](double ms) {
+          if (script->measuring()) cloudFrameMs.push_back(static_cast<float>(ms));
+        });
+#endif
       script->start();
     }
     code = QApplication::exec();

@@ -159,8 +159,9 @@ void OperatorApp::pullFeeds() {
     lastColorStamp_ = color->stamp;
     controller_->setLiveFrame({color->stamp, color->frameId, color->image});
   }
-  // The 3D view re-renders on the GUI thread for every cloud (~100 ms on a software
-  // renderer): pass one on at most every kCloudPeriodMs; a timer picks up the last one.
+  // The 3D view re-renders every cloud on its render thread (20-100 ms of a core with a
+  // software renderer, on cores the GUI shares): pass one on at most every kCloudPeriodMs; a
+  // timer picks up the last one.
   if (auto cloud = feeds_->latestCloud(); cloud && cloud.get() != lastCloud_) {
     if (cloudClock_.isValid() && cloudClock_.elapsed() < kCloudPeriodMs) {
       if (!cloudRetry_.isActive())

@@ -27,11 +27,11 @@ double distance(const std::array<double, 3>& a, const std::array<double, 3>& b) 
                    (a[2] - b[2]) * (a[2] - b[2]));
 }
 
-/// Renders the widget and waits for the frame.
+/// Waits until the frame shown includes every change made so far (the render thread renders
+/// them), then captures the widget.
 QImage renderNow(CloudView& view) {
-  const auto before = view.framesRendered();
-  view.update();
-  for (int i = 0; i < 100 && view.framesRendered() == before; ++i) settle(10);
+  for (int i = 0; i < 1000 && !view.frameCurrent(); ++i) settle(10);
+  EXPECT_TRUE(view.frameCurrent()) << "no frame from the render thread within 10 s";
   return capture(view);
 }
 
@@ -211,6 +211,7 @@ TEST_F(CloudViewMosd, MouseOrbitsZoomsPansAndDoubleClickResets) {
   EXPECT_LT(distance(view.cameraPosition(), eye0), 1e-6);
   EXPECT_LT(distance(view.cameraFocalPoint(), focal0), 1e-6);
   // The image after all that is a real frame again.
+  renderNow(view);
   EXPECT_GT(view.framesRendered(), 1u);
 }
 
@@ -243,6 +244,34 @@ TEST_F(CloudViewMosd, TouchOneFingerOrbitsTwoFingersPinchAndPan) {
   QTest::touchEvent(&view, screen).release(0, QPoint(100, 100)).release(1, QPoint(300, 100));
   EXPECT_GT(distance(view.cameraFocalPoint(), focal1), 0.005);
   EXPECT_NEAR(distance(view.cameraPosition(), view.cameraFocalPoint()), d0 / 2, 1e-3 * d0);
+}
+
+// The setters only post to the render thread: the GUI thread has the new frame only after it
+// returns to its event loop; a view destroyed with renders queued and in flight goes cleanly.
+TEST_F(CloudViewMosd, RendersOffTheGuiThreadAndDiesCleanly) {
+  const MosdPreview& p = *preview_;
+  CloudView view;
+  view.setCloud(p.cloud);
+  ASSERT_TRUE(showExposed(view, QSize(300, 250)));
+  renderNow(view);
+  ASSERT_TRUE(view.frameCurrent());
+  const auto frames = view.framesRendered();
+  view.orbit(20, 0);
+  EXPECT_FALSE(view.frameCurrent()) << "a setter must not wait for the render";
+  EXPECT_EQ(view.framesRendered(), frames);
+  renderNow(view);
+  EXPECT_GT(view.framesRendered(), frames);
+  for (int i = 0; i < 3; ++i) {
+    auto other = std::make_unique<CloudView>();
+    other->setCloud(p.cloud);
+    other->setHighlight(p.scene.objectMask(kObject));
+    ASSERT_TRUE(showExposed(*other, QSize(200, 150)));
+    other->orbit(10, 5);
+    other.reset();  // frames queued or being rendered
+  }
+  // The shared render thread still serves the first view.
+  view.zoom(1.2);
+  renderNow(view);
 }
 
 /// A 4×3 cloud on a line, one point without depth; an 8×6 mask (twice the size).

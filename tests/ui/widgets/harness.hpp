@@ -10,6 +10,9 @@
 
 #include "pats/session/testing/fake_robot_link.hpp"
 #include "pats/ui/main_window.hpp"
+#ifdef PATS_UI_HAS_CLOUD
+#include "pats/ui/cloud_view.hpp"
+#endif
 #include "pats/ui/operator_controller.hpp"
 #include "pats/ui/scene_view.hpp"
 #include "pats/ui/test/widget_capture.hpp"
@@ -57,6 +60,11 @@ struct Harness {
   /// The window as drawn; the layout must keep the pinned size whatever it shows.
   QImage grab() {
     test::settle(30);
+#ifdef PATS_UI_HAS_CLOUD
+    // The 3D view renders on its own thread: wait for the frame with every change so far.
+    if (CloudView* cloud = window.cloudView())
+      for (int i = 0; i < 1000 && !cloud->frameCurrent(); ++i) test::settle(10);
+#endif
     EXPECT_EQ(window.size(), QSize(MainWindow::kDefaultWidth, MainWindow::kDefaultHeight));
     return test::capture(window);
   }

@@ -1,7 +1,7 @@
 #pragma once
 /// \file
 /// \brief The VTK side of CloudView (private to pats::ui_cloud): render window, renderer and the actors of the cloud (selection recoloured), ghost gripper, place marker, grid and axes.
-/// GUI thread only. Rendering happens when the owner calls window()->Render() inside paintGL.
+/// Used on CloudView's render thread only (cloud_renderer.hpp), which also renders the window.
 
 #include <array>
 #include <cstddef>

@@ -4,162 +4,86 @@
 #include <cmath>
 
 #include <QMouseEvent>
-#include <QOpenGLContext>
-#include <QOpenGLExtraFunctions>
+#include <QPainter>
 #include <QTouchEvent>
 #include <QWheelEvent>
 #include <QtDebug>
-#include <vtkCallbackCommand.h>
-#include <vtkCommand.h>
-#include <vtkOpenGLFramebufferObject.h>
-#include <vtkOpenGLState.h>
 
+#include "cloud_renderer.hpp"
 #include "cloud_scene.hpp"
 
 namespace pats::ui {
-namespace {
 
-/// VTK asks the host window through events; these answer them for the widget's context.
-/// "Make current" makes only the context current on the widget's surface: QOpenGLWidget's own
-/// makeCurrent() would rebind Qt's framebuffer behind VTK's state cache (black frames).
-void onMakeCurrent(vtkObject*, unsigned long, void* clientData, void*) {
-  auto* widget = static_cast<CloudView*>(clientData);
-  if (QOpenGLContext* context = widget->context()) {
-    if (QOpenGLContext::currentContext() != context) context->makeCurrent(context->surface());
-  }
-}
+using detail::CloudScene;
 
-void onIsCurrent(vtkObject*, unsigned long, void* clientData, void* callData) {
-  auto* widget = static_cast<CloudView*>(clientData);
-  *static_cast<bool*>(callData) =
-      widget->context() != nullptr && QOpenGLContext::currentContext() == widget->context();
-}
-
-void onSupportsOpenGL(vtkObject*, unsigned long, void*, void* callData) {
-  *static_cast<int*>(callData) = 1;
-}
-
-void onIsDirect(vtkObject*, unsigned long, void*, void* callData) {
-  *static_cast<int*>(callData) = 1;
-}
-
-}  // namespace
-
-CloudView::CloudView(QWidget* parent)
-    : QOpenGLWidget(parent), scene_(std::make_unique<detail::CloudScene>()) {
+CloudView::CloudView(QWidget* parent) : QWidget(parent) {
   setAttribute(Qt::WA_AcceptTouchEvents);
+  setAttribute(Qt::WA_OpaquePaintEvent);
   setFocusPolicy(Qt::StrongFocus);
   setMinimumSize(160, 120);
-  auto* window = scene_->window();
-  window->SetReadyForRendering(false);
-  window->SetFrameBlitModeToNoBlit();
-  window->SetOwnContext(false);
-  const std::pair<unsigned long, void (*)(vtkObject*, unsigned long, void*, void*)> hooks[] = {
-      {vtkCommand::WindowMakeCurrentEvent, onMakeCurrent},
-      {vtkCommand::WindowIsCurrentEvent, onIsCurrent},
-      {vtkCommand::WindowSupportsOpenGLEvent, onSupportsOpenGL},
-      {vtkCommand::WindowIsDirectEvent, onIsDirect},
-  };
-  for (const auto& [event, callback] : hooks) {
-    auto command = vtkSmartPointer<vtkCallbackCommand>::New();
-    command->SetCallback(callback);
-    command->SetClientData(this);
-    window->AddObserver(event, command);
-  }
+  // Frames arrive on the render thread; they are handed to the GUI thread through the event
+  // queue (dropped with the widget if it is gone by then).
+  renderer_ = std::make_unique<detail::CloudRenderer>(
+      [this](QImage image, double ms, std::uint64_t generation) {
+        QMetaObject::invokeMethod(
+            this,
+            [this, image = std::move(image), ms, generation]() mutable {
+              onFrame(std::move(image), ms, generation);
+            },
+            Qt::QueuedConnection);
+      });
 }
 
 CloudView::~CloudView() {
-  // Release VTK's GL resources while the context still exists.
-  if (context() != nullptr) {
-    makeCurrent();
-    releaseGraphics();
-    doneCurrent();
-  }
-  scene_->window()->RemoveAllObservers();
+  // Waits for the render thread to release this view's GL resources and scene.
+  renderer_.reset();
 }
 
-void CloudView::releaseGraphics() {
-  if (initialised_) {
-    scene_->window()->Finalize();
-    initialised_ = false;
-  }
-}
-
-void CloudView::initializeGL() {
-  // A new context (first show or re-parenting): the old one's resources are gone with it.
-  if (initialised_) releaseGraphics();
-  if (QOpenGLContext* ctx = context(); ctx != nullptr && ctx != watchedContext_) {
-    watchedContext_ = ctx;
-    connect(ctx, &QOpenGLContext::aboutToBeDestroyed, this, [this] {
-      makeCurrent();
-      releaseGraphics();
-      doneCurrent();
-    });
-  }
-  auto* window = scene_->window();
-  const double dpr = devicePixelRatioF();
-  window->SetSize(std::max(1, static_cast<int>(std::lround(width() * dpr))),
-                  std::max(1, static_cast<int>(std::lround(height() * dpr))));
-  window->SetOwnContext(false);
-  window->OpenGLInitContext();
-  initialised_ = true;
-}
-
-void CloudView::resizeGL(int w, int h) {
-  // w, h are device pixels already.
-  scene_->window()->SetSize(std::max(1, w), std::max(1, h));
-  // The default view frames the cloud for the window's aspect; keep it framed until the
-  // operator moves the camera.
-  if (scene_->defaultView()) scene_->resetView();
-}
-
-void CloudView::paintGL() {
-  if (!initialised_) return;
-  const auto start = std::chrono::steady_clock::now();
-  auto* window = scene_->window();
-  const double dpr = devicePixelRatioF();
-  const int w = std::max(1, static_cast<int>(std::lround(width() * dpr)));
-  const int h = std::max(1, static_cast<int>(std::lround(height() * dpr)));
-  int* size = window->GetSize();
-  if (size[0] != w || size[1] != h) {
-    window->SetSize(w, h);
-  }
-
-  vtkOpenGLState* state = window->GetState();
-  // Qt changed GL state since the last frame; VTK's cache must start from the real state.
-  state->Reset();
-  state->Push();
-  state->vtkglDepthFunc(GL_LEQUAL);  // Qt leaves GL_LESS, VTK expects GL_LEQUAL
-  window->SetReadyForRendering(true);
-  window->Render();
-  window->SetReadyForRendering(false);
-
-  // Copy VTK's display framebuffer into the widget's framebuffer.
-  auto* f = context()->extraFunctions();
-  state->PushFramebufferBindings();
-  state->vtkglBindFramebuffer(GL_DRAW_FRAMEBUFFER, defaultFramebufferObject());
-  const GLenum drawBuffer = GL_COLOR_ATTACHMENT0;
-  f->glDrawBuffers(1, &drawBuffer);
-  if (vtkOpenGLFramebufferObject* display = window->GetDisplayFramebuffer()) {
-    display->Bind(GL_READ_FRAMEBUFFER);
-    display->ActivateReadBuffer(0);
-  }
-  state->vtkglDisable(GL_SCISSOR_TEST);
-  state->vtkglViewport(0, 0, w, h);
-  f->glBlitFramebuffer(0, 0, w, h, 0, 0, w, h, GL_COLOR_BUFFER_BIT, GL_NEAREST);
-  // Opaque result whatever VTK left in alpha (the compositor would blend otherwise).
-  state->vtkglColorMask(GL_FALSE, GL_FALSE, GL_FALSE, GL_TRUE);
-  state->vtkglClearColor(0, 0, 0, 1);
-  f->glClear(GL_COLOR_BUFFER_BIT);
-  state->vtkglColorMask(GL_TRUE, GL_TRUE, GL_TRUE, GL_TRUE);
-  state->PopFramebufferBindings();
-  state->Pop();
-  f->glFinish();
-
-  lastFrameMs_ =
-      std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
+void CloudView::onFrame(QImage image, double milliseconds, std::uint64_t generation) {
+  image_ = std::move(image);
+  lastFrameMs_ = milliseconds;
+  shownGeneration_ = generation;
   ++frames_;
-  emit frameRendered(lastFrameMs_);
+  update();
+  emit frameRendered(milliseconds);
+}
+
+void CloudView::sendSize() {
+  const double dpr = devicePixelRatioF();
+  const QSize size(std::max(1, static_cast<int>(std::lround(width() * dpr))),
+                   std::max(1, static_cast<int>(std::lround(height() * dpr))));
+  if (size == sentSize_) return;
+  sentSize_ = size;
+  renderer_->setSize(++posted_, size.width(), size.height());
+}
+
+void CloudView::resizeEvent(QResizeEvent* event) {
+  QWidget::resizeEvent(event);
+  sendSize();
+}
+
+void CloudView::showEvent(QShowEvent* event) {
+  QWidget::showEvent(event);
+  sendSize();
+}
+
+void CloudView::paintEvent(QPaintEvent*) {
+  const auto start = std::chrono::steady_clock::now();
+  QPainter painter(this);
+  if (image_.isNull()) {
+    // Before the first frame: the bottom colour of the view's backdrop.
+    painter.fillRect(rect(), QColor(18, 20, 26));
+  } else {
+    // During a resize the last frame is stretched until the new size's frame arrives.
+    image_.setDevicePixelRatio(devicePixelRatioF());
+    if (image_.size() == sentSize_) {
+      painter.drawImage(QPointF(0, 0), image_);
+    } else {
+      painter.drawImage(QRectF(rect()), image_);
+    }
+  }
+  lastPaintMs_ =
+      std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
 }
 
 void CloudView::setCloud(std::shared_ptr<const session::PreviewCloud> cloud) {
@@ -168,66 +92,71 @@ void CloudView::setCloud(std::shared_ptr<const session::PreviewCloud> cloud) {
              "cleared",
              cloud->width, cloud->height, cloud->xyz.size(), cloud->rgb.size());
   }
-  scene_->setCloud(std::move(cloud));
-  update();
+  renderer_->post(++posted_, [cloud = std::move(cloud)](CloudScene& s) mutable {
+    s.setCloud(std::move(cloud));
+  });
 }
 
 void CloudView::setHighlight(const cv::Mat1b& mask) {
-  scene_->setHighlight(mask);
-  update();
+  renderer_->post(++posted_, [mask = mask.empty() ? cv::Mat1b() : cv::Mat1b(mask.clone())](
+                                 CloudScene& s) { s.setHighlight(mask); });
 }
 
 void CloudView::showProposal(const std::optional<session::Proposal>& proposal) {
-  scene_->showProposal(proposal);
-  update();
+  renderer_->post(++posted_, [proposal](CloudScene& s) { s.showProposal(proposal); });
 }
 
 void CloudView::clearProposal() { showProposal(std::nullopt); }
 
 void CloudView::setPlaceTarget(std::optional<std::array<double, 3>> point) {
-  scene_->setPlaceTarget(point);
-  update();
+  renderer_->post(++posted_, [point](CloudScene& s) { s.setPlaceTarget(point); });
 }
 
 void CloudView::clearPlaceTarget() { setPlaceTarget(std::nullopt); }
 
 void CloudView::setViewpoint(std::optional<std::array<double, 3>> eye) {
-  scene_->setViewpoint(eye);
-  if (scene_->defaultView()) resetView();
+  renderer_->post(++posted_, [eye](CloudScene& s) {
+    s.setViewpoint(eye);
+    if (s.defaultView()) s.resetView();
+  });
 }
 
 void CloudView::setAutoFrame(bool on) {
-  scene_->setAutoFrame(on);
-  update();
+  autoFrame_ = on;
+  renderer_->post(++posted_, [on](CloudScene& s) { s.setAutoFrame(on); });
 }
 
-bool CloudView::autoFrame() const { return scene_->autoFrame(); }
+bool CloudView::autoFrame() const { return autoFrame_; }
 
 void CloudView::resetView() {
-  scene_->resetView();
-  update();
+  renderer_->post(++posted_, [](CloudScene& s) { s.resetView(); });
 }
 
 double CloudView::lastFrameMs() const { return lastFrameMs_; }
+double CloudView::lastPaintMs() const { return lastPaintMs_; }
 std::uint64_t CloudView::framesRendered() const { return frames_; }
-std::size_t CloudView::visiblePoints() const { return scene_->visiblePoints(); }
-std::size_t CloudView::highlightedPoints() const { return scene_->highlightedPoints(); }
-std::array<double, 3> CloudView::cameraPosition() const { return scene_->cameraPosition(); }
-std::array<double, 3> CloudView::cameraFocalPoint() const { return scene_->cameraFocalPoint(); }
+bool CloudView::frameCurrent() const { return frames_ > 0 && shownGeneration_ == posted_; }
+std::size_t CloudView::visiblePoints() const { return renderer_->sync().visiblePoints; }
+std::size_t CloudView::highlightedPoints() const { return renderer_->sync().highlightedPoints; }
+std::array<double, 3> CloudView::cameraPosition() const {
+  return renderer_->sync().cameraPosition;
+}
+std::array<double, 3> CloudView::cameraFocalPoint() const {
+  return renderer_->sync().cameraFocalPoint;
+}
 
 void CloudView::orbit(double dx, double dy) {
-  scene_->orbit(dx, dy, height());
-  update();
+  const int h = height();
+  renderer_->post(++posted_, [dx, dy, h](CloudScene& s) { s.orbit(dx, dy, h); });
 }
 
 void CloudView::zoom(double factor) {
-  scene_->dolly(factor);
-  update();
+  renderer_->post(++posted_, [factor](CloudScene& s) { s.dolly(factor); });
 }
 
 void CloudView::pan(double dx, double dy) {
-  scene_->pan(dx, dy, height());
-  update();
+  const int h = height();
+  renderer_->post(++posted_, [dx, dy, h](CloudScene& s) { s.pan(dx, dy, h); });
 }
 
 // ---- input ---------------------------------------------------------------------------------
@@ -281,7 +210,7 @@ bool CloudView::event(QEvent* event) {
     case QEvent::TouchCancel:
       return handleTouch(static_cast<QTouchEvent*>(event));
     default:
-      return QOpenGLWidget::event(event);
+      return QWidget::event(event);
   }
 }
 

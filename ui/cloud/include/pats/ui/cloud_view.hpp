@@ -2,10 +2,15 @@
 /// \file
 /// \brief The operator station's 3D view: the executor's cloud preview with the selection
 /// highlighted, the proposed gripper pose (ghost gripper and approach line) and the place target,
-/// drawn by VTK inside a Qt 6 QOpenGLWidget (OPERATOR_UI.md, "VTK inside Qt 6").
+/// drawn by VTK off the GUI thread.
 ///
-/// Everything here lives on the GUI thread: construct, call and destroy CloudView from the thread
-/// that runs the QApplication; VTK is only touched there (and only renders inside paintGL).
+/// Threading: construct, call and destroy CloudView on the thread that runs the QApplication.
+/// VTK lives on one render thread shared by every CloudView of the process, with an offscreen
+/// OpenGL context per view: the setters only post the change there (they copy what they need and
+/// return at once), the render thread applies the changes in order, renders one frame for
+/// everything that arrived meanwhile and hands back an image, which the widget (a plain QWidget,
+/// so the window needs no GL composition) just draws. The GUI thread never waits for a render,
+/// except in the query functions marked "waits" (tests and tools).
 /// Geometry is in the robot's `base` frame (x forward, z up), metres.
 
 #include <array>
@@ -14,10 +19,10 @@
 #include <optional>
 
 #include <opencv2/core.hpp>
-#include <QOpenGLWidget>
+#include <QImage>
 #include <QPointF>
+#include <QWidget>
 
-class QOpenGLContext;
 class QTouchEvent;
 
 #include "pats/session/preview_cloud.hpp"
@@ -30,10 +35,10 @@ namespace pats::ui {
 void configureDefaultSurfaceFormat();
 
 namespace detail {
-class CloudScene;
+class CloudRenderer;
 }
 
-class CloudView : public QOpenGLWidget {
+class CloudView : public QWidget {
   Q_OBJECT
 
  public:
@@ -92,27 +97,34 @@ class CloudView : public QOpenGLWidget {
   void zoom(double factor);
   void pan(double dx, double dy);
 
-  /// Wall time of the last frame in paintGL (VTK render + blit + glFinish), ms; 0 before the
-  /// first frame.
+  /// Wall time the render thread took for the last frame shown (VTK render + read-back), ms; 0
+  /// before the first frame.
   double lastFrameMs() const;
-  /// Frames rendered since construction.
+  /// GUI-thread time of the last paint (drawing the rendered image), ms.
+  double lastPaintMs() const;
+  /// Frames received from the render thread since construction.
   std::uint64_t framesRendered() const;
-  /// Points drawn of the current cloud (finite ones) and of those, highlighted.
+  /// True when the image shown was rendered after every change made through this view (and
+  /// after its last resize): what a screenshot needs to wait for. False before the first frame.
+  bool frameCurrent() const;
+
+  /// Points drawn of the current cloud (finite ones) and of those, highlighted. Waits until the
+  /// changes made so far are applied on the render thread (at most one frame's render).
   std::size_t visiblePoints() const;
   std::size_t highlightedPoints() const;
 
-  /// Current VTK camera (base frame, metres).
+  /// Current VTK camera (base frame, metres). Waits like visiblePoints.
   std::array<double, 3> cameraPosition() const;
   std::array<double, 3> cameraFocalPoint() const;
 
  signals:
-  /// Emitted after every frame rendered in paintGL.
+  /// Emitted on the GUI thread for every frame received from the render thread.
   void frameRendered(double milliseconds);
 
  protected:
-  void initializeGL() override;
-  void resizeGL(int w, int h) override;
-  void paintGL() override;
+  void paintEvent(QPaintEvent* event) override;
+  void resizeEvent(QResizeEvent* event) override;
+  void showEvent(QShowEvent* event) override;
   bool event(QEvent* event) override;
   void mousePressEvent(QMouseEvent* event) override;
   void mouseMoveEvent(QMouseEvent* event) override;
@@ -121,16 +133,23 @@ class CloudView : public QOpenGLWidget {
   void wheelEvent(QWheelEvent* event) override;
 
  private:
-  void releaseGraphics();
   bool handleTouch(QTouchEvent* event);
+  void sendSize();
+  /// Called (queued) on the GUI thread with each rendered frame.
+  void onFrame(QImage image, double milliseconds, std::uint64_t generation);
 
-  std::unique_ptr<detail::CloudScene> scene_;
-  bool initialised_ = false;  ///< VTK set up on the current GL context
-  const QOpenGLContext* watchedContext_ = nullptr;  ///< whose destruction releases VTK's GL
+  std::unique_ptr<detail::CloudRenderer> renderer_;
+  /// Changes posted to the render thread, and the one the shown image includes.
+  std::uint64_t posted_ = 0;
+  std::uint64_t shownGeneration_ = 0;
+  QImage image_;
+  QSize sentSize_;
   Qt::MouseButton dragButton_ = Qt::NoButton;
   QPointF lastMouse_;
   double lastFrameMs_ = 0;
+  double lastPaintMs_ = 0;
   std::uint64_t frames_ = 0;
+  bool autoFrame_ = false;
   double wheelRemainder_ = 0;
   /// Touch gesture state: fingers down, the last two-finger distance, the last (centre) point.
   int touchPoints_ = 0;

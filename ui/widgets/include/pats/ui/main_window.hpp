@@ -30,8 +30,7 @@ class MainWindow : public QWidget {
   static constexpr int kDefaultHeight = 800;
 
   /// `controller` is borrowed and must outlive the window. `with3d` false leaves the 3D cloud
-  /// view out even when it is built (machines with a slow software renderer: a QOpenGLWidget
-  /// makes every repaint of the window a GL composition).
+  /// view out even when it is built (machines where its render thread costs too much CPU).
   explicit MainWindow(OperatorController& controller, QWidget* parent = nullptr,
                       bool with3d = true);
   ~MainWindow() override;
