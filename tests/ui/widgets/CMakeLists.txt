@@ -20,3 +20,12 @@ pats_add_ui_test(ui_widgets_golden_tests LABELS unit TIMEOUT 120
 pats_add_ui_test(ui_speculation_tests LABELS unit TIMEOUT 120
   SOURCES speculation_test.cpp
   LIBS pats::ui pats::session_test_support pats_ui_widgets_test_scene)
+
+# Live tap -> selection painted with a noisy camera (a benchmark, not a test):
+#   tests/ui/support/xvfb-run-test.sh build/bin/pats-bench-live-tap [--sigma S] [--taps N] [--exact]
+add_executable(pats-bench-live-tap bench_live_tap.cpp)
+target_link_libraries(pats-bench-live-tap PRIVATE pats::ui pats::session_test_support
+                      pats_ui_widgets_test_scene pats_ui_test_support Qt6::Test)
+target_compile_definitions(pats-bench-live-tap PRIVATE PATS_SHARED_DATA_DIR="${PATS_SHARED_DATA_DIR}")
+set_target_properties(pats-bench-live-tap PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bin)
+pats_warnings(pats-bench-live-tap)

@@ -1,6 +1,10 @@
 #include "pats/ui/operator_controller.hpp"
 
+#include <algorithm>
+#include <cstdint>
+#include <cstdlib>
 #include <cstring>
+#include <stdexcept>
 #include <exception>
 #include <utility>
 
@@ -46,18 +50,8 @@ double secondsBetween(session::TimeNs from, session::TimeNs to) {
   return static_cast<double>(to - from) * 1e-9;
 }
 
-/// Same size, type and pixels (the same buffer is the cheap case; otherwise ~1 MB compared).
-bool samePixels(const cv::Mat& a, const cv::Mat& b) {
-  if (a.size() != b.size() || a.type() != b.type()) return false;
-  if (a.data == b.data && a.step == b.step) return true;
-  const std::size_t rowBytes = static_cast<std::size_t>(a.cols) * a.elemSize();
-  for (int r = 0; r < a.rows; ++r)
-    if (std::memcmp(a.ptr(r), b.ptr(r), rowBytes) != 0) return false;
-  return true;
-}
-
-/// The snapshot of `frame` given the segmentation of a frame with the same pixels: the tree is
-/// the same, the stamp and image are the tapped frame's.
+/// The snapshot of `frame` given the segmentation of a frame of the same scene: the tree is the
+/// other frame's, the stamp and image are the tapped frame's.
 std::shared_ptr<const session::Snapshot> snapshotOf(
     const LiveFrame& frame, const std::shared_ptr<const session::Snapshot>& seg) {
   if (seg->stamp == frame.stamp && seg->image.data == frame.image.data) return seg;
@@ -78,6 +72,47 @@ std::shared_ptr<const session::Snapshot> segmentFrame(const LiveFrame& frame,
 }
 
 }  // namespace
+
+SceneDifference compareScenes(const cv::Mat& a, const cv::Mat& b, int changeLevel, int stride,
+                              double stopAbove) {
+  if (a.type() != CV_8UC3 || b.type() != CV_8UC3)
+    throw std::invalid_argument("compareScenes: needs 8-bit 3-channel images");
+  if (a.size() != b.size()) throw std::invalid_argument("compareScenes: sizes differ");
+  stride = std::max(1, stride);
+  SceneDifference out;
+  if (a.empty()) return out;
+  const long perRow = (a.cols + stride - 1) / stride;
+  const long samples = static_cast<long>((a.rows + stride - 1) / stride) * perRow;
+  const double stopCount = stopAbove * static_cast<double>(samples);
+  long changed = 0, seen = 0;
+  std::uint64_t sum = 0;
+  for (int r = 0; r < a.rows; r += stride) {
+    const std::uint8_t* pa = a.ptr<std::uint8_t>(r);
+    const std::uint8_t* pb = b.ptr<std::uint8_t>(r);
+    for (int col = 0; col < a.cols; col += stride) {
+      const int i = 3 * col;
+      const int d = std::max({std::abs(pa[i] - pb[i]), std::abs(pa[i + 1] - pb[i + 1]),
+                              std::abs(pa[i + 2] - pb[i + 2])});
+      sum += static_cast<std::uint64_t>(d);
+      if (d > changeLevel) ++changed;
+    }
+    seen += perRow;
+    if (static_cast<double>(changed) > stopCount) break;
+  }
+  out.meanAbsDiff = static_cast<double>(sum) / static_cast<double>(seen);
+  out.changedFraction = static_cast<double>(changed) / static_cast<double>(seen);
+  return out;
+}
+
+bool sameScene(const cv::Mat& a, const cv::Mat& b, const SceneTolerance& tolerance) {
+  if (a.size() != b.size() || a.type() != b.type()) return false;
+  if (a.data == b.data && a.step == b.step) return true;
+  if (a.type() != CV_8UC3) return false;
+  const SceneDifference d =
+      compareScenes(a, b, tolerance.changeLevel, tolerance.stride, tolerance.maxChangedFraction);
+  return d.meanAbsDiff <= tolerance.maxMeanAbsDiff &&
+         d.changedFraction <= tolerance.maxChangedFraction;
+}
 
 OperatorController::OperatorController(session::RobotLink& link, const session::Clock& clock,
                                        ControllerOptions options, QObject* parent)
@@ -128,7 +163,7 @@ bool OperatorController::speculationAllowed() const {
 
 bool OperatorController::liveFrameSegmented() const {
   return live_ && specReady_ && specReadyFrame_ &&
-         samePixels(specReadyFrame_->frame.image, live_->image);
+         sameScene(specReadyFrame_->frame.image, live_->image, options_.sameScene);
 }
 
 void OperatorController::speculate() {
@@ -243,7 +278,7 @@ ActionResult OperatorController::startLiveSelection(cv::Point px) {
   }
   segmenting_ = true;
   pendingTap_ = px;
-  if (specInFlight_ && samePixels(specInFlight_->frame.image, frame.image)) {
+  if (specInFlight_ && sameScene(specInFlight_->frame.image, frame.image, options_.sameScene)) {
     waitingTap_ = WaitingTap{specInFlight_->seq, frame, px, tapTime};  // onSpeculated goes on
   } else {
     ++segmentationsStarted_;

@@ -16,11 +16,13 @@
 /// frame is segmented in the background, one job at a time, coalesced: a frame arriving while a
 /// job runs is not queued, the newest frame is taken when the job ends. The tree of the most
 /// recently segmented frame is kept. On a tap the frozen snapshot is always the live frame on
-/// screen at the tap (never an older one): if that frame's pixels are those of the kept tree's
-/// frame, the selection starts at once (the snapshot carries the tapped frame's stamp); if they
-/// are those of the frame in flight, the tap waits for that job; otherwise the frame is
-/// segmented on the on-tap pool as without speculation. No speculation in any other state, so
-/// the CPU is left to the robot side during execution.
+/// screen at the tap (never an older one): if that frame shows the same scene as the kept tree's
+/// frame (sameScene: equal up to sensor noise, see SceneTolerance), the selection starts at once
+/// on the tapped frame's pixels and stamp with the kept tree; if it shows the same scene as the
+/// frame in flight, the tap waits for that job; otherwise the frame is segmented on the on-tap
+/// pool as without speculation. A live frame showing the same scene as the kept tree's is not
+/// segmented again. No speculation in any other state, so the CPU is left to the robot side
+/// during execution.
 
 #include <QObject>
 #include <QThreadPool>
@@ -52,6 +54,34 @@ enum class Tool {
 };
 const char* toString(Tool tool);
 
+/// How two camera frames of equal size are compared: per pixel, the largest of the three
+/// channels' absolute differences (0 … 255), on every `stride`-th row and column.
+struct SceneDifference {
+  double meanAbsDiff = 0;      ///< mean of the per-pixel differences
+  double changedFraction = 0;  ///< fraction of pixels whose difference exceeds changeLevel
+};
+/// When two frames count as "the same scene" for reusing a segmentation tree: no global change
+/// (mean difference small: lighting, exposure, a camera that moved) and no local one (hardly any
+/// pixel changed by more than sensor noise can: an object moved, the arm entered the view). The
+/// defaults pass two frames with independent Gaussian sensor noise up to σ ≈ 7 grey levels per
+/// channel (mean difference ≈ 1.9 σ; a 4.8 σ excursion past changeLevel is rare), and refuse a
+/// brightness step of 15 levels or an object of 100 px that moved by half its width (≈ 100
+/// changed pixels, 0.03 % of a 640×480 image).
+struct SceneTolerance {
+  double maxMeanAbsDiff = 14;
+  int changeLevel = 48;
+  double maxChangedFraction = 0.0002;
+  int stride = 2;
+};
+/// Compares two 8-bit 3-channel images of the same size (CV_8UC3): a pixel has changed when its
+/// difference exceeds `changeLevel`. Stops early once more than `stopAbove` of the pixels have
+/// changed (the figures are then those of the rows compared so far).
+/// \throws std::invalid_argument for other types or different sizes.
+SceneDifference compareScenes(const cv::Mat& a, const cv::Mat& b, int changeLevel,
+                              int stride = 2, double stopAbove = 1.0);
+/// True for the same buffer, or same size and type within `tolerance`.
+bool sameScene(const cv::Mat& a, const cv::Mat& b, const SceneTolerance& tolerance);
+
 struct ControllerOptions {
   session::WorkflowOptions workflow;
   vision::SegmenterOptions segmenter;
@@ -59,6 +89,8 @@ struct ControllerOptions {
   std::chrono::milliseconds tickPeriod{100};
   /// Segment live frames in the background while a tap would start a selection (see above).
   bool speculate = true;
+  /// When a speculated tree serves another frame (see sameScene).
+  SceneTolerance sameScene;
 };
 
 /// One measured tap: from the input event to the end of the first paint showing its result.
@@ -119,7 +151,8 @@ class OperatorController : public QObject {
   bool segmenting() const { return segmenting_; }
   /// A speculative segmentation of a live frame is running.
   bool speculating() const { return specInFlight_.has_value(); }
-  /// The live frame shown now already has its tree: a tap selects without segmenting.
+  /// The kept tree serves the live frame shown now (same scene, see sameScene): a tap selects
+  /// without segmenting.
   bool liveFrameSegmented() const;
   /// Segmentations started so far (speculative and on-tap), for tests and figures.
   std::uint64_t segmentationsStarted() const { return segmentationsStarted_; }
