@@ -2,7 +2,9 @@
 
 #include <QEvent>
 #include <QMetaEnum>
+#include <QThread>
 #include <algorithm>
+#include <atomic>
 #include <cmath>
 #include <ctime>
 
@@ -10,7 +12,7 @@ namespace pats::operator_app {
 
 namespace {
 
-StallMonitor* g_active = nullptr;
+std::atomic<StallMonitor*> g_active{nullptr};
 
 std::int64_t threadCpuNs() {
   timespec ts{};
@@ -40,7 +42,8 @@ StallMonitor::StallMonitor(QObject* parent) : QObject(parent) {
 }
 
 StallMonitor::~StallMonitor() {
-  if (g_active == this) g_active = nullptr;
+  StallMonitor* self = this;
+  g_active.compare_exchange_strong(self, nullptr);
 }
 
 void StallMonitor::reset() {
@@ -102,7 +105,9 @@ void StallMonitor::onTick() {
 
 void StallMonitor::enter(QObject* receiver, QEvent* event) {
   StallMonitor* m = g_active;
-  if (m == nullptr) return;
+  // notify() runs on every thread with an event loop (the 3D view's render thread, pools):
+  // only the GUI thread's dispatches are the monitor's.
+  if (m == nullptr || QThread::currentThread() != m->thread()) return;
   Frame f;
   const QMetaObject* meta = receiver != nullptr ? receiver->metaObject() : nullptr;
   f.label.receiverClass = meta != nullptr ? meta->className() : "?";
@@ -116,7 +121,7 @@ void StallMonitor::enter(QObject* receiver, QEvent* event) {
 
 void StallMonitor::leave() {
   StallMonitor* m = g_active;
-  if (m == nullptr || m->stack_.empty()) return;
+  if (m == nullptr || QThread::currentThread() != m->thread() || m->stack_.empty()) return;
   const Frame f = m->stack_.back();
   m->stack_.pop_back();
   const double wall = static_cast<double>(m->clock_.nsecsElapsed() - f.startNs) * 1e-6;

@@ -62,7 +62,8 @@ class StallMonitor : public QObject {
   std::size_t longCount() const { return longCount_; }
   double meanTickMs() const { return ticks_ > 0 ? totalMs_ / static_cast<double>(ticks_) : 0; }
 
-  /// Called by ProfilingApplication around every dispatch on the GUI thread.
+  /// Called by ProfilingApplication around every dispatch (any thread; only the monitor's own
+  /// thread's dispatches are recorded).
   static void enter(QObject* receiver, QEvent* event);
   static void leave();
 
