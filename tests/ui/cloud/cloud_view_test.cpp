@@ -314,6 +314,47 @@ TEST(CloudView, HighlightFollowsThePreviewPixelMapping) {
   EXPECT_EQ(view.highlightedPoints(), 0u);
 }
 
+// The selection is drawn with larger points than the cloud (a small object stays visible in
+// the side panel): one highlighted point of the 4 × 3 cloud covers more pixels than an amber
+// point of the cloud's size could.
+TEST(CloudView, SelectedPointsAreDrawnLarger) {
+  CloudView view;
+  view.setCloud(smallCloud());
+  ASSERT_TRUE(showExposed(view, QSize(320, 240)));
+  cv::Mat1b mask(6, 8, std::uint8_t{0});
+  mask(0, 0) = 255;  // point (0, 0)
+  view.setHighlight(mask);
+  ASSERT_EQ(view.highlightedPoints(), 1u);
+  const QImage image = renderNow(view);
+  int amber = 0;
+  for (int y = 0; y < image.height(); ++y)
+    for (int x = 0; x < image.width(); ++x) {
+      const QRgb c = image.pixel(x, y);
+      if (qRed(c) > 150 && qGreen(c) > 90 && qBlue(c) < 60 && qRed(c) > qGreen(c) + 40) ++amber;
+    }
+  EXPECT_GT(amber, 4 * 4) << "larger than a cloud point (4 px)";
+  EXPECT_LE(amber, 8 * 8);
+}
+
+// With auto-frame the view follows the selection; after the operator orbits, reset goes back to
+// the framed view (not to the whole cloud).
+TEST_F(CloudViewMosd, ResetViewReturnsToTheAutoFramedSelection) {
+  const MosdPreview& p = *preview_;
+  CloudView view;
+  view.setAutoFrame(true);
+  view.setCloud(p.cloud);
+  view.setHighlight(p.scene.objectMask(kObject));
+  ASSERT_TRUE(showExposed(view, QSize(300, 250)));
+  const auto eye = view.cameraPosition();
+  const auto focal = view.cameraFocalPoint();
+  view.orbit(40, 10);
+  view.zoom(0.5);
+  ASSERT_GT(distance(view.cameraPosition(), eye), 0.05);
+  view.resetView();
+  EXPECT_LT(distance(view.cameraPosition(), eye), 1e-6);
+  EXPECT_LT(distance(view.cameraFocalPoint(), focal), 1e-6);
+}
+
 TEST(CloudView, NullOrInconsistentCloudClearsTheView) {
   CloudView view;
   view.setCloud(smallCloud());

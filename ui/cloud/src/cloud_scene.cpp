@@ -31,8 +31,12 @@ constexpr double kBackgroundBottom[3] = {0.07, 0.08, 0.10};
 constexpr double kGridColour[3] = {0.36, 0.40, 0.46};
 constexpr std::uint8_t kHighlight[3] = {255, 176, 0};
 constexpr double kGhostColour[3] = {0.25, 0.90, 0.55};
+constexpr double kXrayOpacity = 0.35;  ///< the ghost's copy drawn over the cloud
 constexpr double kPlaceColour[3] = {0.95, 0.25, 0.85};
 constexpr std::uint8_t kNoColourGrey = 170;
+// Point sizes (pixels): the cloud, and the selection drawn again on top.
+constexpr float kPointSize = 4;
+constexpr float kSelectedPointSize = 7;
 // Auto-frame: a selection needs this many points to be framed on its own; the framed view is at
 // least this tall (m) at the focus; the ghost's extent behind its tips (fingers, palm, wrist).
 constexpr std::size_t kMinFocusPoints = 20;
@@ -89,9 +93,12 @@ CloudScene::CloudScene()
     : window_(vtkSmartPointer<vtkGenericOpenGLRenderWindow>::New()),
       renderer_(vtkSmartPointer<vtkRenderer>::New()),
       points_(vtkSmartPointer<vtkActor>::New()),
+      selected_(vtkSmartPointer<vtkActor>::New()),
       grid_(vtkSmartPointer<vtkActor>::New()),
       axes_(vtkSmartPointer<vtkAxesActor>::New()),
       ghost_(vtkSmartPointer<vtkAssembly>::New()),
+      overlay_(vtkSmartPointer<vtkRenderer>::New()),
+      ghostXray_(vtkSmartPointer<vtkAssembly>::New()),
       approach_(vtkSmartPointer<vtkActor>::New()),
       placeMarker_(vtkSmartPointer<vtkAssembly>::New()) {
   renderer_->GradientBackgroundOn();
@@ -112,6 +119,14 @@ CloudScene::CloudScene()
   // runs along +z into the object), opening along y. Finger positions are set per proposal.
   ghost_->VisibilityOff();
   renderer_->AddActor(ghost_);
+  // Layer 1 keeps the colour buffer and clears depth: what it draws is on top of everything.
+  window_->SetNumberOfLayers(2);
+  overlay_->SetLayer(1);
+  overlay_->InteractiveOff();
+  overlay_->SetActiveCamera(renderer_->GetActiveCamera());
+  window_->AddRenderer(overlay_);
+  ghostXray_->VisibilityOff();
+  overlay_->AddActor(ghostXray_);
   approach_->VisibilityOff();
   renderer_->AddActor(approach_);
   placeMarker_->VisibilityOff();
@@ -124,9 +139,14 @@ CloudScene::CloudScene()
   renderer_->AddActor(grid_);
 
   points_->VisibilityOff();
-  points_->GetProperty()->SetPointSize(4);
+  points_->GetProperty()->SetPointSize(kPointSize);
   points_->GetProperty()->LightingOff();
   renderer_->AddActor(points_);
+  // After the cloud: at equal depth (GL_LEQUAL) the larger selected points cover its points.
+  selected_->VisibilityOff();
+  selected_->GetProperty()->SetPointSize(kSelectedPointSize);
+  selected_->GetProperty()->LightingOff();
+  renderer_->AddActor(selected_);
 
   auto camera = renderer_->GetActiveCamera();
   camera->SetViewAngle(40);
@@ -212,7 +232,10 @@ void CloudScene::rebuildHighlight() {
   // offsets, which VTK sets globally and which would push the markers into the table).
   highlighted_ = 0;
   highlightIndex_.clear();
-  if (!cloud_ || !colours_ || visibleIndex_.empty()) return;
+  if (!cloud_ || !colours_ || visibleIndex_.empty()) {
+    rebuildSelected();
+    return;
+  }
   const auto& c = *cloud_;
   const bool masked = !mask_.empty();
   for (std::size_t k = 0; k < visibleIndex_.size(); ++k) {
@@ -237,6 +260,40 @@ void CloudScene::rebuildHighlight() {
     colours_->SetTuple(static_cast<vtkIdType>(k), rgb);
   }
   colours_->Modified();
+  rebuildSelected();
+}
+
+void CloudScene::rebuildSelected() {
+  if (highlightIndex_.empty() || !cloud_ || !colours_) {
+    selected_->VisibilityOff();
+    selected_->SetMapper(nullptr);
+    return;
+  }
+  // The selected points' colours as the cloud actor has them (amber, shaded), in the same
+  // drawing order: highlightIndex_ follows visibleIndex_.
+  const auto& c = *cloud_;
+  auto points = vtkSmartPointer<vtkPoints>::New();
+  points->SetDataTypeToFloat();
+  points->SetNumberOfPoints(static_cast<vtkIdType>(highlightIndex_.size()));
+  auto colours = vtkSmartPointer<vtkUnsignedCharArray>::New();
+  colours->SetNumberOfComponents(3);
+  colours->SetNumberOfTuples(static_cast<vtkIdType>(highlightIndex_.size()));
+  std::size_t k = 0;
+  for (std::size_t j = 0; j < highlightIndex_.size(); ++j) {
+    const std::size_t i = highlightIndex_[j];
+    while (visibleIndex_[k] != i) ++k;
+    const auto id = static_cast<vtkIdType>(j);
+    points->SetPoint(id, c.xyz[3 * i], c.xyz[3 * i + 1], c.xyz[3 * i + 2]);
+    double rgb[3];
+    colours_->GetTuple(static_cast<vtkIdType>(k), rgb);
+    colours->SetTuple(id, rgb);
+  }
+  auto mapper = vtkSmartPointer<vtkPolyDataMapper>::New();
+  mapper->SetInputData(pointsPolyData(points, colours));
+  mapper->SetColorModeToDirectScalars();
+  mapper->ScalarVisibilityOn();
+  selected_->SetMapper(mapper);
+  selected_->VisibilityOn();
 }
 
 void CloudScene::rebuildGrid() {
@@ -302,6 +359,7 @@ void CloudScene::updateGhost(const std::optional<session::Proposal>& proposal) {
   if (ghostShown_ && sameGhost(proposal, *ghostShown_)) return;
   ghostShown_ = proposal;
   ghost_->VisibilityOff();
+  ghostXray_->VisibilityOff();
   approach_->VisibilityOff();
   if (!proposal || !proposal->feasible) return;
   const auto& p = *proposal;
@@ -316,9 +374,11 @@ void CloudScene::updateGhost(const std::optional<session::Proposal>& proposal) {
   const double width = std::clamp(p.gripperWidth, 0.0, 0.3);
   constexpr double kFinger = 0.05, kFingerT = 0.012, kFingerD = 0.02;
   constexpr double kPalmH = 0.025, kStem = 0.06;
-  while (ghost_->GetParts()->GetNumberOfItems() > 0) {
-    ghost_->GetParts()->InitTraversal();
-    ghost_->RemovePart(ghost_->GetParts()->GetNextProp3D());
+  for (vtkAssembly* assembly : {ghost_.Get(), ghostXray_.Get()}) {
+    while (assembly->GetParts()->GetNumberOfItems() > 0) {
+      assembly->GetParts()->InitTraversal();
+      assembly->RemovePart(assembly->GetParts()->GetNextProp3D());
+    }
   }
   const double fy = width / 2 + kFingerT / 2;
   std::vector<vtkSmartPointer<vtkActor>> parts = {
@@ -338,6 +398,14 @@ void CloudScene::updateGhost(const std::optional<session::Proposal>& proposal) {
   for (auto& part : parts) {
     styleGhostPart(part);
     ghost_->AddPart(part);
+    // The x-ray copy: same geometry and placement, faint and unlit.
+    auto xray = vtkSmartPointer<vtkActor>::New();
+    xray->SetMapper(part->GetMapper());
+    xray->SetUserMatrix(part->GetMatrix());
+    xray->GetProperty()->SetColor(kGhostColour[0], kGhostColour[1], kGhostColour[2]);
+    xray->GetProperty()->SetOpacity(kXrayOpacity);
+    xray->GetProperty()->LightingOff();
+    ghostXray_->AddPart(xray);
   }
   auto transform = vtkSmartPointer<vtkTransform>::New();
   transform->Translate(p.pose.position.data());
@@ -348,6 +416,8 @@ void CloudScene::updateGhost(const std::optional<session::Proposal>& proposal) {
   if (s > 1e-9) transform->RotateWXYZ(angle, q[0] / qn / s, q[1] / qn / s, q[2] / qn / s);
   ghost_->SetUserTransform(transform);
   ghost_->VisibilityOn();
+  ghostXray_->SetUserTransform(transform);
+  ghostXray_->VisibilityOn();
 
   // Approach path: from the grasp point back along -approach, with a cone at the grasp end
   // pointing along the approach.

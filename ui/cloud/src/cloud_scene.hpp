@@ -63,6 +63,7 @@ class CloudScene {
  private:
   void rebuildPoints();
   void rebuildHighlight();
+  void rebuildSelected();
   void rebuildGrid();
   void updateGhost(const std::optional<session::Proposal>& proposal);
   void updatePlaceMarker(std::optional<Vec3> point);
@@ -71,11 +72,17 @@ class CloudScene {
   vtkSmartPointer<vtkGenericOpenGLRenderWindow> window_;
   vtkSmartPointer<vtkRenderer> renderer_;
   vtkSmartPointer<vtkActor> points_;
+  /// The selected points again, drawn larger on top (small objects stay visible).
+  vtkSmartPointer<vtkActor> selected_;
   /// Colours of the drawn points (the clouds, selected ones in amber).
   vtkSmartPointer<vtkUnsignedCharArray> colours_;
   vtkSmartPointer<vtkActor> grid_;
   vtkSmartPointer<vtkAxesActor> axes_;
   vtkSmartPointer<vtkAssembly> ghost_;
+  /// The ghost once more, faint, in a renderer layered over the scene without depth test: the
+  /// gripper stays visible where the cloud hides it (fingers inside or behind the object).
+  vtkSmartPointer<vtkRenderer> overlay_;
+  vtkSmartPointer<vtkAssembly> ghostXray_;
   vtkSmartPointer<vtkActor> approach_;
   vtkSmartPointer<vtkAssembly> placeMarker_;
 

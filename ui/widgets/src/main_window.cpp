@@ -59,6 +59,10 @@ MainWindow::MainWindow(OperatorController& controller, QWidget* parent, bool wit
   sideLayout->addWidget(columnTitle("3D VIEW"));
   cloud_ = new CloudView;
   cloud_->setFixedHeight(kCloudHeight);
+  // The side panel is small: frame the selection, ghost gripper and place target while there
+  // are any (the whole cloud otherwise); "Reset the 3D view" goes back to that framing after
+  // the operator has orbited.
+  cloud_->setAutoFrame(true);
   sideLayout->addWidget(cloud_);
   connect(&controller_, &OperatorController::cloudChanged, this,
           [this] { cloud_->setCloud(controller_.previewCloud()); });
