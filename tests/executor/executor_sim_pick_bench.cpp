@@ -14,7 +14,7 @@
 // overall the number of successes. Asserts nothing.
 //
 // Usage: executor_sim_pick_bench [--scene S] [--object NAME] [--seed N] [--speed-limit-scale X]
-//                                [--grasp-force N] [--verbose]
+//                                [--grasp-force N] [--verbose] [--trace]
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -22,6 +22,7 @@
 #include <cstdlib>
 #include <optional>
 #include <string>
+#include <tuple>
 #include <vector>
 
 #include "attempt_judge.hpp"
@@ -62,6 +63,7 @@ struct Options {
   ex::TaskPlannerOptions planner;
   ex::GripperSettings gripper;
   bool verbose = false;
+  bool trace = false;  ///< the held object every 50 ms of a motion
 };
 
 trial::SceneTruthFile truthNow(sim::Simulator& s) {
@@ -90,8 +92,8 @@ Eigen::VectorXd armOf(const sim::Simulator& s) {
 // report a grasp after a step that says so. Also measures how far the object moves in the hand.
 class StepRunner {
  public:
-  StepRunner(sim::Simulator& s, std::vector<std::string> joint_names, bool verbose)
-      : sim_(s), names_(std::move(joint_names)), verbose_(verbose) {}
+  StepRunner(sim::Simulator& s, std::vector<std::string> joint_names, bool verbose, bool trace)
+      : sim_(s), names_(std::move(joint_names)), verbose_(verbose), trace_(trace) {}
 
   // Empty when every step ran; else why it stopped (the executor's wording).
   std::string run(const std::vector<ex::ExecutionStep>& steps) {
@@ -99,7 +101,9 @@ class StepRunner {
       std::string failure =
           step.kind == ex::ExecutionStep::Kind::kTrajectory ? trajectory(step) : gripper(step);
       if (failure.empty() && step.mustStillHold && !sim_.gripperState().grasping) {
-        failure = "the object slipped out of the hand during " + step.what;
+        const auto held = sim_.heldObject();
+        failure = "the object slipped out of the hand during " + step.what +
+                  (held ? " (the hand reports no grasp, though both pads touch " + *held + ")" : "");
       }
       noteSlip(step.what);
       if (!failure.empty()) return failure;
@@ -110,7 +114,14 @@ class StepRunner {
   // The object whose offset from the TCP is tracked (after the close), or none.
   void track(std::optional<std::string> object) {
     tracked_ = std::move(object);
-    if (tracked_) reference_ = tcpFromObject();
+    if (tracked_) {
+      reference_ = tcpFromObject();
+      if (verbose_) {
+        const Eigen::Vector3d p = 1e3 * reference_.translation();
+        std::printf("      closed on %s: its origin at (%.1f, %.1f, %.1f) mm in the TCP frame (z along the approach, y across the jaws)\n",
+                    tracked_->c_str(), p.x(), p.y(), p.z());
+      }
+    }
     max_slip_ = 0.0;
     slip_where_.clear();
   }
@@ -122,10 +133,86 @@ class StepRunner {
     return sim_.tcpPose().inverse() * sim_.object(*tracked_).base_from_object;
   }
 
+  // What the arm touches outside itself (why a motion is blocked).
+  std::string armContacts() const {
+    std::string out;
+    for (const auto& c : sim_.contacts()) {
+      const bool arm1 = c.body1.rfind("panda_", 0) == 0;
+      const bool arm2 = c.body2.rfind("panda_", 0) == 0;
+      if (arm1 == arm2 || (tracked_ && (c.body1 == *tracked_ || c.body2 == *tracked_))) continue;
+      const std::string pair = (arm1 ? c.body1 : c.body2) + " on " + (arm1 ? c.body2 + "/" + c.geom2 : c.body1 + "/" + c.geom1);
+      if (out.find(pair) == std::string::npos) out += (out.empty() ? "" : ", ") + pair;
+    }
+    return out;
+  }
+
+  // The first collision (> kHitForce) of the arm with the furniture and of the held object with
+  // anything but the hand, per attempt: what a slip or a blocked motion started with.
+  void noteHits(const std::string& what) {
+    constexpr double kHitForce = 5.0;  // N
+    if (!arm_hit_.empty() && (!tracked_ || !object_hit_.empty())) return;
+    for (const auto& c : sim_.contacts()) {
+      if (c.normal_force_n < kHitForce) continue;
+      for (const auto& [self, other, other_geom] : {std::tuple{c.body1, c.body2, c.geom2}, std::tuple{c.body2, c.body1, c.geom1}}) {
+        const bool self_arm = self.rfind("panda_", 0) == 0;
+        const bool other_arm = other.rfind("panda_", 0) == 0;
+        const bool other_fixed = other == "world" || other == "furniture";
+        char text[200];
+        if (self_arm && other_fixed && arm_hit_.empty()) {
+          std::snprintf(text, sizeof text, "%s hit %s/%s (%.0f N) during %s", self.c_str(), other.c_str(),
+                        other_geom.c_str(), c.normal_force_n, what.c_str());
+          arm_hit_ = text;
+        }
+        if (tracked_ && self == *tracked_ && !other_arm && object_hit_.empty() &&
+            !(other_geom == sim::kPlaceTableGeom && what == "the lowering")) {
+          std::snprintf(text, sizeof text, "the held object hit %s/%s (%.0f N) during %s", other.c_str(),
+                        other_geom.c_str(), c.normal_force_n, what.c_str());
+          object_hit_ = text;
+        }
+      }
+    }
+  }
+
+ public:
+  // "; " + the collisions noted, or empty.
+  std::string hits() const {
+    std::string out;
+    for (const auto* h : {&object_hit_, &arm_hit_}) {
+      if (!h->empty()) out += "; " + *h;
+    }
+    return out;
+  }
+
+ private:
+  // The pads' contacts with the held object: normal and friction force (N) of each.
+  std::string padForces() const {
+    std::string out;
+    for (const auto& c : sim_.contacts()) {
+      const bool pad1 = c.geom1 == "left_pad" || c.geom1 == "right_pad";
+      const bool pad2 = c.geom2 == "left_pad" || c.geom2 == "right_pad";
+      if (!tracked_ || (c.body1 != *tracked_ && c.body2 != *tracked_)) continue;
+      if (!pad1 && !pad2) {  // the held object touches something else
+        char text[160];
+        std::snprintf(text, sizeof text, " [%s %.1f N]", (c.body1 == *tracked_ ? c.body2 + "/" + c.geom2 : c.body1 + "/" + c.geom1).c_str(),
+                      c.normal_force_n);
+        out += text;
+        continue;
+      }
+      char text[80];
+      std::snprintf(text, sizeof text, " %s %.1f/%.1f", (pad1 ? c.geom1 : c.geom2).c_str(), c.normal_force_n,
+                    c.friction_force_n);
+      out += text;
+    }
+    return out.empty() ? " none" : out;
+  }
+
   void noteSlip(const std::string& what) {
     if (!tracked_) return;
     const double slip = (tcpFromObject().translation() - reference_.translation()).norm();
-    if (verbose_) std::printf("      after %s: object %.1f mm from where the hand closed on it\n", what.c_str(), 1e3 * slip);
+    if (verbose_) {
+      std::printf("      after %s: object %.1f mm from where the hand closed on it; width %.1f mm; pad contacts (N normal/friction):%s\n",
+                  what.c_str(), 1e3 * slip, 1e3 * sim_.gripperState().width_m, padForces().c_str());
+    }
     if (slip > max_slip_) {
       max_slip_ = slip;
       slip_where_ = what;
@@ -165,6 +252,16 @@ class StepRunner {
         arm.velocities[static_cast<Eigen::Index>(i)] = joints.velocities[i];
       }
       if (ex::hasArrived(arm, goal, tolerance)) return {};
+      noteHits(step.what);
+      if (trace_ && tracked_ && std::fmod(elapsed + 1e-9, 0.05) < kTick) {
+        const Eigen::Isometry3d tcp = sim_.tcpPose();
+        const Eigen::Isometry3d rel = tcp.inverse() * sim_.object(*tracked_).base_from_object;
+        const Eigen::Vector3d d = 1e3 * (rel.translation() - reference_.translation());
+        const double turn = Eigen::AngleAxisd(rel.linear() * reference_.linear().transpose()).angle();
+        std::printf("        t %5.2f  slip (%6.1f %6.1f %6.1f) mm turn %5.1f deg  width %5.1f mm  tcp z-axis (%.2f %.2f %.2f) pads:%s\n",
+                    elapsed, d.x(), d.y(), d.z(), turn * 180.0 / M_PI, 1e3 * sim_.gripperState().width_m,
+                    tcp.linear()(0, 2), tcp.linear()(1, 2), tcp.linear()(2, 2), padForces().c_str());
+      }
       const auto result = sim_.trajectoryResult();
       if (elapsed > limit || result.status == sim::TrajectoryStatus::kAborted) {
         sim_.stop();
@@ -172,7 +269,8 @@ class StepRunner {
         std::snprintf(text, sizeof text, "the arm did not reach the end of %s (a joint still %.3f rad away; driver: %s %s)",
                       step.what.c_str(), ex::maxJointDistance(arm.positions, goal), sim::toString(result.status),
                       result.message.c_str());
-        return text;
+        const std::string touching = armContacts();
+        return text + (touching.empty() ? std::string() : "; touching: " + touching);
       }
       sim_.advance(kTick);
     }
@@ -214,10 +312,13 @@ class StepRunner {
   sim::Simulator& sim_;
   std::vector<std::string> names_;
   bool verbose_;
+  bool trace_;
   std::optional<std::string> tracked_;
   Eigen::Isometry3d reference_ = Eigen::Isometry3d::Identity();
   double max_slip_ = 0.0;
   std::string slip_where_;
+  std::string arm_hit_;
+  std::string object_hit_;
 };
 
 // The trial's grasp points: front face, the same face lower and higher (half-way to the mask's
@@ -262,7 +363,7 @@ Result pickAndPlace(sim::Simulator& s, ex::TaskPlanner& planner, const Options& 
     obs.workflow_error = "not visible";
     return judged("");
   }
-  StepRunner runner(s, planner.jointNames(), options.verbose);
+  StepRunner runner(s, planner.jointNames(), options.verbose, options.trace);
 
   // Grasp.
   const sim::RgbdFrame frame = s.renderRgbd();
@@ -294,9 +395,9 @@ Result pickAndPlace(sim::Simulator& s, ex::TaskPlanner& planner, const Options& 
   char slip[160] = "";
   const auto slipText = [&] {
     if (runner.slipWhere().empty()) return std::string();
-    std::snprintf(slip, sizeof slip, " [%s grasp; slip in the hand up to %.1f mm, at %s]",
+    std::snprintf(slip, sizeof slip, " [%s grasp; slip in the hand up to %.1f mm, at %s",
                   pats::grasp::toString(grasp->geometry.type), 1e3 * runner.maxSlip(), runner.slipWhere().c_str());
-    return std::string(slip);
+    return std::string(slip) + runner.hits() + "]";
   };
   if (std::string failure = runner.run(ex::graspSteps(*grasp, options.gripper)); !failure.empty()) {
     obs.workflow_error = "grasp failed: " + failure;
@@ -360,10 +461,12 @@ bool parse(int argc, char** argv, Options& o) {
       o.gripper.graspForce = std::atof(value());
     } else if (arg == "--verbose") {
       o.verbose = true;
+    } else if (arg == "--trace") {
+      o.verbose = o.trace = true;
     } else {
       std::fprintf(stderr,
                    "usage: executor_sim_pick_bench [--scene S] [--object NAME] [--seed N] "
-                   "[--speed-limit-scale X] [--grasp-force N] [--verbose]\n");
+                   "[--speed-limit-scale X] [--grasp-force N] [--verbose] [--trace]\n");
       return false;
     }
   }

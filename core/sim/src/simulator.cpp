@@ -599,6 +599,35 @@ std::optional<std::string> Simulator::heldObject() const {
   return std::nullopt;
 }
 
+std::vector<ContactTruth> Simulator::contacts() const {
+  const auto& s = *impl_;
+  std::lock_guard<std::mutex> lock(s.mutex);
+  const Eigen::Isometry3d base_from_world = s.worldFromBase().inverse();
+  const auto name = [&](int type, int id) {
+    const char* n = mj_id2name(s.model, type, id);
+    return n != nullptr ? std::string(n) : std::string();
+  };
+  std::vector<ContactTruth> out;
+  for (int c = 0; c < s.data->ncon; ++c) {
+    const mjContact& contact = s.data->contact[c];
+    if (contact.efc_address < 0) continue;  // excluded or beyond the margin: no force
+    ContactTruth truth;
+    truth.geom1 = name(mjOBJ_GEOM, contact.geom1);
+    truth.geom2 = name(mjOBJ_GEOM, contact.geom2);
+    const int body1 = s.model->geom_bodyid[contact.geom1];
+    const int body2 = s.model->geom_bodyid[contact.geom2];
+    truth.body1 = body1 == 0 ? "world" : name(mjOBJ_BODY, body1);
+    truth.body2 = body2 == 0 ? "world" : name(mjOBJ_BODY, body2);
+    truth.position_base = base_from_world * Eigen::Vector3d(contact.pos[0], contact.pos[1], contact.pos[2]);
+    mjtNum force[6] = {};
+    mj_contactForce(s.model, s.data, c, force);
+    truth.normal_force_n = force[0];
+    truth.friction_force_n = std::hypot(force[1], force[2]);
+    out.push_back(std::move(truth));
+  }
+  return out;
+}
+
 SurfaceBox Simulator::surfaceBox(std::string_view geom_name) const {
   const auto& s = *impl_;
   const std::string name(geom_name);

@@ -16,6 +16,11 @@
   Frames: panda_link0 is the robot's `base` frame. The `tcp` site sits 0.1034 m along panda_hand z.
 -->
 <mujoco model="panda">
+  <!-- MuJoCo's contacts are soft: under a steady load along the pads (an object hanging in the
+       hand) the friction gives way slowly, a few mm/s, where rubber pads squeezed at 40 N hold
+       still. The no-slip pass after the main solver removes that creep (scenes keep their other
+       options; this element only adds to them). Measured in tests/sim/grasp_test.cpp. -->
+  <option noslip_iterations="10"/>
   <default>
     <default class="panda">
       <geom contype="1" conaffinity="1" condim="4" material="panda_white"/>

@@ -47,6 +47,19 @@ struct SurfaceBox {
   Eigen::Vector3d half_extents = Eigen::Vector3d::Zero();
 };
 
+/// \brief One contact of the current state (ground truth, for diagnostics and tests): the two
+/// geoms' bodies (MJCF names; "world" for static geoms), the point in base (m) and the contact
+/// force (N) split into its part along the contact normal and the part across it (friction).
+struct ContactTruth {
+  std::string body1;
+  std::string body2;
+  std::string geom1;  ///< geom names, empty for unnamed geoms
+  std::string geom2;
+  Eigen::Vector3d position_base = Eigen::Vector3d::Zero();
+  double normal_force_n = 0.0;
+  double friction_force_n = 0.0;
+};
+
 /// \brief How a scene is loaded.
 struct SimulatorOptions {
   std::uint64_t seed = 0;                 ///< seeds every random choice: same seed, same run
@@ -151,6 +164,8 @@ class Simulator {
   ObjectTruth object(std::string_view name) const;
   /// \brief The object touched by both finger pads, if any.
   std::optional<std::string> heldObject() const;
+  /// \brief Every active contact of the current state (after the last step).
+  std::vector<ContactTruth> contacts() const;
   /// \brief Height (m, base z) of the top face of a named box geom: "shelf_bottom",
   /// "shelf_middle", "cabinet_top", "table_top". \throws SimError for an unknown geom.
   double surfaceHeight(std::string_view geom_name) const;
