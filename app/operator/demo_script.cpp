@@ -3,6 +3,7 @@
 #include <QAction>
 #include <QApplication>
 #include <QDir>
+#include <QEventLoop>
 #include <QMouseEvent>
 #include <QToolButton>
 #include <algorithm>
@@ -15,6 +16,9 @@
 #include "pats/ui/control_panel.hpp"
 #include "pats/ui/operator_actions.hpp"
 #include "pats/ui/scene_view.hpp"
+#ifdef PATS_UI_HAS_CLOUD
+#include "pats/ui/cloud_view.hpp"
+#endif
 
 namespace pats::operator_app {
 
@@ -76,6 +80,23 @@ void DemoScript::succeed() {
 
 void DemoScript::screenshot(const QString& name) {
   QWidget& w = app_.window();
+#ifdef PATS_UI_HAS_CLOUD
+  // The 3D view renders on its own thread: let its frame catch up with the state shown (up to
+  // 1 s), so the screenshot shows one moment. tick() does nothing meanwhile.
+  if (ui::CloudView* cloud = app_.window().cloudView(); cloud && !cloud->frameCurrent()) {
+    inScreenshot_ = true;
+    QEventLoop loop;
+    QTimer timeout;
+    timeout.setSingleShot(true);
+    connect(&timeout, &QTimer::timeout, &loop, &QEventLoop::quit);
+    connect(cloud, &ui::CloudView::frameRendered, &loop, [&loop, cloud] {
+      if (cloud->frameCurrent()) loop.quit();
+    });
+    timeout.start(1000);
+    loop.exec();
+    inScreenshot_ = false;
+  }
+#endif
   const QString path = options_.outDir + "/" + name + ".png";
   const bool saved = w.grab().toImage().save(path);
   app_.stalls().skipCurrentGap();
@@ -119,6 +140,7 @@ bool DemoScript::nextObject() {
 }
 
 void DemoScript::tick() {
+  if (inScreenshot_) return;
   auto& c = app_.controller();
   const WorkflowState s = c.state();
   switch (step_) {

@@ -77,6 +77,7 @@ class DemoScript : public QObject {
   int failedPicks_ = 0;
   bool ok_ = false;
   bool measuring_ = false;
+  bool inScreenshot_ = false;  ///< screenshot() waits for the 3D frame; tick() must not run
   QString failure_;
   std::vector<QString> shots_;
 };

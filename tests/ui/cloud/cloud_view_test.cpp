@@ -336,6 +336,41 @@ TEST(CloudView, SelectedPointsAreDrawnLarger) {
   EXPECT_LE(amber, 8 * 8);
 }
 
+// Zoomed in on the sparse preview the points grow so the surface stays solid: at the whole
+// view they are 4 px; four times closer they are larger and hardly any background shows
+// through between neighbouring points.
+TEST_F(CloudViewMosd, PointsGrowWhenZoomedInSoSurfacesStaySolid) {
+  const MosdPreview& p = *preview_;
+  CloudView view;
+  view.setViewpoint(p.cameraInBase());
+  view.setCloud(p.cloud);
+  ASSERT_TRUE(showExposed(view, QSize(300, 250)));
+  renderNow(view);
+  EXPECT_FLOAT_EQ(view.pointSize(), 4.0f);
+  view.zoom(4);
+  const QImage image = renderNow(view);
+  EXPECT_GT(view.pointSize(), 4.0f);
+  // Gaps between points: background-dark pixels with cloud 3 px to both sides (left and right,
+  // or above and below); the shadows behind the objects (no depth there) are wider than that.
+  const auto dark = [&image](int x, int y) {
+    const QRgb c = image.pixel(x, y);
+    return qRed(c) < 70 && qGreen(c) < 70 && qBlue(c) < 80;
+  };
+  int gaps = 0, cloud = 0;
+  for (int y = 3; y < image.height() - 3; ++y)
+    for (int x = 3; x < image.width() - 3; ++x) {
+      if (!dark(x, y)) {
+        ++cloud;
+      } else if ((!dark(x - 3, y) && !dark(x + 3, y)) || (!dark(x, y - 3) && !dark(x, y + 3))) {
+        ++gaps;
+      }
+    }
+  EXPECT_GT(cloud, image.width() * image.height() / 3);
+  // Measured: 2.8 % with the adapted size, 6.6 % with 4 px points (holes in the depth data,
+  // e.g. the scan lines missing in the table's far part, count too).
+  EXPECT_LT(gaps, cloud / 20) << gaps << " gap pixels, " << cloud << " cloud pixels";
+}
+
 // With auto-frame the view follows the selection; after the operator orbits, reset goes back to
 // the framed view (not to the whole cloud).
 TEST_F(CloudViewMosd, ResetViewReturnsToTheAutoFramedSelection) {

@@ -170,6 +170,10 @@ CloudRenderer::State CloudRenderer::sync() const {
 
 void CloudRenderer::publishState() {
   State s;
+  {
+    const std::lock_guard lock(stateMutex_);
+    s.pointSize = state_.pointSize;
+  }
   if (scene_) {
     s.visiblePoints = scene_->visiblePoints();
     s.highlightedPoints = scene_->highlightedPoints();
@@ -217,6 +221,11 @@ void CloudRenderer::render() {
   state->Reset();
   state->Push();
   state->vtkglDepthFunc(GL_LEQUAL);
+  const float pointSize = scene_->adaptPointSize();
+  {
+    const std::lock_guard lock(stateMutex_);
+    state_.pointSize = pointSize;
+  }
   window->SetReadyForRendering(true);
   window->Render();
   window->SetReadyForRendering(false);

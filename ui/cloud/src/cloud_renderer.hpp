@@ -30,6 +30,7 @@ class CloudRenderer {
     std::size_t highlightedPoints = 0;
     std::array<double, 3> cameraPosition{};
     std::array<double, 3> cameraFocalPoint{};
+    float pointSize = 0;  ///< the cloud's point size in the last frame rendered, pixels
   };
   /// A rendered frame (RGBX, top row first), its render time, the last change it includes.
   using FrameCallback = std::function<void(QImage, double, std::uint64_t)>;

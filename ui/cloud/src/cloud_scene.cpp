@@ -5,6 +5,7 @@
 #include <limits>
 
 #include <vtkCamera.h>
+#include <vtkMatrix4x4.h>
 #include <vtkCellArray.h>
 #include <vtkConeSource.h>
 #include <vtkCubeSource.h>
@@ -34,9 +35,13 @@ constexpr double kGhostColour[3] = {0.25, 0.90, 0.55};
 constexpr double kXrayOpacity = 0.35;  ///< the ghost's copy drawn over the cloud
 constexpr double kPlaceColour[3] = {0.95, 0.25, 0.85};
 constexpr std::uint8_t kNoColourGrey = 170;
-// Point sizes (pixels): the cloud, and the selection drawn again on top.
+// Point sizes (pixels): the cloud (adapted to the zoom within these bounds), and how much larger
+// the selection is drawn again on top.
 constexpr float kPointSize = 4;
-constexpr float kSelectedPointSize = 7;
+constexpr float kMinPointSize = kPointSize;
+constexpr float kMaxPointSize = 10;
+constexpr float kSelectedExtra = 3;
+constexpr float kSelectedPointSize = kPointSize + kSelectedExtra;
 // Auto-frame: a selection needs this many points to be framed on its own; the framed view is at
 // least this tall (m) at the focus; the ghost's extent behind its tips (fingers, palm, wrist).
 constexpr std::size_t kMinFocusPoints = 20;
@@ -252,8 +257,9 @@ void CloudScene::rebuildHighlight() {
       if (mask_(my, mx) != 0) {
         ++highlighted_;
         highlightIndex_.push_back(i);
-        // Amber, shaded by the point's own brightness so the object's texture stays legible.
-        const double shade = 0.45 + 0.55 * (rgb[0] + rgb[1] + rgb[2]) / (3.0 * 255.0);
+        // Amber, shaded by the point's own brightness so the object's texture stays legible
+        // (not below 70 %: a dark object still reads as selected next to a brown one).
+        const double shade = 0.7 + 0.3 * (rgb[0] + rgb[1] + rgb[2]) / (3.0 * 255.0);
         for (int a = 0; a < 3; ++a) rgb[a] = kHighlight[a] * shade;
       }
     }
@@ -658,6 +664,50 @@ void CloudScene::pan(double dxPixels, double dyPixels, int viewHeight) {
   camera->SetPosition(position[0] + shift[0], position[1] + shift[1], position[2] + shift[2]);
   camera->SetFocalPoint(focal[0] + shift[0], focal[1] + shift[1], focal[2] + shift[2]);
   renderer_->ResetCameraClippingRange();
+}
+
+float CloudScene::adaptPointSize() {
+  if (!cloud_ || visibleIndex_.size() < 2) return pointSize_;
+  const int* size = window_->GetSize();
+  if (size[0] <= 0 || size[1] <= 0) return pointSize_;
+  const auto& c = *cloud_;
+  vtkMatrix4x4* m = renderer_->GetActiveCamera()->GetCompositeProjectionTransformMatrix(
+      static_cast<double>(size[0]) / size[1], -1, 1);
+  // Screen position (pixels) of cloud point i; false when behind the eye or off the view.
+  const auto project = [&](std::size_t i, double& x, double& y) {
+    const double p[4] = {c.xyz[3 * i], c.xyz[3 * i + 1], c.xyz[3 * i + 2], 1};
+    double q[4];
+    m->MultiplyPoint(p, q);
+    if (!(q[3] > 1e-9)) return false;
+    x = q[0] / q[3];
+    y = q[1] / q[3];
+    if (std::abs(x) > 1 || std::abs(y) > 1) return false;
+    x *= size[0] / 2.0;
+    y *= size[1] / 2.0;
+    return true;
+  };
+  // Spacing on screen between a point and its right-hand and lower neighbours in the preview
+  // grid (the larger of the two: a receding surface spreads one way), sampled over the points
+  // in view; the median ignores depth edges.
+  std::vector<double> spacing;
+  const std::size_t stride = std::max<std::size_t>(1, visibleIndex_.size() / 3000);
+  const auto width = static_cast<std::size_t>(c.width);
+  const auto finite = [&c](std::size_t i) { return i < c.size() && finite3(&c.xyz[3 * i]); };
+  for (std::size_t k = 0; k < visibleIndex_.size(); k += stride) {
+    const std::size_t i = visibleIndex_[k];
+    if ((i + 1) % width == 0 || !finite(i + 1) || !finite(i + width)) continue;
+    double x0, y0, x1, y1, x2, y2;
+    if (project(i, x0, y0) && project(i + 1, x1, y1) && project(i + width, x2, y2))
+      spacing.push_back(std::max(std::hypot(x1 - x0, y1 - y0), std::hypot(x2 - x0, y2 - y0)));
+  }
+  if (spacing.size() >= 20) {
+    const auto mid = spacing.begin() + static_cast<std::ptrdiff_t>(spacing.size() / 2);
+    std::nth_element(spacing.begin(), mid, spacing.end());
+    pointSize_ = std::clamp(static_cast<float>(std::ceil(*mid * 1.2)), kMinPointSize, kMaxPointSize);
+  }
+  points_->GetProperty()->SetPointSize(pointSize_);
+  selected_->GetProperty()->SetPointSize(pointSize_ + kSelectedExtra);
+  return pointSize_;
 }
 
 Vec3 CloudScene::cameraPosition() const {

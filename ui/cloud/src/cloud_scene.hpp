@@ -55,6 +55,12 @@ class CloudScene {
   void dolly(double factor);
   void pan(double dxPixels, double dyPixels, int viewHeight);
 
+  /// Before each render: point sizes so that neighbouring preview points about touch on screen
+  /// at the current camera (a zoomed-in view of the sparse preview stays solid), within
+  /// kMin/kMaxPointSize; the selection's points a few pixels larger still. Returns the cloud's.
+  float adaptPointSize();
+  float pointSize() const { return pointSize_; }
+
   std::size_t visiblePoints() const { return visibleIndex_.size(); }
   std::size_t highlightedPoints() const { return highlighted_; }
   Vec3 cameraPosition() const;
@@ -94,6 +100,7 @@ class CloudScene {
   /// Cloud index of every highlighted point.
   std::vector<std::size_t> highlightIndex_;
   bool autoFrame_ = false;
+  float pointSize_ = 4;
   std::optional<Vec3> viewpoint_;
   bool defaultView_ = true;
   /// What the ghost and the place marker show now (outer nullopt: never set).

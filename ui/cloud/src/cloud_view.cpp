@@ -138,6 +138,7 @@ std::uint64_t CloudView::framesRendered() const { return frames_; }
 bool CloudView::frameCurrent() const { return frames_ > 0 && shownGeneration_ == posted_; }
 std::size_t CloudView::visiblePoints() const { return renderer_->sync().visiblePoints; }
 std::size_t CloudView::highlightedPoints() const { return renderer_->sync().highlightedPoints; }
+float CloudView::pointSize() const { return renderer_->sync().pointSize; }
 std::array<double, 3> CloudView::cameraPosition() const {
   return renderer_->sync().cameraPosition;
 }

@@ -113,6 +113,11 @@ class CloudView : public QWidget {
   std::size_t visiblePoints() const;
   std::size_t highlightedPoints() const;
 
+  /// The cloud's point size in the last frame rendered, pixels: 4, larger when the camera is
+  /// close enough that neighbouring preview points would leave gaps (up to 10); the selection
+  /// is drawn 3 px larger. 0 before the first frame. Waits like visiblePoints.
+  float pointSize() const;
+
   /// Current VTK camera (base frame, metres). Waits like visiblePoints.
   std::array<double, 3> cameraPosition() const;
   std::array<double, 3> cameraFocalPoint() const;
