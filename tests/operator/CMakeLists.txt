@@ -1,10 +1,16 @@
-# The operator app end to end: the real app (in-process) against pats-sim and pats-executor
-# over DDS, driven by QTest taps (integration, ~1–2 min).
-if(NOT TARGET pats_operator_core OR NOT TARGET pats_sim_app OR NOT TARGET pats_executor_app
-   OR NOT COMMAND pats_add_ui_test)
+# pats-operator: its stall monitor (unit), and the app end to end: the real app (in-process)
+# against pats-sim and pats-executor over DDS, driven by QTest taps (integration, ~1–2 min).
+if(NOT TARGET pats_operator_core OR NOT COMMAND pats_add_ui_test)
   return()
 endif()
 find_package(Qt6 REQUIRED COMPONENTS Test)
+pats_add_ui_test(operator_stall_monitor_test NO_MAIN LABELS unit TIMEOUT 60
+  SOURCES stall_monitor_test.cpp
+  LIBS pats_operator_core)
+
+if(NOT TARGET pats_sim_app OR NOT TARGET pats_executor_app)
+  return()
+endif()
 pats_add_ui_test(operator_e2e_test LABELS integration physics TIMEOUT 300
   SOURCES operator_e2e_test.cpp
   LIBS pats_operator_core Qt6::Test)
