@@ -55,6 +55,7 @@ constexpr double kGripperTimeoutS = 15.0;      // ExecutorOptions::gripperTimeou
 constexpr double kTrajectorySlackS = 10.0;     // ExecutorOptions::trajectorySlack
 constexpr double kBetweenRequestsS = 1.0;      // holding at home between grasp and place
 constexpr double kSettleS = 1.0;               // TrialOptions::settle_s
+constexpr int kShelfInsetPx = 3;               // trial_runner.cpp
 
 struct Options {
   std::vector<std::string> scenes = {"cabinet1", "cabinet2", "tabletop"};
@@ -65,6 +66,8 @@ struct Options {
   bool verbose = false;
   bool trace = false;  ///< the held object every 50 ms of a motion
 };
+
+bool sim_grasping(const sim::Simulator& s) { return s.gripperState().grasping; }
 
 trial::SceneTruthFile truthNow(sim::Simulator& s) {
   return trial::parseSceneTruth(sim::toJson(sim::captureSceneTruth(s)));
@@ -92,8 +95,9 @@ Eigen::VectorXd armOf(const sim::Simulator& s) {
 // report a grasp after a step that says so. Also measures how far the object moves in the hand.
 class StepRunner {
  public:
-  StepRunner(sim::Simulator& s, std::vector<std::string> joint_names, bool verbose, bool trace)
-      : sim_(s), names_(std::move(joint_names)), verbose_(verbose), trace_(trace) {}
+  // `target`: the object the steps grasp or place (the hand may touch it).
+  StepRunner(sim::Simulator& s, std::vector<std::string> joint_names, std::string target, bool verbose, bool trace)
+      : sim_(s), names_(std::move(joint_names)), verbose_(verbose), trace_(trace), target_(std::move(target)) {}
 
   // Empty when every step ran; else why it stopped (the executor's wording).
   std::string run(const std::vector<ex::ExecutionStep>& steps) {
@@ -106,6 +110,13 @@ class StepRunner {
                   (held ? " (the hand reports no grasp, though both pads touch " + *held + ")" : "");
       }
       noteSlip(step.what);
+      if (verbose_ && !tracked_ && released_) {
+        const auto o = sim_.object(*released_);
+        const double tilt = std::acos(std::clamp(o.base_from_object.linear()(2, 2), -1.0, 1.0));
+        const Eigen::Vector3d p = o.base_from_object.translation();
+        std::printf("      after %s: released %s tilted %.1f deg, at (%.3f, %.3f, %.3f)\n", step.what.c_str(),
+                    released_->c_str(), tilt * 180.0 / M_PI, p.x(), p.y(), p.z());
+      }
       if (!failure.empty()) return failure;
     }
     return {};
@@ -150,20 +161,29 @@ class StepRunner {
   // anything but the hand, per attempt: what a slip or a blocked motion started with.
   void noteHits(const std::string& what) {
     constexpr double kHitForce = 5.0;  // N
-    if (!arm_hit_.empty() && (!tracked_ || !object_hit_.empty())) return;
+    if (!arm_hit_.empty() && !knock_.empty() && (!tracked_ || !object_hit_.empty())) return;
+    constexpr double kPushForce = 0.5;  // N, enough to topple a light object
     for (const auto& c : sim_.contacts()) {
-      if (c.normal_force_n < kHitForce) continue;
+      if (c.normal_force_n < kPushForce) continue;
       for (const auto& [self, other, other_geom] : {std::tuple{c.body1, c.body2, c.geom2}, std::tuple{c.body2, c.body1, c.geom1}}) {
         const bool self_arm = self.rfind("panda_", 0) == 0;
         const bool other_arm = other.rfind("panda_", 0) == 0;
         const bool other_fixed = other == "world" || other == "furniture";
         char text[200];
-        if (self_arm && other_fixed && arm_hit_.empty()) {
+        if (self_arm && other_fixed && arm_hit_.empty() && c.normal_force_n >= kHitForce) {
           std::snprintf(text, sizeof text, "%s hit %s/%s (%.0f N) during %s", self.c_str(), other.c_str(),
                         other_geom.c_str(), c.normal_force_n, what.c_str());
           arm_hit_ = text;
         }
-        if (tracked_ && self == *tracked_ && !other_arm && object_hit_.empty() &&
+        // The arm on a movable object other than the one it grasps (before the release) or holds.
+        const bool grasped_one = (!released_ && other == target_) || (tracked_ && other == *tracked_);
+        if (self_arm && !other_arm && !other_fixed && !grasped_one && knock_.empty()) {
+          std::snprintf(text, sizeof text, "%s pushed %s%s (%.0f N) during %s", self.c_str(),
+                        released_ && other == *released_ ? "the released " : "", other.c_str(), c.normal_force_n,
+                        what.c_str());
+          knock_ = text;
+        }
+        if (tracked_ && self == *tracked_ && !other_arm && object_hit_.empty() && c.normal_force_n >= kHitForce &&
             !(other_geom == sim::kPlaceTableGeom && what == "the lowering")) {
           std::snprintf(text, sizeof text, "the held object hit %s/%s (%.0f N) during %s", other.c_str(),
                         other_geom.c_str(), c.normal_force_n, what.c_str());
@@ -177,7 +197,7 @@ class StepRunner {
   // "; " + the collisions noted, or empty.
   std::string hits() const {
     std::string out;
-    for (const auto* h : {&object_hit_, &arm_hit_}) {
+    for (const auto* h : {&object_hit_, &arm_hit_, &knock_}) {
       if (!h->empty()) out += "; " + *h;
     }
     return out;
@@ -252,7 +272,21 @@ class StepRunner {
         arm.velocities[static_cast<Eigen::Index>(i)] = joints.velocities[i];
       }
       if (ex::hasArrived(arm, goal, tolerance)) return {};
-      noteHits(step.what);
+      if (trace_ && !tracked_ && released_ && std::fmod(elapsed + 1e-9, 0.05) < kTick) {
+        const auto o = sim_.object(*released_);
+        std::string touching;
+        for (const auto& c : sim_.contacts()) {
+          if (c.body1 != *released_ && c.body2 != *released_) continue;
+          char text[120];
+          std::snprintf(text, sizeof text, " %s/%s %.1f", (c.body1 == *released_ ? c.body2 : c.body1).c_str(),
+                        (c.body1 == *released_ ? c.geom2 : c.geom1).c_str(), c.normal_force_n);
+          touching += text;
+        }
+        std::printf("        t %5.2f  released object tilt %5.1f deg at (%.3f %.3f %.3f); touching:%s\n", elapsed,
+                    std::acos(std::clamp(o.base_from_object.linear()(2, 2), -1.0, 1.0)) * 180.0 / M_PI,
+                    o.base_from_object.translation().x(), o.base_from_object.translation().y(),
+                    o.base_from_object.translation().z(), touching.c_str());
+      }
       if (trace_ && tracked_ && std::fmod(elapsed + 1e-9, 0.05) < kTick) {
         const Eigen::Isometry3d tcp = sim_.tcpPose();
         const Eigen::Isometry3d rel = tcp.inverse() * sim_.object(*tracked_).base_from_object;
@@ -272,7 +306,12 @@ class StepRunner {
         const std::string touching = armContacts();
         return text + (touching.empty() ? std::string() : "; touching: " + touching);
       }
-      sim_.advance(kTick);
+      // Collisions are looked for at every physics step: a brush that topples a light object
+      // lasts a few milliseconds.
+      for (double dt = 0.0; dt < kTick - 1e-9; dt += sim_.timestep()) {
+        sim_.step();
+        noteHits(step.what);
+      }
     }
   }
 
@@ -280,6 +319,7 @@ class StepRunner {
     double target = 0.0;
     try {
       if (step.gripperMode == pats_msgs_msg_dds__GripperCommand_Constants_MODE_MOVE_) {
+        if (tracked_) released_ = tracked_;
         tracked_.reset();  // an opening hand lets go: the slip is measured while it holds
         sim_.gripperMove(step.gripperWidth, step.gripperSpeed);
         target = step.gripperWidth;
@@ -314,11 +354,14 @@ class StepRunner {
   bool verbose_;
   bool trace_;
   std::optional<std::string> tracked_;
+  std::optional<std::string> released_;  // the object the last opening let go of
   Eigen::Isometry3d reference_ = Eigen::Isometry3d::Identity();
   double max_slip_ = 0.0;
   std::string slip_where_;
   std::string arm_hit_;
   std::string object_hit_;
+  std::string knock_;
+  std::string target_;
 };
 
 // The trial's grasp points: front face, the same face lower and higher (half-way to the mask's
@@ -349,8 +392,64 @@ struct Result {
   std::string text;
 };
 
+struct Target {
+  cv::Point pixel;
+  trial::Vec3 point{};
+};
+
+// Free spots of `truth` nearest the robot's base first, at most `count`.
+std::vector<Target> tableTargets(const trial::SceneTruthFile& truth, std::size_t count) {
+  auto spots = truth.free_spots;
+  std::stable_sort(spots.begin(), spots.end(), [](const trial::TruthSpot& a, const trial::TruthSpot& b) {
+    return std::hypot(a.point[0], a.point[1]) < std::hypot(b.point[0], b.point[1]);
+  });
+  std::vector<Target> out;
+  for (const auto& spot : spots) {
+    if (out.size() >= count) break;
+    out.push_back({spot.pixel, spot.point});
+  }
+  return out;
+}
+
+struct PlaceRun {
+  std::optional<trial::Vec3> target;  // where the accepted place aims
+  std::string error;                  // rejections or the failed step; empty when it ran
+};
+
+// The place of the held object at the first target the planner accepts, run to its end.
+PlaceRun placeHeld(sim::Simulator& s, ex::TaskPlanner& planner, const Options& options, StepRunner& runner,
+                   const ex::PlannedGrasp& held, const std::vector<Target>& targets, const Eigen::VectorXd& home) {
+  PlaceRun out;
+  if (targets.empty()) {
+    out.error = "no free spot on the table";
+    return out;
+  }
+  const sim::RgbdFrame frame = s.renderRgbd();
+  const ex::CameraCloud cloud = cloudOf(frame);
+  const Eigen::VectorXd start = armOf(s);
+  std::string rejections;
+  for (const auto& target : targets) {
+    auto planned = planner.planPlace(cloud, {target.pixel.x, target.pixel.y}, frame.info.base_from_camera, held.held,
+                                     start, home, held.preshape);
+    if (!planned) {
+      rejections += "place at (" + std::to_string(target.pixel.x) + ", " + std::to_string(target.pixel.y) +
+                    ") rejected: " + planned.rejection().reason + "; ";
+      continue;
+    }
+    out.target = target.point;
+    if (std::string failure = runner.run(ex::placeSteps(planned.value(), options.gripper)); !failure.empty()) {
+      out.error = "place failed: " + failure;
+    }
+    return out;
+  }
+  out.error = rejections.substr(0, rejections.size() - 2);
+  return out;
+}
+
+// One object as the trial's first try: select, grasp at the trial's points, place on a free spot.
+// `held`: what the executor believes the hand holds (from its grasp plan), updated here.
 Result pickAndPlace(sim::Simulator& s, ex::TaskPlanner& planner, const Options& options, const std::string& name,
-                    const Eigen::VectorXd& home) {
+                    const Eigen::VectorXd& home, std::optional<ex::PlannedGrasp>& held) {
   trial::AttemptObservation obs;
   obs.object = name;
   obs.before = truthNow(s);
@@ -359,11 +458,15 @@ Result pickAndPlace(sim::Simulator& s, ex::TaskPlanner& planner, const Options& 
     const trial::Verdict v = trial::judgeAttempt(obs);
     return Result{v.success, (v.success ? std::string("OK") : "FAIL: " + v.reason) + extra};
   };
+  if (held) {
+    obs.workflow_error = "grasp rejected: the hand already holds an object: place it first";
+    return judged("");
+  }
   if (object == nullptr || object->visible_pixels < kMinVisiblePixels) {
     obs.workflow_error = "not visible";
     return judged("");
   }
-  StepRunner runner(s, planner.jointNames(), options.verbose, options.trace);
+  StepRunner runner(s, planner.jointNames(), name, options.verbose, options.trace);
 
   // Grasp.
   const sim::RgbdFrame frame = s.renderRgbd();
@@ -394,13 +497,16 @@ Result pickAndPlace(sim::Simulator& s, ex::TaskPlanner& planner, const Options& 
   }
   char slip[160] = "";
   const auto slipText = [&] {
-    if (runner.slipWhere().empty()) return std::string();
+    if (runner.slipWhere().empty()) return runner.hits().empty() ? std::string() : " [" + runner.hits().substr(2) + "]";
     std::snprintf(slip, sizeof slip, " [%s grasp; slip in the hand up to %.1f mm, at %s",
                   pats::grasp::toString(grasp->geometry.type), 1e3 * runner.maxSlip(), runner.slipWhere().c_str());
     return std::string(slip) + runner.hits() + "]";
   };
-  if (std::string failure = runner.run(ex::graspSteps(*grasp, options.gripper)); !failure.empty()) {
-    obs.workflow_error = "grasp failed: " + failure;
+  const std::string grasp_failure = runner.run(ex::graspSteps(*grasp, options.gripper));
+  // As the executor: after the grasp steps the hand holds what the gripper says it holds.
+  if (sim_grasping(s)) held = grasp;
+  if (!grasp_failure.empty()) {
+    obs.workflow_error = "grasp failed: " + grasp_failure;
     obs.after_grasp = truthNow(s);
     return judged(slipText());
   }
@@ -408,38 +514,35 @@ Result pickAndPlace(sim::Simulator& s, ex::TaskPlanner& planner, const Options& 
   obs.after_grasp = truthNow(s);
 
   // Place: free spots nearest the base first.
-  auto spots = obs.after_grasp->free_spots;
-  std::stable_sort(spots.begin(), spots.end(), [](const trial::TruthSpot& a, const trial::TruthSpot& b) {
-    return std::hypot(a.point[0], a.point[1]) < std::hypot(b.point[0], b.point[1]);
-  });
-  if (static_cast<int>(spots.size()) > kPlaceTargets) spots.resize(kPlaceTargets);
-  const sim::RgbdFrame place_frame = s.renderRgbd();
-  const ex::CameraCloud place_cloud = cloudOf(place_frame);
-  const Eigen::VectorXd place_start = armOf(s);
-  std::optional<ex::PlannedPlace> place;
-  rejections.clear();
-  for (const auto& spot : spots) {
-    auto planned = planner.planPlace(place_cloud, {spot.pixel.x, spot.pixel.y}, place_frame.info.base_from_camera,
-                                     grasp->held, place_start, home, grasp->preshape);
-    if (planned) {
-      place = std::move(planned.value());
-      obs.target = spot.point;
-      break;
-    }
-    rejections += "place at (" + std::to_string(spot.pixel.x) + ", " + std::to_string(spot.pixel.y) +
-                  ") rejected: " + planned.rejection().reason + "; ";
-  }
-  if (!place) {
-    obs.workflow_error = spots.empty() ? "no free spot on the table" : rejections.substr(0, rejections.size() - 2);
-    obs.after_place = truthNow(s);
-    return judged(slipText());
-  }
-  if (std::string failure = runner.run(ex::placeSteps(*place, options.gripper)); !failure.empty()) {
-    obs.workflow_error = "place failed: " + failure;
-  }
+  const PlaceRun place = placeHeld(s, planner, options, runner, *grasp, tableTargets(*obs.after_grasp, kPlaceTargets), home);
+  obs.target = place.target;
+  obs.workflow_error = place.error;
+  if (place.target && !sim_grasping(s)) held.reset();
   s.advance(kSettleS);
   obs.after_place = truthNow(s);
   return judged(slipText());
+}
+
+// After a failed try, what the hand still holds is put down as the trial does: on every free
+// table spot, then back where the object first stood. Returns what happened.
+std::string putDown(sim::Simulator& s, ex::TaskPlanner& planner, const Options& options,
+                    const trial::SceneTruthFile& initial, const Eigen::VectorXd& home,
+                    std::optional<ex::PlannedGrasp>& held) {
+  const trial::SceneTruthFile truth = truthNow(s);
+  std::vector<Target> targets = tableTargets(truth, truth.free_spots.size());
+  if (truth.held_object) {
+    if (const trial::TruthObject* was = initial.find(*truth.held_object)) {
+      const int u = was->interior.x;
+      int v = was->interior.y;
+      while (v + 1 < was->mask.rows && was->mask(v + 1, u) != 0) ++v;
+      targets.push_back({cv::Point(u, std::max(0, v - kShelfInsetPx)), was->position});
+    }
+  }
+  StepRunner runner(s, planner.jointNames(), truth.held_object.value_or(""), options.verbose, false);
+  const PlaceRun place = placeHeld(s, planner, options, runner, *held, targets, home);
+  if (!sim_grasping(s)) held.reset();
+  if (!place.error.empty()) return "failed: " + place.error + runner.hits();
+  return (held ? "failed: the hand still holds it" : "done") + runner.hits();
 }
 
 bool parse(int argc, char** argv, Options& o) {
@@ -505,6 +608,8 @@ int main(int argc, char** argv) {
     planner_options.seed = static_cast<std::uint32_t>(options.seed + 1);  // as the trial seeds the executor
     ex::TaskPlanner planner(model, planner_options);
     const Eigen::VectorXd home = armOf(*s);
+    const trial::SceneTruthFile initial = truthNow(*s);
+    std::optional<ex::PlannedGrasp> held;
     int count = 0, ok = 0;
     const auto t_scene = Clock::now();
     for (const auto& object : s->objects()) {
@@ -513,7 +618,8 @@ int main(int argc, char** argv) {
       const double sim_t0 = s->time();
       Result r;
       try {
-        r = pickAndPlace(*s, planner, options, object.name, home);
+        r = pickAndPlace(*s, planner, options, object.name, home, held);
+        if (held) r.text += "; put down what the hand holds: " + putDown(*s, planner, options, initial, home, held);
       } catch (const std::exception& e) {
         r = {false, std::string("FAIL: error: ") + e.what()};
       }
