@@ -12,7 +12,7 @@ namespace pats::sim {
 namespace {
 
 constexpr const char* kObject = "green_cylinder";
-constexpr double kTableTop = -0.06;
+constexpr double kTableTop = 0.02;
 const Eigen::Vector3d kSpot(0.45, 0.56, kTableTop);  // on the table, reachable from above
 constexpr double kGraspDepth = 0.035;   // m below the object's top, where the pads close
 constexpr double kApproach = 0.12;      // m above the grasp for the pre-grasp
@@ -222,6 +222,18 @@ TEST(Grasp, ASideGraspedCylinderStaysInTheHandThroughALiftAndAFastCarry) {
   EXPECT_LT(run.max_slip_m, 0.005);
   EXPECT_LT(run.max_turn_rad, 0.09);  // 5°
   // The hand's report must not flicker while it holds (the executor checks it after each motion).
+  EXPECT_EQ(run.not_grasping_samples, 0);
+}
+
+// The same for a hollow pen holder: the pads squeeze two of its 16 thin wall segments.
+TEST(Grasp, ASideGraspedPenHolderStaysInTheHandThroughALiftAndAFastCarry) {
+  const auto run = sideGraspLiftAndCarry("blue_pen_holder");
+  EXPECT_TRUE(run.closed);
+  EXPECT_EQ(run.carry.status, TrajectoryStatus::kSucceeded) << run.carry.message;
+  EXPECT_EQ(run.touched, "");
+  EXPECT_EQ(run.held_end, std::optional<std::string>("blue_pen_holder"));
+  EXPECT_LT(run.max_slip_m, 0.005);
+  EXPECT_LT(run.max_turn_rad, 0.09);
   EXPECT_EQ(run.not_grasping_samples, 0);
 }
 
