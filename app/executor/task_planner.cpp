@@ -34,6 +34,41 @@ class TargetIgnored {
   bool was_;
 };
 
+// Sets the scene's held box for a scope and restores the previous one when leaving it.
+class HeldBoxSet {
+ public:
+  HeldBoxSet(motion::CollisionScene& scene, std::optional<motion::HeldBox> box)
+      : scene_(scene), was_(scene.heldBox()) {
+    scene_.setHeldBox(box);
+  }
+  ~HeldBoxSet() { scene_.setHeldBox(was_); }
+  HeldBoxSet(const HeldBoxSet&) = delete;
+  HeldBoxSet& operator=(const HeldBoxSet&) = delete;
+
+ private:
+  motion::CollisionScene& scene_;
+  std::optional<motion::HeldBox> was_;
+};
+
+// OMPL's paths are checked at the planner's resolution; a path that then fails the fine re-check
+// is planned again, up to this many times.
+constexpr int kPathAttempts = 3;
+
+// start → goal, collision-free at the fine resolution too; `what` names it in the rejection.
+motion::Outcome<motion::JointPath> checkedPath(motion::MotionPlanner& planner, const Eigen::VectorXd& start,
+                                               const Eigen::VectorXd& goal, const std::string& what) {
+  motion::Outcome<motion::JointPath> path = motion::reject(motion::RejectionCode::PlanningFailed, "not planned");
+  for (int attempt = 0; attempt < kPathAttempts; ++attempt) {
+    path = planner.planToConfiguration(start, goal);
+    if (!path) return path;
+    motion::CollisionReport report;
+    if (planner.checkPathFine(path.value(), &report).empty()) return path;
+    path = motion::reject(motion::RejectionCode::PathInvalid,
+                             "fine re-check of " + what + " failed (" + report.describe() + ")");
+  }
+  return path;
+}
+
 }  // namespace
 
 struct TaskPlanner::Rig {
@@ -47,14 +82,81 @@ struct TaskPlanner::Rig {
 
 std::vector<Eigen::Isometry3d> releaseCandidates(const Eigen::Isometry3d& release, grasp::GraspType type) {
   constexpr double kSideHeadingStep = M_PI / 6.0;
-  const std::vector<double> yaws = type == grasp::GraspType::Top
-                                       ? std::vector<double>{0.0, M_PI}
-                                       : std::vector<double>{0.0, kSideHeadingStep, -kSideHeadingStep};
+  std::vector<double> yaws = type == grasp::GraspType::Top
+                                 ? std::vector<double>{0.0, M_PI}
+                                 : std::vector<double>{0.0, kSideHeadingStep, -kSideHeadingStep};
+  if (type == grasp::GraspType::Side) {
+    // First the hand pointing away from the base over the target, so the wrist and forearm pass
+    // over the free space between the base and the target, not over objects set down earlier
+    // beside it; then that ±30°; then the grasp's own heading and ±30°.
+    const Eigen::Vector2d approach = release.linear().col(2).head<2>();
+    const Eigen::Vector2d outward = release.translation().head<2>();
+    if (approach.norm() > 0.3 && outward.norm() > 0.05) {
+      const double radial = std::atan2(approach.x() * outward.y() - approach.y() * outward.x(), approach.dot(outward));
+      std::vector<double> first{radial, radial + kSideHeadingStep, radial - kSideHeadingStep};
+      for (const double yaw : yaws) {
+        const bool near = std::any_of(first.begin(), first.end(), [&](double f) {
+          return std::abs(std::remainder(f - yaw, 2.0 * M_PI)) < 0.5 * kSideHeadingStep;
+        });
+        if (!near) first.push_back(yaw);
+      }
+      yaws = first;
+    }
+  }
   std::vector<Eigen::Isometry3d> out;
   for (const double yaw : yaws) {
     Eigen::Isometry3d pose = release;
     pose.linear() = Eigen::AngleAxisd(yaw, Eigen::Vector3d::UnitZ()).toRotationMatrix() * release.linear();
     out.push_back(pose);
+  }
+  return out;
+}
+
+std::pair<Eigen::Isometry3d, Eigen::Vector3d> objectBox(const CameraCloud& cloud, const std::vector<std::uint8_t>& mask,
+                                                        const Eigen::Isometry3d& base_from_camera,
+                                                        const Eigen::Vector3d& grasp_point,
+                                                        const Eigen::Vector3d& approach, double min_depth,
+                                                        double margin, double bottom_clearance, double radius) {
+  Eigen::Vector3d x(approach.x(), approach.y(), 0.0);
+  if (x.norm() < 0.3) x = Eigen::Vector3d::UnitX();  // vertical approach: any horizontal axis
+  x.normalize();
+  const Eigen::Vector3d z = Eigen::Vector3d::UnitZ();
+  Eigen::Matrix3d axes;
+  axes << x, z.cross(x), z;
+  Eigen::Vector3d lo = Eigen::Vector3d::Constant(std::numeric_limits<double>::infinity());
+  Eigen::Vector3d hi = -lo;
+  std::size_t count = 0;
+  const std::size_t n = std::min(mask.size(), cloud.cloud.points.size());
+  for (std::size_t i = 0; i < n; ++i) {
+    if (mask[i] == 0) continue;
+    const Eigen::Vector3f& p = cloud.cloud.points[i];
+    if (!p.allFinite()) continue;
+    const Eigen::Vector3d q = base_from_camera * p.cast<double>();
+    if ((q - grasp_point).norm() > radius) continue;
+    const Eigen::Vector3d local = axes.transpose() * q;
+    lo = lo.cwiseMin(local);
+    hi = hi.cwiseMax(local);
+    ++count;
+  }
+  Eigen::Isometry3d pose = Eigen::Isometry3d::Identity();
+  if (count < 10) return {pose, Eigen::Vector3d::Zero()};
+  hi.x() = std::max(hi.x(), lo.x() + min_depth);
+  lo.head<2>() -= Eigen::Vector2d::Constant(margin);
+  hi += Eigen::Vector3d::Constant(margin);
+  lo.z() += bottom_clearance;
+  if (hi.z() - lo.z() < 0.01) lo.z() = hi.z() - 0.01;
+  pose.linear() = axes;
+  pose.translation() = axes * (0.5 * (lo + hi));
+  return {pose, 0.5 * (hi - lo)};
+}
+
+std::vector<Eigen::Isometry3d> tiltedDown(const Eigen::Isometry3d& grasp, const std::vector<double>& tilts) {
+  std::vector<Eigen::Isometry3d> out;
+  for (const double tilt : tilts) {
+    // Of the two turns about the closing axis (TCP y) the one whose approach points further down.
+    const Eigen::Isometry3d a = grasp * Eigen::AngleAxisd(tilt, Eigen::Vector3d::UnitY());
+    const Eigen::Isometry3d b = grasp * Eigen::AngleAxisd(-tilt, Eigen::Vector3d::UnitY());
+    out.push_back(a.linear().col(2).z() <= b.linear().col(2).z() ? a : b);
   }
   return out;
 }
@@ -92,7 +194,18 @@ TaskPlanner::Rig& TaskPlanner::rigFor(double opening) {
     config.auxiliaryJointPositions[options_.fingerJoint] = opening / 2.0;
     model = motion::ArmModel::load(config);
   }
-  return *rigs_.emplace(key, std::make_unique<Rig>(model, planner_params_)).first->second;
+  Rig& rig = *rigs_.emplace(key, std::make_unique<Rig>(model, planner_params_)).first->second;
+  const Eigen::Vector3d mount = options_.mountSize;
+  if (mount.allFinite() && mount.z() > 0.0) {
+    constexpr double kFloorExtent = 6.0;    // m, square
+    constexpr double kFloorThickness = 0.1; // m
+    if (mount.x() > 0.0 && mount.y() > 0.0) {
+      rig.scene.addBox(mount, Eigen::Isometry3d(Eigen::Translation3d(0.0, 0.0, -0.5 * mount.z())));
+    }
+    rig.scene.addBox(Eigen::Vector3d(kFloorExtent, kFloorExtent, kFloorThickness),
+                     Eigen::Isometry3d(Eigen::Translation3d(0.0, 0.0, -mount.z() - 0.5 * kFloorThickness)));
+  }
+  return rig;
 }
 
 motion::Trajectory TaskPlanner::timed(const motion::JointPath& path) const {
@@ -154,6 +267,12 @@ PlanOutcome<PlannedGrasp> TaskPlanner::planGrasp(const CameraCloud& cloud, const
   request.approachDistance = grasp_geometry_.params().approachDistance;
   request.liftDirection = Eigen::Vector3d::UnitZ();
   request.liftDistance = options_.liftDistance;
+  if (out.geometry.type == grasp::GraspType::Side) {
+    request.alternativeGrasps = tiltedDown(grasp_in_base, options_.sideGraspTilts);
+  }
+  std::tie(request.objectPose, request.objectHalfExtents) =
+      objectBox(cloud, mask.data, base_from_camera, grasp_in_base.translation(), grasp_in_base.linear().col(2),
+                out.geometry.width, options_.heldBoxMargin, options_.heldBoxBottomClearance);
   auto motion = planner.planGrasp(request);
   if (!motion) return noPath(motion.rejection().reason);
   out.motion = std::move(motion.value());
@@ -161,27 +280,35 @@ PlanOutcome<PlannedGrasp> TaskPlanner::planGrasp(const CameraCloud& cloud, const
 
   // Withdraw (side grasps) and carry home, the object's own points no obstacle (it travels with
   // the hand).
+  const motion::HeldBox held_box{out.graspPose.inverse() * request.objectPose, request.objectHalfExtents};
   if (!out.motion.lift.waypoints.empty()) {
     const TargetIgnored ignore(scene, true);
+    const HeldBoxSet carried(scene, held_box);
     Eigen::VectorXd carry_from = out.motion.lift.waypoints.back();
     Eigen::Vector3d back = -out.graspPose.linear().col(2);
     back.z() = 0.0;
     if (out.geometry.type == grasp::GraspType::Side && back.norm() > 0.5 && options_.withdrawDistance > 0.0) {
-      Eigen::Isometry3d withdrawn = model_->forwardKinematics(carry_from);
-      withdrawn.translation() += options_.withdrawDistance * back.normalized();
-      const auto line = planner.planCartesianLine(carry_from, withdrawn, "the withdrawal");
-      if (line && planner.checkPathFine(line.value()).empty()) {
-        out.withdraw = timed(line.value());
-        carry_from = line->waypoints.back();
+      // The whole way out of the shelf when the line is free, else part of it.
+      for (const double distance : {options_.withdrawDistance, 0.6 * options_.withdrawDistance}) {
+        Eigen::Isometry3d withdrawn = model_->forwardKinematics(carry_from);
+        withdrawn.translation() += distance * back.normalized();
+        const auto line = planner.planCartesianLine(carry_from, withdrawn, "the withdrawal");
+        if (line && planner.checkPathFine(line.value()).empty()) {
+          out.withdraw = timed(line.value());
+          carry_from = line->waypoints.back();
+          break;
+        }
       }
     }
     if (home.size() == start.size()) {
-      const auto carry = planner.planToConfiguration(carry_from, home);
-      if (carry && planner.checkPathFine(carry.value()).empty()) out.carry = timed(carry.value());
+      const auto carry = checkedPath(planner, carry_from, home, "the carry home");
+      if (carry) out.carry = timed(carry.value());
     }
   }
   out.held = grasp::HeldObject::fromProposal(out.geometry);
   out.held.tcpOrientation = camera_from_base.linear() * out.graspPose.linear();
+  out.held.tcpFromBox = held_box.tcpFromBox;
+  out.held.boxHalfExtents = held_box.halfExtents;
   return out;
 }
 
@@ -224,6 +351,12 @@ PlanOutcome<PlannedPlace> TaskPlanner::planPlace(const CameraCloud& cloud, grasp
   scene.setTargetIgnored(false);
   scene.setEnvironmentCloud(env, release.translation());
   motion::CollisionReport report;
+  // The object travels in the hand down to the release; once let go it is no obstacle of the
+  // retreat (it stands where the hand leaves it).
+  HeldBoxSet carried(scene, motion::HeldBox{held.tcpFromBox, held.boxHalfExtents});
+  if (scene.heldBox() && scene.inCollision(start, &report) && report.first == "held object") {
+    scene.setHeldBox(std::nullopt);  // a box that does not fit where the object is cannot be right
+  }
   if (scene.inCollision(start, &report)) {
     return noPath("the arm's current configuration is in collision (" + report.describe() + ")");
   }
@@ -253,15 +386,16 @@ PlanOutcome<PlannedPlace> TaskPlanner::planPlace(const CameraCloud& cloud, grasp
           last = noPath(l.rejection().reason);
           continue;
         }
+        const std::string bad_l = planner.checkPathFine(l.value(), &report);
         Eigen::Isometry3d away = pose;
         away.translation() = pose.translation() + (retreat_point - release.translation()).norm() *
                                                       -pose.linear().col(2);
+        const HeldBoxSet released(scene, std::nullopt);
         auto r = planner.planCartesianLine(l->waypoints.back(), away, "the retreat");
         if (!r) {
           last = noPath(r.rejection().reason);
           continue;
         }
-        const std::string bad_l = planner.checkPathFine(l.value(), &report);
         const std::string bad_r = bad_l.empty() ? planner.checkPathFine(r.value(), &report) : "";
         if (!bad_l.empty() || !bad_r.empty()) {
           last = noPath("fine re-check of the lowering / retreat failed (" + report.describe() + ")");
@@ -270,14 +404,9 @@ PlanOutcome<PlannedPlace> TaskPlanner::planPlace(const CameraCloud& cloud, grasp
         lower = l.value();
         retreat = r.value();
       }
-      auto transit = planner.planToConfiguration(start, goal);
+      auto transit = checkedPath(planner, start, goal, "the move to the pre-place pose");
       if (!transit) {
         last = noPath(transit.rejection().reason);
-        continue;
-      }
-      const std::string bad = planner.checkPathFine(transit.value(), &report);
-      if (!bad.empty()) {
-        last = noPath("fine re-check of the move to the pre-place pose failed (" + report.describe() + ")");
         continue;
       }
       out.releasePose = pose;
@@ -285,8 +414,9 @@ PlanOutcome<PlannedPlace> TaskPlanner::planPlace(const CameraCloud& cloud, grasp
       out.lower = timed(lower);
       out.retreat = timed(retreat);
       if (home.size() == start.size()) {
-        const auto back = planner.planToConfiguration(retreat.waypoints.back(), home);
-        if (back && planner.checkPathFine(back.value()).empty()) out.home = timed(back.value());
+        const HeldBoxSet released(scene, std::nullopt);
+        const auto back = checkedPath(planner, retreat.waypoints.back(), home, "the move home");
+        if (back) out.home = timed(back.value());
       }
       return out;
     }

@@ -13,6 +13,7 @@
 #include <map>
 #include <memory>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include <Eigen/Core>
@@ -40,7 +41,7 @@ struct TaskPlannerOptions {
   double liftDistance = 0.10;      ///< m, straight up after closing the hand
   /// m, after the lift of a side grasp: straight back out along the approach, level, the way the
   /// hand came in (known free space: a shelf's hidden parts are not in the cloud)
-  double withdrawDistance = 0.15;
+  double withdrawDistance = 0.25;  // (60 % of it when the whole way is blocked)
   double planningTime = 2.0;       ///< s per OMPL attempt
   std::uint32_t seed = 0;          ///< non-zero: deterministic planning (tests)
   double armFilterMargin = 0.03;   ///< m, cloud points this close to the arm's surface are the arm
@@ -55,6 +56,22 @@ struct TaskPlannerOptions {
   /// (where the fingers touch it); the rest of the object is, until it is held.
   double targetContactRadius = motion::EnvironmentParams{}.targetContactRadius;
   double aperture = 0.08;          ///< m, the hand's widest opening
+  /// rad: a side grasp is also tried with its approach tilted downwards about the closing axis
+  /// by these angles, in order, when the level approach fails (the pads still meet the same
+  /// faces). The Panda's wrist cannot point its tool straight along the forearm, so some level
+  /// approaches in front of the base have no IK solution; tilted ones do, and they keep the
+  /// wrist above the hand, clear of the table at the place.
+  std::vector<double> sideGraspTilts{0.26, 0.52};
+  /// m, the box the arm's base stands on (top face at the base origin, centred under it; the
+  /// simulated Panda's pedestal by default), and the floor it stands on (a plane at its
+  /// bottom): known obstacles the camera rarely sees. A zero height means none.
+  Eigen::Vector3d mountSize{0.32, 0.32, 0.45};
+  /// The held object is modelled as a box around its visible points (grown to at least its
+  /// width in depth, the hidden back) plus this margin (m) on every side but the bottom...
+  double heldBoxMargin = 0.005;
+  /// ... whose bottom is this far (m) above the object's lowest point, so the surface it stands
+  /// on (at the grasp) or is set down on (at the release) is not a collision.
+  double heldBoxBottomClearance = 0.02;
   /// The finger joint whose position is half the opening (Panda: panda_finger_joint1; the other
   /// finger mimics it); empty for a robot without one (the model's own finger positions are used).
   std::string fingerJoint = "panda_finger_joint1";
@@ -89,10 +106,28 @@ struct PlannedPlace {
   Eigen::VectorXd start;
 };
 
-/// \brief The release poses tried for a place, in `base` (z up), the first being `release`: the hand
-/// and the object it holds turned about the vertical through the TCP only, so the object stands as
-/// at the grasp (top grasps: also the other way round; side grasps: the heading ±30°).
+/// \brief The release poses tried for a place, in `base` (z up): `release` and the hand with the
+/// object it holds turned about the vertical through the TCP only, so the object stands as at the
+/// grasp. Top grasps: `release` first, then the other way round. Side grasps: first the heading
+/// that points the approach away from the base over the target (the forearm then passes over
+/// the free space in front of it, not over objects set down beside it) and ±30° of it, then the
+/// grasp's own heading and ±30° of it (those not within 15° of an earlier one).
 std::vector<Eigen::Isometry3d> releaseCandidates(const Eigen::Isometry3d& release, grasp::GraspType type);
+
+/// \brief The object of `mask` as a box in `base` for a grasp approached along `approach` (unit,
+/// base): axes x = the horizontal part of the approach (the closing axis for a vertical
+/// approach), z = up; bounding its visible points within `radius` of `grasp_point`, at least
+/// `min_depth` deep along x (its hidden back), grown by `margin` except at the bottom, which is
+/// raised by `bottom_clearance`. Zero half extents when fewer than 10 points remain.
+std::pair<Eigen::Isometry3d, Eigen::Vector3d> objectBox(const CameraCloud& cloud, const std::vector<std::uint8_t>& mask,
+                                                        const Eigen::Isometry3d& base_from_camera,
+                                                        const Eigen::Vector3d& grasp_point,
+                                                        const Eigen::Vector3d& approach, double min_depth,
+                                                        double margin, double bottom_clearance, double radius = 0.3);
+
+/// \brief `grasp` (base, z = approach, y = closing axis) turned about its closing axis by each of
+/// `tilts` (rad), the way that points the approach further down.
+std::vector<Eigen::Isometry3d> tiltedDown(const Eigen::Isometry3d& grasp, const std::vector<double>& tilts);
 
 class TaskPlanner {
  public:

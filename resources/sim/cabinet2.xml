@@ -25,41 +25,41 @@
     <material name="pack_dark" rgba="0.12 0.10 0.16 1" specular="0.4"/>
   </asset>
   <worldbody>
-    <body name="cup" pos="0.66 -0.6 0.2685" euler="0 0 3.6">
+    <body name="cup" pos="0.62 -0.4 0.2685" euler="0 0 -0.5">
       <freejoint name="cup_joint"/>
       <inertial pos="0 0 0" mass="0.15" diaginertia="0.00015875 0.00015875 9.1875e-05"/>
-        <geom type="box" pos="0 0 -0.0455" size="0.0233345 0.0233345 0.002" material="cup" group="3"/>
-        <geom type="box" pos="0.035 0 0.0025" euler="0 0 0" size="0.002 0.00896193 0.045" material="cup"/>
-        <geom type="box" pos="0.0323358 0.0133939 0.0025" euler="0 0 0.392699" size="0.002 0.00896193 0.045" material="cup"/>
-        <geom type="box" pos="0.0247487 0.0247487 0.0025" euler="0 0 0.785398" size="0.002 0.00896193 0.045" material="cup"/>
-        <geom type="box" pos="0.0133939 0.0323358 0.0025" euler="0 0 1.1781" size="0.002 0.00896193 0.045" material="cup"/>
-        <geom type="box" pos="2.14313e-18 0.035 0.0025" euler="0 0 1.5708" size="0.002 0.00896193 0.045" material="cup"/>
-        <geom type="box" pos="-0.0133939 0.0323358 0.0025" euler="0 0 1.9635" size="0.002 0.00896193 0.045" material="cup"/>
-        <geom type="box" pos="-0.0247487 0.0247487 0.0025" euler="0 0 2.35619" size="0.002 0.00896193 0.045" material="cup"/>
-        <geom type="box" pos="-0.0323358 0.0133939 0.0025" euler="0 0 2.74889" size="0.002 0.00896193 0.045" material="cup"/>
-        <geom type="box" pos="-0.035 4.28626e-18 0.0025" euler="0 0 3.14159" size="0.002 0.00896193 0.045" material="cup"/>
-        <geom type="box" pos="-0.0323358 -0.0133939 0.0025" euler="0 0 3.53429" size="0.002 0.00896193 0.045" material="cup"/>
-        <geom type="box" pos="-0.0247487 -0.0247487 0.0025" euler="0 0 3.92699" size="0.002 0.00896193 0.045" material="cup"/>
-        <geom type="box" pos="-0.0133939 -0.0323358 0.0025" euler="0 0 4.31969" size="0.002 0.00896193 0.045" material="cup"/>
-        <geom type="box" pos="-6.4294e-18 -0.035 0.0025" euler="0 0 4.71239" size="0.002 0.00896193 0.045" material="cup"/>
-        <geom type="box" pos="0.0133939 -0.0323358 0.0025" euler="0 0 5.10509" size="0.002 0.00896193 0.045" material="cup"/>
-        <geom type="box" pos="0.0247487 -0.0247487 0.0025" euler="0 0 5.49779" size="0.002 0.00896193 0.045" material="cup"/>
-        <geom type="box" pos="0.0323358 -0.0133939 0.0025" euler="0 0 5.89049" size="0.002 0.00896193 0.045" material="cup"/>
-        <geom type="cylinder" pos="0 0 -0.045" size="0.035 0.0025" material="cup" contype="0" conaffinity="0"/>
-        <geom type="box" pos="0.046 0 0.005" size="0.009 0.005 0.03" material="cup"/>
+        <geom type="box" pos="0 0 -0.0455" size="0.0219203 0.0219203 0.002" material="cup" group="3"/>
+        <geom type="box" pos="0.033 0 0.0025" euler="0 0 0" size="0.002 0.00856411 0.045" material="cup"/>
+        <geom type="box" pos="0.030488 0.0126286 0.0025" euler="0 0 0.392699" size="0.002 0.00856411 0.045" material="cup"/>
+        <geom type="box" pos="0.0233345 0.0233345 0.0025" euler="0 0 0.785398" size="0.002 0.00856411 0.045" material="cup"/>
+        <geom type="box" pos="0.0126286 0.030488 0.0025" euler="0 0 1.1781" size="0.002 0.00856411 0.045" material="cup"/>
+        <geom type="box" pos="2.02067e-18 0.033 0.0025" euler="0 0 1.5708" size="0.002 0.00856411 0.045" material="cup"/>
+        <geom type="box" pos="-0.0126286 0.030488 0.0025" euler="0 0 1.9635" size="0.002 0.00856411 0.045" material="cup"/>
+        <geom type="box" pos="-0.0233345 0.0233345 0.0025" euler="0 0 2.35619" size="0.002 0.00856411 0.045" material="cup"/>
+        <geom type="box" pos="-0.030488 0.0126286 0.0025" euler="0 0 2.74889" size="0.002 0.00856411 0.045" material="cup"/>
+        <geom type="box" pos="-0.033 4.04133e-18 0.0025" euler="0 0 3.14159" size="0.002 0.00856411 0.045" material="cup"/>
+        <geom type="box" pos="-0.030488 -0.0126286 0.0025" euler="0 0 3.53429" size="0.002 0.00856411 0.045" material="cup"/>
+        <geom type="box" pos="-0.0233345 -0.0233345 0.0025" euler="0 0 3.92699" size="0.002 0.00856411 0.045" material="cup"/>
+        <geom type="box" pos="-0.0126286 -0.030488 0.0025" euler="0 0 4.31969" size="0.002 0.00856411 0.045" material="cup"/>
+        <geom type="box" pos="-6.062e-18 -0.033 0.0025" euler="0 0 4.71239" size="0.002 0.00856411 0.045" material="cup"/>
+        <geom type="box" pos="0.0126286 -0.030488 0.0025" euler="0 0 5.10509" size="0.002 0.00856411 0.045" material="cup"/>
+        <geom type="box" pos="0.0233345 -0.0233345 0.0025" euler="0 0 5.49779" size="0.002 0.00856411 0.045" material="cup"/>
+        <geom type="box" pos="0.030488 -0.0126286 0.0025" euler="0 0 5.89049" size="0.002 0.00856411 0.045" material="cup"/>
+        <geom type="cylinder" pos="0 0 -0.045" size="0.033 0.0025" material="cup" contype="0" conaffinity="0"/>
+        <geom type="box" pos="0.044 0 0.005" size="0.009 0.005 0.03" material="cup"/>
     </body>
-    <body name="dark_cylinder" pos="0.66 -0.43 0.296" euler="0 0 0">
+    <body name="dark_cylinder" pos="0.62 -0.25 0.296" euler="0 0 0">
       <freejoint name="dark_cylinder_joint"/>
       <inertial pos="0 0 0" mass="0.15" diaginertia="0.000327188 0.000327188 9.1875e-05"/>
         <geom type="box" pos="0 0 -0.073" size="0.0226274 0.0226274 0.002" material="pack_dark" group="3"/>
         <geom type="cylinder" pos="0 0 0.001" size="0.032 0.0745" material="pack_dark"/>
     </body>
-    <body name="metal_profile" pos="0.66 -0.26 0.311" euler="0 0 0.2">
+    <body name="metal_profile" pos="0.62 -0.1 0.311" euler="0 0 0.2">
       <freejoint name="metal_profile_joint"/>
       <inertial pos="0 0 0" mass="0.22" diaginertia="0.000661375 0.000661375 0.00013475"/>
         <geom type="box" pos="0 0 0" size="0.02 0.02 0.09" material="metal"/>
     </body>
-    <body name="orange_pen_holder" pos="0.66 -0.09 0.276" euler="0 0 0">
+    <body name="orange_pen_holder" pos="0.62 0.05 0.276" euler="0 0 0">
       <freejoint name="orange_pen_holder_joint"/>
       <inertial pos="0 0 0" mass="0.09" diaginertia="0.000118312 0.000118312 5.5125e-05"/>
         <geom type="box" pos="0 0 -0.053" size="0.0226274 0.0226274 0.002" material="pen_orange" group="3"/>
@@ -81,7 +81,7 @@
         <geom type="box" pos="0.0314119 -0.0130112 0.0025" euler="0 0 5.89049" size="0.002 0.00876302 0.0525" material="pen_orange"/>
         <geom type="cylinder" pos="0 0 -0.0525" size="0.034 0.0025" material="pen_orange" contype="0" conaffinity="0"/>
     </body>
-    <body name="rubber_cylinder" pos="0.66 0.08 0.261" euler="0 0 0">
+    <body name="rubber_cylinder" pos="0.62 0.2 0.261" euler="0 0 0">
       <freejoint name="rubber_cylinder_joint"/>
       <inertial pos="0 0 0" mass="0.1" diaginertia="8.39583e-05 8.39583e-05 6.125e-05"/>
         <geom type="box" pos="0 0 -0.038" size="0.0148492 0.0148492 0.002" material="rubber" group="3"/>
@@ -103,13 +103,13 @@
         <geom type="box" pos="0.0235589 -0.00975843 0.0025" euler="0 0 5.89049" size="0.0045 0.00957227 0.0375" material="rubber"/>
         <geom type="cylinder" pos="0 0 -0.0375" size="0.0255 0.0025" material="rubber" contype="0" conaffinity="0"/>
     </body>
-    <body name="green_cylinder" pos="0.62 -0.6 -0.034" euler="0 0 0">
+    <body name="green_cylinder" pos="0.58 -0.4 -0.034" euler="0 0 0">
       <freejoint name="green_cylinder_joint"/>
       <inertial pos="0 0 0" mass="0.14" diaginertia="0.000240042 0.000240042 8.575e-05"/>
         <geom type="box" pos="0 0 -0.063" size="0.0233345 0.0233345 0.002" material="pack_green" group="3"/>
         <geom type="cylinder" pos="0 0 0.001" size="0.033 0.0645" material="pack_green"/>
     </body>
-    <body name="blue_pen_holder" pos="0.62 -0.43 -0.049" euler="0 0 0">
+    <body name="blue_pen_holder" pos="0.58 -0.25 -0.049" euler="0 0 0">
       <freejoint name="blue_pen_holder_joint"/>
       <inertial pos="0 0 0" mass="0.08" diaginertia="9.11667e-05 9.11667e-05 4.9e-05"/>
         <geom type="box" pos="0 0 -0.048" size="0.0212132 0.0212132 0.002" material="pen_blue" group="3"/>
@@ -131,21 +131,21 @@
         <geom type="box" pos="0.0295641 -0.0122459 0.0025" euler="0 0 5.89049" size="0.002 0.0083652 0.0475" material="pen_blue"/>
         <geom type="cylinder" pos="0 0 -0.0475" size="0.032 0.0025" material="pen_blue" contype="0" conaffinity="0"/>
     </body>
-    <body name="wooden_cuboid" pos="0.62 -0.26 -0.039" euler="0 0 -0.4">
+    <body name="wooden_cuboid" pos="0.58 -0.1 -0.039" euler="0 0 -0.15">
       <freejoint name="wooden_cuboid_joint"/>
       <inertial pos="0 0 0" mass="0.18" diaginertia="0.000271125 0.000271125 0.00011025"/>
         <geom type="box" pos="0 0 0" size="0.025 0.03 0.06" material="wood"/>
     </body>
-    <body name="cardboard_box" pos="0.62 -0.09 -0.024" euler="0 0 -0.2">
+    <body name="cardboard_box" pos="0.58 0.05 -0.024" euler="0 0 -0.12">
       <freejoint name="cardboard_box_joint"/>
       <inertial pos="0 0 0" mass="0.12" diaginertia="0.00026175 0.00026175 7.35e-05"/>
-        <geom type="box" pos="0 0 0" size="0.03 0.055 0.075" material="cardboard"/>
+        <geom type="box" pos="0 0 0" size="0.055 0.03 0.075" material="cardboard"/>
     </body>
-    <body name="large_bottle" pos="0.62 0.08 0.016" euler="0 0 0">
+    <body name="large_bottle" pos="0.58 0.2 0.016" euler="0 0 0">
       <freejoint name="large_bottle_joint"/>
       <inertial pos="0 0 0" mass="0.3" diaginertia="0.00141437 0.00141437 0.00018375"/>
-        <geom type="box" pos="0 0 -0.113" size="0.026163 0.026163 0.002" material="bottle" group="3"/>
-        <geom type="cylinder" pos="0 0 -0.0295" size="0.037 0.0845" material="bottle"/>
+        <geom type="box" pos="0 0 -0.113" size="0.0240416 0.0240416 0.002" material="bottle" group="3"/>
+        <geom type="cylinder" pos="0 0 -0.0295" size="0.034 0.0845" material="bottle"/>
         <geom type="cylinder" pos="0 0 0.075" size="0.016 0.02" material="bottle"/>
         <geom type="cylinder" pos="0 0 0.105" size="0.018 0.01" material="bottle_cap"/>
     </body>

@@ -23,18 +23,18 @@
     <light name="front_fill" pos="-0.6 0.2 1.2" dir="1 0 -0.6" castshadow="false" diffuse="0.35 0.35 0.35"/>
     <geom name="floor" type="plane" pos="0 0 -0.45" size="3 3 0.1" material="floor"/>
     <body name="furniture">
-      <geom name="cabinet_plinth" type="box" pos="0.68 -0.25 -0.275" size="0.18 0.47 0.175" material="cabinet"/>
-      <geom name="cabinet_left_wall" type="box" pos="0.68 0.23 0.055" size="0.18 0.01 0.505" material="cabinet"/>
-      <geom name="cabinet_right_wall" type="box" pos="0.68 -0.73 0.055" size="0.18 0.01 0.505" material="cabinet"/>
-      <geom name="cabinet_back" type="box" pos="0.87 -0.25 0.055" size="0.01 0.49 0.505" material="cabinet_back"/>
-      <geom name="shelf_middle" type="box" pos="0.68 -0.25 0.21" size="0.18 0.47 0.01" material="cabinet"/>
-      <geom name="cabinet_top" type="box" pos="0.68 -0.25 0.55" size="0.18 0.49 0.01" material="cabinet"/>
-      <geom name="shelf_bottom" type="box" pos="0.68 -0.25 -0.11" size="0.18 0.47 0.01" material="cabinet"/>
-      <geom name="table_top" type="box" pos="0.48 0.58 -0.07" size="0.22 0.22 0.01" material="table"/>
-      <geom type="box" pos="0.285 0.385 -0.265" size="0.0125 0.0125 0.185" material="table_leg"/>
-      <geom type="box" pos="0.285 0.775 -0.265" size="0.0125 0.0125 0.185" material="table_leg"/>
-      <geom type="box" pos="0.675 0.385 -0.265" size="0.0125 0.0125 0.185" material="table_leg"/>
-      <geom type="box" pos="0.675 0.775 -0.265" size="0.0125 0.0125 0.185" material="table_leg"/>
+      <geom name="cabinet_plinth" type="box" pos="0.64 -0.095 -0.275" size="0.18 0.435 0.175" material="cabinet"/>
+      <geom name="cabinet_left_wall" type="box" pos="0.64 0.35 0.055" size="0.18 0.01 0.505" material="cabinet"/>
+      <geom name="cabinet_right_wall" type="box" pos="0.64 -0.54 0.055" size="0.18 0.01 0.505" material="cabinet"/>
+      <geom name="cabinet_back" type="box" pos="0.83 -0.095 0.055" size="0.01 0.455 0.505" material="cabinet_back"/>
+      <geom name="shelf_middle" type="box" pos="0.64 -0.095 0.21" size="0.18 0.435 0.01" material="cabinet"/>
+      <geom name="cabinet_top" type="box" pos="0.64 -0.095 0.55" size="0.18 0.455 0.01" material="cabinet"/>
+      <geom name="shelf_bottom" type="box" pos="0.64 -0.095 -0.11" size="0.18 0.435 0.01" material="cabinet"/>
+      <geom name="table_top" type="box" pos="0.26 0.63 0.01" size="0.34 0.23 0.01" material="table"/>
+      <geom type="box" pos="-0.055 0.425 -0.225" size="0.0125 0.0125 0.225" material="table_leg"/>
+      <geom type="box" pos="-0.055 0.835 -0.225" size="0.0125 0.0125 0.225" material="table_leg"/>
+      <geom type="box" pos="0.575 0.425 -0.225" size="0.0125 0.0125 0.225" material="table_leg"/>
+      <geom type="box" pos="0.575 0.835 -0.225" size="0.0125 0.0125 0.225" material="table_leg"/>
       <geom name="pedestal" type="box" pos="0 0 -0.225" size="0.16 0.16 0.225" material="pedestal"/>
     </body>
     <!-- Xtion-like RGB-D camera: 640x480, fy = 525.0 px (fovy is vertical). -->

@@ -16,16 +16,16 @@ FLOOR_Z = -0.45
 PEDESTAL_HALF = (0.16, 0.16)
 
 # Cabinet: open towards the robot (-x), two shelves and a top board.
-CAB_FRONT_X = 0.50
+CAB_FRONT_X = 0.46
 CAB_DEPTH = 0.36
-CAB_Y = (-0.72, 0.22)  # wide enough for the 0.2 m hand beside every object
+CAB_Y = (-0.53, 0.34)  # wide enough for the 0.2 m hand beside every object, all within reach
 BOARD = 0.02  # board thickness
 SHELF_TOPS = (-0.10, 0.22)  # top surfaces of the bottom and the middle shelf
 CAB_TOP_Z = 0.56  # top surface of the cabinet's top board
 # Table beside the cabinet, the place target.
-TABLE_X = (0.26, 0.70)
-TABLE_Y = (0.36, 0.80)
-TABLE_TOP_Z = -0.06
+TABLE_X = (-0.08, 0.60)
+TABLE_Y = (0.40, 0.86)
+TABLE_TOP_Z = 0.02
 TABLE_LEG = 0.025
 
 # Camera like the Xtion on a pan-tilt head above and behind the arm.
@@ -191,7 +191,7 @@ def object_geoms(name):
     if name == "wooden_cuboid":
         return [box("", (0, 0, 0), (0.025, 0.03, 0.06), "wood")], 0.12
     if name == "cardboard_box":
-        return [box("", (0, 0, 0), (0.03, 0.055, 0.075), "cardboard")], 0.15
+        return [box("", (0, 0, 0), (0.055, 0.03, 0.075), "cardboard")], 0.15
     if name == "blue_pen_holder":
         return hollow_cylinder(0.034, 0.10, 0.004, "pen_blue"), 0.10
     if name == "orange_pen_holder":
@@ -203,15 +203,15 @@ def object_geoms(name):
     if name == "rubber_cylinder":
         return hollow_cylinder(0.03, 0.08, 0.009, "rubber"), 0.08
     if name == "cup":
-        g = hollow_cylinder(0.037, 0.095, 0.004, "cup")
-        g.append(box("", (0.046, 0, 0.005), (0.009, 0.005, 0.03), "cup"))
+        g = hollow_cylinder(0.035, 0.095, 0.004, "cup")
+        g.append(box("", (0.044, 0, 0.005), (0.009, 0.005, 0.03), "cup"))
         return g, 0.095
     if name == "large_bottle":
         body_h, neck_h, cap_h = 0.17, 0.04, 0.02
         total = body_h + neck_h + cap_h
         z0 = -total / 2
-        g = [foot(0.037, total, "bottle"),
-             solid_cylinder(0.037, body_h - FOOT_LIFT, "bottle", z0 + FOOT_LIFT),
+        g = [foot(0.034, total, "bottle"),
+             solid_cylinder(0.034, body_h - FOOT_LIFT, "bottle", z0 + FOOT_LIFT),
              f'<geom type="cylinder" pos="0 0 {z0 + body_h + neck_h / 2:.6g}" size="0.016 {neck_h / 2:.6g}" material="bottle"/>',
              f'<geom type="cylinder" pos="0 0 {z0 + body_h + neck_h + cap_h / 2:.6g}" size="0.018 {cap_h / 2:.6g}" material="bottle_cap"/>']
         return g, total
@@ -244,45 +244,47 @@ OBJECT_ASSETS = """  <asset>
 
 # Object placement per scene: (name, x, y, surface z, yaw).
 MID_X = CAB_FRONT_X + 0.16
-COLUMNS = (-0.60, -0.43, -0.26, -0.09, 0.08)
+COLUMNS = (-0.40, -0.25, -0.10, 0.05, 0.20)
+# The back row of the tabletop scene stands in the gaps of the front row.
+BACK_COLUMNS = (-0.325, -0.175, -0.025, 0.125, 0.26)
 SCENES = {
     "cabinet1": [
-        ("wooden_cuboid", MID_X, COLUMNS[0], SHELF_TOPS[1], 0.3),
+        ("wooden_cuboid", MID_X, COLUMNS[0], SHELF_TOPS[1], 0.12),
         ("large_bottle", MID_X, COLUMNS[1], SHELF_TOPS[1], 0.0),
         ("blue_pen_holder", MID_X, COLUMNS[2], SHELF_TOPS[1], 0.0),
         ("cardboard_box", MID_X, COLUMNS[3], SHELF_TOPS[1], 0.1),
         ("green_cylinder", MID_X, COLUMNS[4], SHELF_TOPS[1], 0.0),
         ("orange_pen_holder", MID_X - 0.04, COLUMNS[0], SHELF_TOPS[0], 0.0),
-        ("metal_profile", MID_X - 0.04, COLUMNS[1], SHELF_TOPS[0], 0.4),
-        ("cup", MID_X - 0.04, COLUMNS[2], SHELF_TOPS[0], 2.6),
+        ("metal_profile", MID_X - 0.04, COLUMNS[1], SHELF_TOPS[0], 0.15),
+        ("cup", MID_X - 0.04, COLUMNS[2], SHELF_TOPS[0], 0.4),
         ("rubber_cylinder", MID_X - 0.04, COLUMNS[3], SHELF_TOPS[0], 0.0),
         ("dark_cylinder", MID_X - 0.04, COLUMNS[4], SHELF_TOPS[0], 0.0),
     ],
     "cabinet2": [
-        ("cup", MID_X, COLUMNS[0], SHELF_TOPS[1], 3.6),
+        ("cup", MID_X, COLUMNS[0], SHELF_TOPS[1], -0.5),
         ("dark_cylinder", MID_X, COLUMNS[1], SHELF_TOPS[1], 0.0),
         ("metal_profile", MID_X, COLUMNS[2], SHELF_TOPS[1], 0.2),
         ("orange_pen_holder", MID_X, COLUMNS[3], SHELF_TOPS[1], 0.0),
         ("rubber_cylinder", MID_X, COLUMNS[4], SHELF_TOPS[1], 0.0),
         ("green_cylinder", MID_X - 0.04, COLUMNS[0], SHELF_TOPS[0], 0.0),
         ("blue_pen_holder", MID_X - 0.04, COLUMNS[1], SHELF_TOPS[0], 0.0),
-        ("wooden_cuboid", MID_X - 0.04, COLUMNS[2], SHELF_TOPS[0], -0.4),
-        ("cardboard_box", MID_X - 0.04, COLUMNS[3], SHELF_TOPS[0], -0.2),
+        ("wooden_cuboid", MID_X - 0.04, COLUMNS[2], SHELF_TOPS[0], -0.15),
+        ("cardboard_box", MID_X - 0.04, COLUMNS[3], SHELF_TOPS[0], -0.12),
         ("large_bottle", MID_X - 0.04, COLUMNS[4], SHELF_TOPS[0], 0.0),
     ],
     # Tabletop: the ten objects on the lower shelf in two staggered rows, the short ones in
     # front; the middle shelf above stays empty.
     "tabletop": [
-        ("cup", MID_X - 0.07, COLUMNS[0], SHELF_TOPS[0], 2.2),
+        ("cup", MID_X - 0.07, COLUMNS[0], SHELF_TOPS[0], 0.3),
         ("rubber_cylinder", MID_X - 0.07, COLUMNS[1], SHELF_TOPS[0], 0.0),
         ("blue_pen_holder", MID_X - 0.07, COLUMNS[2], SHELF_TOPS[0], 0.0),
         ("orange_pen_holder", MID_X - 0.07, COLUMNS[3], SHELF_TOPS[0], 0.0),
         ("green_cylinder", MID_X - 0.07, COLUMNS[4], SHELF_TOPS[0], 0.0),
-        ("large_bottle", MID_X + 0.07, -0.515, SHELF_TOPS[0], 0.0),
-        ("metal_profile", MID_X + 0.07, -0.345, SHELF_TOPS[0], 0.6),
-        ("dark_cylinder", MID_X + 0.07, -0.175, SHELF_TOPS[0], 0.0),
-        ("cardboard_box", MID_X + 0.07, -0.005, SHELF_TOPS[0], 0.3),
-        ("wooden_cuboid", MID_X + 0.07, 0.15, SHELF_TOPS[0], -0.3),
+        ("large_bottle", MID_X + 0.07, BACK_COLUMNS[0], SHELF_TOPS[0], 0.0),
+        ("metal_profile", MID_X + 0.07, BACK_COLUMNS[1], SHELF_TOPS[0], 0.2),
+        ("dark_cylinder", MID_X + 0.07, BACK_COLUMNS[2], SHELF_TOPS[0], 0.0),
+        ("cardboard_box", MID_X + 0.07, BACK_COLUMNS[3], SHELF_TOPS[0], 0.12),
+        ("wooden_cuboid", MID_X + 0.07, BACK_COLUMNS[4], SHELF_TOPS[0], -0.1),
     ],
 }
 

@@ -1,5 +1,6 @@
 #include "execution_steps.hpp"
 
+#include <algorithm>
 #include <cmath>
 
 #include <gtest/gtest.h>
@@ -65,6 +66,12 @@ TEST(ExecutionSteps, PlaceLowersReleasesRetreatsAndGoesHome) {
                                                        "retreating"}));
   EXPECT_EQ(steps[2].kind, ExecutionStep::Kind::kGripper);
   EXPECT_FALSE(steps[2].mustGrasp);
+  // Until the hand opens it must still hold the object; after that it holds nothing.
+  EXPECT_TRUE(steps[0].mustStillHold);
+  EXPECT_TRUE(steps[1].mustStillHold);
+  EXPECT_FALSE(steps[2].mustStillHold);
+  EXPECT_FALSE(steps[3].mustStillHold);
+  EXPECT_FALSE(steps[4].mustStillHold);
 }
 
 TEST(ExecutionSteps, ProgressGrowsWithTheSteps) {
@@ -99,7 +106,7 @@ TEST(PlaceReleaseCandidates, KeepTheHeldObjectUpright) {
   side.linear().col(0) = y.cross(z);
   side.linear().col(1) = y;
   side.linear().col(2) = z;
-  side.translation() = Eigen::Vector3d(0.5, 0.1, 0.2);
+  side.translation() = Eigen::Vector3d(0.3, 0.4, 0.2);  // on a table beside the base
   Eigen::Isometry3d top = Eigen::Isometry3d::Identity();
   top.linear() = Eigen::AngleAxisd(M_PI, Eigen::Vector3d::UnitX()).toRotationMatrix() *
                  Eigen::AngleAxisd(0.3, Eigen::Vector3d::UnitY()).toRotationMatrix();
@@ -108,7 +115,15 @@ TEST(PlaceReleaseCandidates, KeepTheHeldObjectUpright) {
     const Eigen::Isometry3d& release = type == grasp::GraspType::Side ? side : top;
     const auto candidates = releaseCandidates(release, type);
     ASSERT_GE(candidates.size(), 2U);
-    EXPECT_TRUE(candidates.front().isApprox(release));
+    // The grasp's own heading is among them; a side grasp's first points away from the base.
+    EXPECT_TRUE(std::any_of(candidates.begin(), candidates.end(),
+                            [&](const Eigen::Isometry3d& c) { return c.isApprox(release); }));
+    if (type == grasp::GraspType::Side) {
+      const Eigen::Vector2d first = candidates.front().linear().col(2).head<2>().normalized();
+      EXPECT_GT(first.dot(release.translation().head<2>().normalized()), 1.0 - 1e-9);
+    } else {
+      EXPECT_TRUE(candidates.front().isApprox(release));
+    }
     const Eigen::Vector3d upInHand = release.linear().transpose() * up;
     for (std::size_t i = 0; i < candidates.size(); ++i) {
       const auto& c = candidates[i];

@@ -62,5 +62,55 @@ TEST(CollisionScene, BoxAndCloudObstacles) {
   EXPECT_FALSE(scene.inCollision(q));
 }
 
+// The held object is a box fixed to the TCP: it collides with what the bare hand passes, it is
+// reported as "held object" with where it touches, and it ignores its own (target) points.
+TEST(CollisionScene, HeldBoxMovesWithTheHandAndIgnoresItsOwnPoints) {
+  PATS_REQUIRE_ROBOTS();
+  CollisionScene scene(test::panda());
+  const Eigen::VectorXd q = test::pandaReady();
+  const Eigen::Isometry3d tcp = test::panda()->forwardKinematics(q);
+  // A 4 cm cube 25 cm below the TCP (in base): clear of the hand, but a tall held object reaches it.
+  const Eigen::Vector3d below = tcp.translation() - Eigen::Vector3d(0.0, 0.0, 0.25);
+  scene.addBox(Eigen::Vector3d(0.04, 0.04, 0.04), Eigen::Isometry3d(Eigen::Translation3d(below)));
+  CollisionReport report;
+  EXPECT_FALSE(scene.inCollision(q, &report)) << report.describe();
+  HeldBox held;
+  held.halfExtents = Eigen::Vector3d(0.03, 0.03, 0.15);  // 30 cm tall, centred under the TCP
+  held.tcpFromBox = tcp.inverse() * Eigen::Isometry3d(Eigen::Translation3d(tcp.translation() - Eigen::Vector3d(0, 0, 0.12)));
+  scene.setHeldBox(held);
+  ASSERT_TRUE(scene.heldBox().has_value());
+  EXPECT_TRUE(scene.inCollision(q, &report));
+  EXPECT_EQ(report.first, "held object");
+  EXPECT_EQ(report.second, "box obstacle");
+  EXPECT_LT((report.where - below).norm(), 0.05) << report.describe();
+  EXPECT_NE(report.describe().find(" at ("), std::string::npos);
+  // A shorter object clears it.
+  held.halfExtents.z() = 0.05;
+  held.tcpFromBox = tcp.inverse() * Eigen::Isometry3d(Eigen::Translation3d(tcp.translation() - Eigen::Vector3d(0, 0, 0.05)));
+  scene.setHeldBox(held);
+  EXPECT_FALSE(scene.inCollision(q, &report)) << report.describe();
+  // The object's own points (target) are no obstacle to it, other points are.
+  scene.clearEnvironment();
+  EnvironmentCloud cloud;
+  for (int k = 0; k < 8; ++k) cloud.points.push_back(tcp.translation() - Eigen::Vector3d(0.0, 0.0, 0.02 + 0.01 * k));
+  cloud.target.assign(cloud.points.size(), true);
+  EnvironmentParams params;
+  params.targetContactRadius = 0.0;
+  scene.setEnvironmentCloud(cloud, tcp.translation(), params);
+  scene.setTargetIgnored(true);
+  EXPECT_FALSE(scene.inCollision(q, &report)) << report.describe();  // its own points
+  scene.setTargetIgnored(false);  // (between the open fingers: not touched by the hand either)
+  EXPECT_FALSE(scene.inCollision(q, &report)) << report.describe();
+  cloud.target.assign(cloud.points.size(), false);
+  scene.setEnvironmentCloud(cloud, tcp.translation(), params);
+  EXPECT_TRUE(scene.inCollision(q, &report));
+  // Degenerate boxes are refused (no box).
+  held.halfExtents = Eigen::Vector3d(0.0, 0.03, 0.03);
+  scene.setHeldBox(held);
+  EXPECT_FALSE(scene.heldBox().has_value());
+  scene.setHeldBox(std::nullopt);
+  EXPECT_FALSE(scene.heldBox().has_value());
+}
+
 }  // namespace
 }  // namespace pats::motion

@@ -129,6 +129,74 @@ TEST(MotionPlanner, TopGraspOnATable) {
               plan->duration(), plan->transit.length());
 }
 
+// Straight ahead at shoulder height the Panda cannot point its tool along its forearm: a level
+// side grasp there has no IK solution, the same grasp tilted 15° down has; the alternative is
+// planned and reported as the grasp used.
+TEST(MotionPlanner, AlternativeGraspReachesWhereTheLevelOneCannot) {
+  PATS_REQUIRE_ROBOTS();
+  CollisionScene scene(test::panda());
+  MotionPlanner planner(scene, seeded());
+  Eigen::Isometry3d level = Eigen::Isometry3d::Identity();
+  level.linear().col(0) = -Eigen::Vector3d::UnitZ();
+  level.linear().col(1) = Eigen::Vector3d::UnitY();  // jaws close along y
+  level.linear().col(2) = Eigen::Vector3d::UnitX();  // approach straight ahead
+  level.translation() = Eigen::Vector3d(0.58, 0.0, 0.30);
+  GraspMotionRequest request;
+  request.start = test::pandaReady();
+  request.graspPose = level;
+  const auto without = planner.planGrasp(request);
+  ASSERT_FALSE(without.ok());
+  EXPECT_EQ(without.rejection().code, RejectionCode::Unreachable) << without.rejection().reason;
+  const Eigen::Isometry3d tilted = level * Eigen::AngleAxisd(0.26, Eigen::Vector3d::UnitY());
+  ASSERT_LT(tilted.linear().col(2).z(), -0.2);  // pointing down
+  request.alternativeGrasps = {tilted};
+  const auto with = planner.planGrasp(request);
+  ASSERT_TRUE(with.ok()) << with.rejection().reason;
+  const Eigen::Vector3d used = with->graspPose.linear().col(2);
+  EXPECT_LT((used - tilted.linear().col(2)).norm(), 1e-9);
+  EXPECT_LT((test::panda()->forwardKinematics(with->approach.waypoints.back()).translation() - level.translation()).norm(), 1e-3);
+}
+
+// A tall object under a board, grasped from the side: the full lift would push its top into the
+// board (the hand alone would not touch it), so the lift is shortened; with no room at all the
+// grasp is rejected, naming the held object.
+TEST(MotionPlanner, TheLiftStopsShortOfABoardAboveTheHeldObject) {
+  PATS_REQUIRE_ROBOTS();
+  CollisionScene scene(test::panda());
+  MotionPlanner planner(scene, seeded());
+  Eigen::Isometry3d side = Eigen::Isometry3d::Identity();
+  side.linear().col(0) = -Eigen::Vector3d::UnitZ();
+  side.linear().col(1) = Eigen::Vector3d::UnitY();
+  side.linear().col(2) = Eigen::Vector3d::UnitX();
+  side.translation() = Eigen::Vector3d(0.45, 0.25, 0.20);
+  GraspMotionRequest request;
+  request.start = test::pandaReady();
+  request.graspPose = side;
+  // The object: 4 cm wide, from z 0.02 to 8 cm above the TCP.
+  request.objectHalfExtents = Eigen::Vector3d(0.02, 0.02, 0.13);
+  request.objectPose = Eigen::Isometry3d(Eigen::Translation3d(0.45, 0.25, 0.15));
+  // A board `gap` above the object's top, over the object only (ahead of the hand).
+  const auto addBoard = [&](double gap) {
+    scene.clearEnvironment();
+    scene.addBox(Eigen::Vector3d(0.12, 0.12, 0.02), Eigen::Isometry3d(Eigen::Translation3d(0.45 + 0.04, 0.25, 0.28 + gap + 0.01)));
+  };
+  addBoard(0.06);
+  const auto plan = planner.planGrasp(request);
+  ASSERT_TRUE(plan.ok()) << plan.rejection().reason;
+  const double rise = test::panda()->forwardKinematics(plan->lift.waypoints.back()).translation().z() - 0.20;
+  EXPECT_LT(rise, 0.06);
+  EXPECT_GE(rise, request.minLiftDistance - 1e-3);
+  request.objectHalfExtents = Eigen::Vector3d::Zero();  // not modelled: the full lift
+  const auto unmodelled = planner.planGrasp(request);
+  ASSERT_TRUE(unmodelled.ok()) << unmodelled.rejection().reason;
+  EXPECT_NEAR(test::panda()->forwardKinematics(unmodelled->lift.waypoints.back()).translation().z() - 0.20, 0.10, 1e-3);
+  request.objectHalfExtents = Eigen::Vector3d(0.02, 0.02, 0.13);
+  addBoard(0.01);
+  const auto none = planner.planGrasp(request);
+  ASSERT_FALSE(none.ok());
+  EXPECT_NE(none.rejection().reason.find("held object"), std::string::npos) << none.rejection().reason;
+}
+
 TEST(MotionPlanner, UnreachableTargetIsRejectedWithTheReason) {
   PATS_REQUIRE_ROBOTS();
   CollisionScene scene(test::panda());

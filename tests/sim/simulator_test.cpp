@@ -22,7 +22,7 @@ constexpr double kPlanarTolerance = 0.01;     // m
 constexpr double kMaskSlack = 0.006;          // m around an object's box
 constexpr double kMiddleShelf = 0.22;         // m, resources/sim/README.md
 constexpr double kBottomShelf = -0.10;
-constexpr double kTableTop = -0.06;
+constexpr double kTableTop = 0.02;
 
 std::vector<double> home() { return {kHomeArmPositions.begin(), kHomeArmPositions.end()}; }
 
@@ -82,7 +82,7 @@ TEST(Simulator, DepthCloudMatchesKnownGeometry) {
   // Points on the middle shelf, the bottom shelf and the table, between the objects.
   for (const Eigen::Vector3d& surface_point : {Eigen::Vector3d(0.55, -0.175, kMiddleShelf),
                                                Eigen::Vector3d(0.53, -0.175, kBottomShelf),
-                                               Eigen::Vector3d(0.48, 0.58, kTableTop)}) {
+                                               Eigen::Vector3d(0.30, 0.62, kTableTop)}) {
     const Eigen::Vector3d seen = cloudPointAt(frame, surface_point);
     EXPECT_NEAR(seen.z(), surface_point.z(), kDepthTolerance) << surface_point.transpose();
     EXPECT_LT((seen.head<2>() - surface_point.head<2>()).norm(), kPlanarTolerance) << surface_point.transpose();
@@ -122,9 +122,12 @@ TEST(Simulator, TheArmReachesEveryObjectOnTheShelves) {
     // Approaches from level to 45° down, as a grasp planner might choose in a shelf.
     std::optional<std::vector<double>> q;
     std::string why;
-    for (double pitch : {0.0, 0.25, 0.5, 0.8}) {
-      q = ik.solveFromSeeds(test::SceneIk::frontal(grasp, kApproachYawShare * bearing, pitch), seeds);
-      why += " pitch " + std::to_string(pitch) + ":";
+    // (Straight ahead at shoulder height the wrist cannot point the tool along the forearm:
+    // there a level approach has no IK solution, a slightly turned one has.)
+    for (const auto& [yaw, pitch] : std::vector<std::pair<double, double>>{
+             {0.0, 0.0}, {0.0, 0.25}, {0.0, 0.5}, {0.3, 0.25}, {-0.3, 0.25}, {0.0, 0.8}}) {
+      q = ik.solveFromSeeds(test::SceneIk::frontal(grasp, kApproachYawShare * bearing + yaw, pitch), seeds);
+      why += " yaw " + std::to_string(yaw) + " pitch " + std::to_string(pitch) + ":";
       if (!q) why += " no IK;";
       if (!q) continue;
       const auto touched = ik.robotContacts(*q, true);

@@ -28,6 +28,7 @@
 #include "pats/session/snapshot.hpp"
 #include "pats/session/workflow.hpp"
 #include "pats/vision/segmenter.hpp"
+#include "place_order.hpp"
 #include "scene_truth_file.hpp"
 
 namespace pats::cli::trial {
@@ -281,14 +282,6 @@ class SceneRun {
     std::string error;  ///< empty when the place ran to kDone
   };
 
-  // Free spots nearest the robot's base first: an operator taps where the arm can reach.
-  static std::vector<TruthSpot> reachableFirst(std::vector<TruthSpot> spots) {
-    std::stable_sort(spots.begin(), spots.end(), [](const TruthSpot& a, const TruthSpot& b) {
-      return std::hypot(a.point[0], a.point[1]) < std::hypot(b.point[0], b.point[1]);
-    });
-    return spots;
-  }
-
   // Places the held object on a free spot of `truth`, tapping another spot when the robot
   // rejects one (up to kPlaceTargets).
   // `extra`: further targets tried after the table's spots (a put-down's "where it came from").
@@ -296,7 +289,7 @@ class SceneRun {
                          const std::vector<TruthSpot>& extra = {}) {
     PlaceOutcome out;
     std::string rejections;
-    auto spots = reachableFirst(truth.free_spots);
+    auto spots = placeOrder(truth.free_spots);
     if (static_cast<int>(spots.size()) > max_targets)
       spots.resize(static_cast<std::size_t>(max_targets));
     spots.insert(spots.end(), extra.begin(), extra.end());

@@ -1,6 +1,7 @@
 #include "pats/motion/collision_scene.hpp"
 
 #include <algorithm>
+#include <cstdio>
 #include <set>
 
 #include <fcl/geometry/bvh/BVH_model.h>
@@ -47,7 +48,29 @@ bool collide(const fcl::CollisionObjectd& a, const fcl::CollisionObjectd& b) {
   return result.isCollision();
 }
 
+// Where two colliding objects touch (base frame): the first contact's position, or the middle
+// of their bounding boxes' overlap when FCL gives no contact.
+Eigen::Vector3d contactPoint(const fcl::CollisionObjectd& a, const fcl::CollisionObjectd& b) {
+  fcl::CollisionRequestd request(1, true);
+  fcl::CollisionResultd result;
+  fcl::collide(&a, &b, request, result);
+  if (result.numContacts() > 0) return result.getContact(0).pos;
+  const Eigen::Vector3d lo = a.getAABB().min_.cwiseMax(b.getAABB().min_);
+  const Eigen::Vector3d hi = a.getAABB().max_.cwiseMin(b.getAABB().max_);
+  return 0.5 * (lo + hi);
+}
+
 }  // namespace
+
+std::string CollisionReport::describe() const {
+  std::string text = first + " – " + second;
+  if (where.allFinite()) {
+    char at[64];
+    std::snprintf(at, sizeof at, " at (%.2f, %.2f, %.2f) m", where.x(), where.y(), where.z());
+    text += at;
+  }
+  return text;
+}
 
 struct CollisionScene::Impl {
   struct LinkObjects {
@@ -58,6 +81,7 @@ struct CollisionScene::Impl {
   std::vector<LinkObjects> links;
   std::vector<std::pair<std::size_t, std::size_t>> selfPairs;
   std::vector<std::unique_ptr<fcl::CollisionObjectd>> environment;
+  std::unique_ptr<fcl::CollisionObjectd> held;  ///< the held box, placed with the TCP
   std::vector<std::string> environmentNames;
 };
 
@@ -141,6 +165,18 @@ void CollisionScene::addBox(const Eigen::Vector3d& size, const Eigen::Isometry3d
   impl_->environmentNames.emplace_back("box obstacle");
 }
 
+void CollisionScene::setHeldBox(std::optional<HeldBox> box) {
+  heldBox_ = box;
+  impl_->held.reset();
+  if (!box || !box->tcpFromBox.matrix().allFinite() || !box->halfExtents.allFinite() ||
+      (box->halfExtents.array() <= 0.0).any()) {
+    heldBox_.reset();
+    return;
+  }
+  const Eigen::Vector3d size = 2.0 * box->halfExtents;
+  impl_->held = std::make_unique<fcl::CollisionObjectd>(std::make_shared<fcl::Boxd>(size.x(), size.y(), size.z()));
+}
+
 void CollisionScene::clearEnvironment() {
   impl_->environment.clear();
   impl_->environmentNames.clear();
@@ -148,6 +184,10 @@ void CollisionScene::clearEnvironment() {
 
 void CollisionScene::place(const Eigen::VectorXd& q) {
   const auto poses = model_->collisionLinkPoses(q);
+  if (impl_->held) {
+    impl_->held->setTransform(model_->forwardKinematics(q) * heldBox_->tcpFromBox);
+    impl_->held->computeAABB();
+  }
   for (std::size_t i = 0; i < impl_->links.size(); ++i) {
     auto& link = impl_->links[i];
     for (std::size_t k = 0; k < link.objects.size(); ++k) {
@@ -174,13 +214,22 @@ bool CollisionScene::checkSelf(CollisionReport* report) {
 
 bool CollisionScene::checkEnvironment(CollisionReport* report) {
   const auto& names = model_->collisionLinks();
+  if (impl_->held) {
+    for (std::size_t e = 0; e < impl_->environment.size(); ++e) {
+      if (impl_->environmentNames[e] == kTargetName) continue;  // its own points
+      if (collide(*impl_->held, *impl_->environment[e])) {
+        if (report) *report = {true, "held object", impl_->environmentNames[e], contactPoint(*impl_->held, *impl_->environment[e])};
+        return true;
+      }
+    }
+  }
   for (std::size_t i = 0; i < impl_->links.size(); ++i) {
     if (!impl_->links[i].movable) continue;
     for (const auto& a : impl_->links[i].objects) {
       for (std::size_t e = 0; e < impl_->environment.size(); ++e) {
         if (targetIgnored_ && impl_->environmentNames[e] == kTargetName) continue;
         if (collide(*a, *impl_->environment[e])) {
-          if (report) *report = {true, names[i].name, impl_->environmentNames[e]};
+          if (report) *report = {true, names[i].name, impl_->environmentNames[e], contactPoint(*a, *impl_->environment[e])};
           return true;
         }
       }

@@ -179,8 +179,14 @@ Outcome<GraspMotionPlan> MotionPlanner::planGrasp(const GraspMotionRequest& requ
     return reject(RejectionCode::StartInCollision, "the arm's start configuration is in collision (" + report.describe() + ")");
   if (params_.seed != 0) ik_.reseed(params_.seed);
 
-  std::vector<Eigen::Isometry3d> grasps{request.graspPose};
-  if (request.allowFlippedYaw) grasps.push_back(request.graspPose * Eigen::AngleAxisd(M_PI, Eigen::Vector3d::UnitZ()));
+  std::vector<Eigen::Isometry3d> grasps;
+  const auto consider = [&](const Eigen::Isometry3d& pose) {
+    if (!pose.matrix().allFinite()) return;
+    grasps.push_back(pose);
+    if (request.allowFlippedYaw) grasps.push_back(pose * Eigen::AngleAxisd(M_PI, Eigen::Vector3d::UnitZ()));
+  };
+  consider(request.graspPose);
+  for (const Eigen::Isometry3d& pose : request.alternativeGrasps) consider(pose);
 
   GraspMotionPlan plan;
   Rejection last = reject(RejectionCode::Unreachable, "");
@@ -200,16 +206,25 @@ Outcome<GraspMotionPlan> MotionPlanner::planGrasp(const GraspMotionRequest& requ
         last = approach.rejection();
         continue;
       }
-      Eigen::Isometry3d lifted = grasp;
-      lifted.translation() += request.liftDistance * request.liftDirection.normalized();
-      // The lift carries the object: its own points are no obstacle then.
+      // The lift carries the object: its own points are no obstacle then, the object itself is.
       const bool wasIgnored = scene_.targetIgnored();
+      const std::optional<HeldBox> wasHeld = scene_.heldBox();
       scene_.setTargetIgnored(true);
-      auto lift = planCartesianLine(approach->waypoints.back(), lifted, "the lift");
-      const std::string liftCheck = lift ? checkPathFine(lift.value(), &report) : std::string();
+      scene_.setHeldBox(HeldBox{grasp.inverse() * request.objectPose, request.objectHalfExtents});
+      Outcome<JointPath> lift = reject(RejectionCode::PathInvalid, "no lift");
+      const double full = request.liftDistance;
+      const double shortest = std::clamp(request.minLiftDistance, 0.0, full);
+      for (const double distance : {full, 0.5 * (full + shortest), shortest}) {
+        Eigen::Isometry3d lifted = grasp;
+        lifted.translation() += distance * request.liftDirection.normalized();
+        lift = planCartesianLine(approach->waypoints.back(), lifted, "the lift");
+        const std::string liftCheck = lift ? checkPathFine(lift.value(), &report) : std::string();
+        if (lift && !liftCheck.empty())
+          lift = reject(RejectionCode::PathInvalid, "fine re-check of the lift failed at state " + liftCheck + " (" + report.describe() + ")");
+        if (lift || distance <= shortest) break;
+      }
       scene_.setTargetIgnored(wasIgnored);
-      if (lift && !liftCheck.empty())
-        lift = reject(RejectionCode::PathInvalid, "fine re-check of the lift failed at state " + liftCheck + " (" + report.describe() + ")");
+      scene_.setHeldBox(wasHeld);
       if (!lift) {
         last = lift.rejection();
         continue;

@@ -21,6 +21,10 @@ struct HeldObject {
   /// The release keeps it (nearest rotation if not exactly orthonormal), so the object stands as it
   /// stood at the grasp; callers may turn it about gravity only.
   Eigen::Matrix3d tcpOrientation = Eigen::Matrix3d::Identity();
+  /// The object as a box fixed to the TCP (centre pose in the TCP frame, half extents in m;
+  /// zero extents: unknown), for collision checks while it is carried and set down.
+  Eigen::Isometry3d tcpFromBox = Eigen::Isometry3d::Identity();
+  Eigen::Vector3d boxHalfExtents = Eigen::Vector3d::Zero();
 
   /// \brief From a proposal made in the same frame as the place cloud.
   static HeldObject fromProposal(const GraspProposal& proposal);

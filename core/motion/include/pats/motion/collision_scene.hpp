@@ -2,6 +2,8 @@
 // Collision checking of an ArmModel against itself and the environment (FCL + octomap).
 
 #include <memory>
+#include <optional>
+#include <limits>
 #include <string>
 #include <vector>
 
@@ -31,7 +33,16 @@ struct CollisionReport {
   bool collision = false;
   std::string first;
   std::string second;
-  [[nodiscard]] std::string describe() const { return first + " – " + second; }
+  /// m, base frame: where a link meets the environment (NaN for a self-collision)
+  Eigen::Vector3d where = Eigen::Vector3d::Constant(std::numeric_limits<double>::quiet_NaN());
+  /// \brief "link – other", and for the environment "at (x, y, z) m" in the base frame.
+  [[nodiscard]] std::string describe() const;
+};
+
+/// \brief An object the hand carries, modelled as a box fixed to the TCP.
+struct HeldBox {
+  Eigen::Isometry3d tcpFromBox = Eigen::Isometry3d::Identity();  ///< box centre and axes, TCP frame
+  Eigen::Vector3d halfExtents = Eigen::Vector3d::Zero();         ///< m
 };
 
 /// \brief Self-collision (every link pair except the model's disabled pairs) and collision with
@@ -59,6 +70,10 @@ class CollisionScene {
   /// \brief While true, the "target object" octree is not an obstacle (the hand holds it).
   void setTargetIgnored(bool ignored) { targetIgnored_ = ignored; }
   [[nodiscard]] bool targetIgnored() const { return targetIgnored_; }
+  /// \brief The object in the hand (nullopt: none): checked against every environment object
+  /// except the target's own points, and reported as "held object".
+  void setHeldBox(std::optional<HeldBox> box);
+  [[nodiscard]] const std::optional<HeldBox>& heldBox() const { return heldBox_; }
 
   /// \brief True when q is in collision (self or environment); `report` names the first pair.
   bool inCollision(const Eigen::VectorXd& q, CollisionReport* report = nullptr);
@@ -78,6 +93,7 @@ class CollisionScene {
   std::shared_ptr<const ArmModel> model_;
   std::unique_ptr<Impl> impl_;
   bool targetIgnored_ = false;
+  std::optional<HeldBox> heldBox_;
 };
 
 }  // namespace pats::motion

@@ -5,6 +5,7 @@
 #include <cstdint>
 #include <memory>
 #include <string>
+#include <vector>
 
 #include <Eigen/Core>
 #include <Eigen/Geometry>
@@ -42,7 +43,19 @@ struct GraspMotionRequest {
   double approachDistance = 0.12;             ///< m, pre-grasp = graspPose − approachDistance·z
   Eigen::Vector3d liftDirection = Eigen::Vector3d::UnitZ();  ///< unit, usually against gravity
   double liftDistance = 0.10;                 ///< m, straight lift after closing the hand
+  /// m: when the full lift is blocked (a board above a tall object), shorter lifts down to this
+  /// are tried.
+  double minLiftDistance = 0.03;
+  /// The object to be grasped as a box (base frame at the grasp, centre pose and half extents
+  /// in m; zero extents: not modelled). From the lift on it moves with the hand and is checked
+  /// against the environment.
+  Eigen::Isometry3d objectPose = Eigen::Isometry3d::Identity();
+  Eigen::Vector3d objectHalfExtents = Eigen::Vector3d::Zero();
   bool allowFlippedYaw = true;  ///< a parallel hand grasps the same with yaw + π: try both
+  /// Further TCP poses at the grasp (base frame, z = approach), tried in order after
+  /// `graspPose` fails (each with its yaw flip too when allowed); e.g. the same side grasp with
+  /// the approach tilted about the closing axis, which reaches where the wrist cannot.
+  std::vector<Eigen::Isometry3d> alternativeGrasps;
 };
 
 /// \brief The planned grasp motion: three paths, each timed from rest to rest.
