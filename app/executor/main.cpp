@@ -1,6 +1,8 @@
 // pats-executor: the onboard grasp executor (issue 5) on the pats DDS topics.
 #include <CLI/CLI.hpp>
 
+#include <algorithm>
+#include <cmath>
 #include <csignal>
 #include <cstdio>
 #include <exception>
@@ -43,6 +45,7 @@ int main(int argc, char** argv) {
   std::string robot_namespace(pats::comms::kDefaultRobotNamespace);
   pats::executor::ExecutorOptions options;
   std::string camera_pose;
+  std::string mount;
   std::string home;
   bool verbose = false;
   bool loopback = false;
@@ -63,6 +66,10 @@ int main(int argc, char** argv) {
       ->check(CLI::Range(1.0, 140.0));
   app.add_option("--camera-pose", camera_pose,
                  "x,y,z,qx,qy,qz,qw: camera optical frame in the base frame (m), instead of /tf_static");
+  app.add_option("--mount", mount,
+                 "x,y,z: size (m) of the box the arm's base stands on, top face at the base, and the "
+                 "floor under it (default: the simulated robot's pedestal; 0,0,0: none)")
+      ->default_str("0.32,0.32,0.45");
   app.add_option("--home", home, "q1,...,qn: home configuration (rad; default: where the arm starts)");
   app.add_option("--seed", options.planner.seed, "planner seed (non-zero: deterministic plans)");
   app.add_flag("--verbose", verbose, "print what the executor does on stderr");
@@ -82,6 +89,13 @@ int main(int argc, char** argv) {
       }
       pose.linear() = q.normalized().toRotationMatrix();
       options.cameraPose = pose;
+    }
+    if (!mount.empty()) {
+      const auto v = parseNumbers(mount);
+      if (v.size() != 3 || !std::all_of(v.begin(), v.end(), [](double x) { return std::isfinite(x) && x >= 0.0; })) {
+        throw std::invalid_argument("--mount needs 3 non-negative numbers (m)");
+      }
+      options.planner.mountSize = Eigen::Vector3d(v[0], v[1], v[2]);
     }
     if (!home.empty()) {
       const auto v = parseNumbers(home);
