@@ -68,8 +68,10 @@ std::vector<ExecutionStep> graspSteps(const PlannedGrasp& plan, const GripperSet
 
 std::vector<ExecutionStep> placeSteps(const PlannedPlace& plan, const GripperSettings& gripper) {
   std::vector<ExecutionStep> steps;
-  steps.push_back(motionStep(protocol::kPlacingPhase, "the move to the pre-place pose", plan.transit));
-  steps.push_back(motionStep(protocol::kPlacingPhase, "the lowering", plan.lower));
+  // The hand carries the object until it opens: one that slipped out on the way is reported as
+  // such, not as placed.
+  steps.push_back(motionStep(protocol::kPlacingPhase, "the move to the pre-place pose", plan.transit, true));
+  steps.push_back(motionStep(protocol::kPlacingPhase, "the lowering", plan.lower, true));
   const double release =
       plan.releaseOpening > 0.0 ? std::min(plan.releaseOpening, gripper.aperture) : gripper.aperture;
   steps.push_back(handStep(protocol::kReleasingPhase, "opening the hand",

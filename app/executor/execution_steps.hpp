@@ -6,8 +6,9 @@
 /// Grasp: open the hand, transit, approach ("approaching") → close with a force limit
 /// ("grasping"; an empty close fails: "nothing between the fingers") → lift, withdraw (side
 /// grasps) and carry home
-/// ("lifting"; the hand must still hold afterwards). Place: transit, lower ("placing") → open
-/// to the aperture ("releasing") → retreat along the gripper axis and go home ("retreating").
+/// ("lifting"; the hand must still hold afterwards). Place: transit, lower ("placing"; the hand
+/// must still hold afterwards) → open to the aperture ("releasing") → retreat along the gripper
+/// axis and go home ("retreating").
 
 #include <cstddef>
 #include <cstdint>
