@@ -1,18 +1,23 @@
 #include "child_process.hpp"
 
 #include <fcntl.h>
+#include <sys/resource.h>
 #include <unistd.h>
 
+#include <algorithm>
+#include <cerrno>
 #include <csignal>
 #include <cstdio>
 
 namespace pats::operator_app {
 
-ChildProcess::ChildProcess(QString name, QString program, QStringList arguments, QObject* parent)
+ChildProcess::ChildProcess(QString name, QString program, QStringList arguments,
+                           int niceIncrement, QObject* parent)
     : QObject(parent),
       name_(std::move(name)),
       program_(std::move(program)),
-      arguments_(std::move(arguments)) {}
+      arguments_(std::move(arguments)),
+      niceIncrement_(std::clamp(niceIncrement, 0, 19)) {}
 
 ChildProcess::~ChildProcess() { stop(); }
 
@@ -29,10 +34,18 @@ bool ChildProcess::start() {
   // Cyclone DDS does not open its sockets close-on-exec: without this the child would keep this
   // process's DDS sockets bound (alive after we exit). Runs in the forked child before exec, so
   // only async-signal-safe calls; Qt's own start-up pipe is close-on-exec already.
-  process_->setChildProcessModifier([] {
+  // The nice increment: setpriority of the forked process (its one thread), relative to the
+  // thread that forked (ours, the GUI thread); every thread the child makes inherits it.
+  const int increment = niceIncrement_;
+  process_->setChildProcessModifier([increment] {
     const long limit = ::sysconf(_SC_OPEN_MAX);
     const int last = limit > 0 && limit < 65536 ? static_cast<int>(limit) : 65536;
     for (int fd = 3; fd < last; ++fd) ::fcntl(fd, F_SETFD, FD_CLOEXEC);
+    if (increment > 0) {
+      errno = 0;
+      const int current = ::getpriority(PRIO_PROCESS, 0);
+      if (errno == 0) ::setpriority(PRIO_PROCESS, 0, std::min(current + increment, 19));
+    }
   });
   connect(process_, &QProcess::finished, this, &ChildProcess::onFinished);
   connect(process_, &QProcess::errorOccurred, this, &ChildProcess::onError);
@@ -43,8 +56,8 @@ bool ChildProcess::start() {
     problem_ = "could not start " + program_ + ": " + process_->errorString();
     return false;
   }
-  std::printf("pats-operator: started %s (pid %lld): %s %s\n", qPrintable(name_),
-              static_cast<long long>(process_->processId()), qPrintable(program_),
+  std::printf("pats-operator: started %s (pid %lld, nice +%d): %s %s\n", qPrintable(name_),
+              static_cast<long long>(process_->processId()), niceIncrement_, qPrintable(program_),
               qPrintable(arguments_.join(' ')));
   std::fflush(stdout);
   emit started(name_);

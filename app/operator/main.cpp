@@ -142,6 +142,11 @@ int main(int argc, char** argv) {
   cli.add_flag("--demo", demo, "perform one scripted pick-and-place on the embedded robot, exit");
   cli.add_option("--out", out, "--demo: folder for the screenshots")->capture_default_str();
   cli.add_flag("--verbose-children", options.verboseChildren, "the executor logs on stderr");
+  cli.add_option("--child-nice", options.childNice,
+                 "embedded: nice increment of pats-sim and pats-executor over this process "
+                 "(0..19, 0: same priority)")
+      ->check(CLI::Range(0, 19))
+      ->capture_default_str();
   bool no3d = false;
   cli.add_flag("--no-3d", no3d,
                "leave out the 3D cloud view (saves the CPU its render thread takes with software "

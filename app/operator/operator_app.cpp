@@ -114,9 +114,10 @@ OperatorApp::OperatorApp(AppOptions options, QObject* parent)
     if (!options_.truthJson.isEmpty()) simArgs << "--truth-json" << options_.truthJson;
     QStringList execArgs{"--domain", domainArg, "--namespace", ns, "--loopback"};
     if (options_.verboseChildren) execArgs << "--verbose";
-    children_.push_back(new ChildProcess("pats-sim", programIn(dir, "pats-sim"), simArgs, this));
-    children_.push_back(
-        new ChildProcess("pats-executor", programIn(dir, "pats-executor"), execArgs, this));
+    children_.push_back(new ChildProcess("pats-sim", programIn(dir, "pats-sim"), simArgs,
+                                         options_.childNice, this));
+    children_.push_back(new ChildProcess("pats-executor", programIn(dir, "pats-executor"),
+                                         execArgs, options_.childNice, this));
     for (ChildProcess* c : children_) {
       connect(c, &ChildProcess::failed, this, [this] { refreshHealth(); });
       if (!c->start()) throw std::runtime_error(c->problem()->toStdString());

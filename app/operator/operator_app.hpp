@@ -42,6 +42,9 @@ struct AppOptions {
   /// Embedded: pats-sim writes its ground truth here (--truth-json) when non-empty.
   QString truthJson;
   bool verboseChildren = false;
+  /// Embedded: the children run this much nicer than us (0..19; 0: same priority), so that on
+  /// a shared machine the GUI thread gets a core before the simulator and the planner.
+  int childNice = 10;
   /// false: no 3D cloud view (slow software GL).
   bool with3d = true;
 };

@@ -240,6 +240,7 @@ TEST_F(OperatorEndToEnd, CrashedExecutorIsReportedAndRestarted) {
   EXPECT_TRUE(executor->running());
   EXPECT_NE(executor->pid(), firstPid);
   EXPECT_EQ(executor->unexpectedExits(), 1);
+  EXPECT_EQ(executor->niceIncrement(), AppOptions{}.childNice);  // restarted just as nice
   ASSERT_TRUE(QTest::qWaitFor([&] { return app_->link().executorAlive(); }, kReadyMs));
   EXPECT_TRUE(QTest::qWaitFor([&] { return c().linkHealth().children.empty(); }, 2'000));
   EXPECT_FALSE(restart->isVisible());

@@ -1,11 +1,19 @@
 // The cloud view under Xvfb + Mesa llvmpipe: a real mOSD scene with a selected object, a ghost
 // gripper and a place target against its golden screenshot; the highlight's pixel mapping; bad
 // clouds; mouse and touch camera moves.
+#include <sys/resource.h>
+
+#include <cerrno>
 #include <cmath>
+#include <cstdio>
 #include <filesystem>
+#include <fstream>
+#include <sstream>
 #include <string>
 #include <limits>
 #include <memory>
+#include <vector>
+#include <algorithm>
 
 #include <gtest/gtest.h>
 #include <QPointingDevice>
@@ -272,6 +280,48 @@ TEST_F(CloudViewMosd, RendersOffTheGuiThreadAndDiesCleanly) {
   // The shared render thread still serves the first view.
   view.zoom(1.2);
   renderNow(view);
+}
+
+/// Nice value (field 19 of /proc/self/task/<tid>/stat) of every thread of ours whose name
+/// starts with `prefix`.
+std::vector<int> threadNices(const std::string& prefix) {
+  std::vector<int> out;
+  for (const auto& task : std::filesystem::directory_iterator("/proc/self/task")) {
+    std::ifstream comm(task.path() / "comm");
+    std::string name;
+    std::getline(comm, name);
+    if (name.rfind(prefix, 0) != 0) continue;
+    std::ifstream stat(task.path() / "stat");
+    std::string line;
+    std::getline(stat, line);
+    std::istringstream rest(line.substr(line.rfind(')') + 2));
+    std::string field;
+    for (int i = 3; i <= 19; ++i) rest >> field;
+    out.push_back(std::stoi(field));
+  }
+  return out;
+}
+
+// The render thread runs at a lower CPU priority than the GUI thread (on a shared machine the
+// GUI must get a core first), and so do llvmpipe's rasteriser threads started from it.
+TEST_F(CloudViewMosd, RenderThreadIsNicerThanTheGuiThread) {
+  CloudView view;
+  view.setCloud(preview_->cloud);
+  ASSERT_TRUE(showExposed(view, QSize(300, 250)));
+  renderNow(view);
+  errno = 0;
+  const int gui = ::getpriority(PRIO_PROCESS, 0);
+  ASSERT_EQ(errno, 0);
+  // comm keeps 15 characters; threads started from the render thread inherit its name (and its
+  // nice value) unless they rename themselves.
+  const auto render = threadNices("pats-cloud-rend");
+  ASSERT_GE(render.size(), 1u);
+  for (const int n : render) EXPECT_EQ(n, std::min(gui + CloudView::kRenderThreadNice, 19));
+  std::printf("%zu threads named like the render thread\n", render.size());
+  for (const int n : threadNices("llvmpipe")) {
+    std::printf("llvmpipe thread nice %d (GUI %d)\n", n, gui);
+    EXPECT_GT(n, gui);
+  }
 }
 
 /// A 4×3 cloud on a line, one point without depth; an 8×6 mask (twice the size).

@@ -1,6 +1,15 @@
 #include "cloud_renderer.hpp"
 
+#include <sys/resource.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <cerrno>
 #include <chrono>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <string>
 #include <utility>
 
 #include <QMetaObject>
@@ -16,18 +25,31 @@
 #include <vtkOpenGLState.h>
 
 #include "cloud_scene.hpp"
+#include "pats/ui/cloud_view.hpp"
 
 namespace pats::ui::detail {
 
 /// The render thread: an event loop on which posted functions run in order. Shared by every
 /// CloudView (VTK's process-wide helpers, e.g. its text renderer, are not thread-safe); it
-/// exists while a view does.
+/// exists while a view does. It runs at a lower CPU priority than the GUI (nice
+/// +CloudView::kRenderThreadNice over the thread that starts it): on a shared machine a late 3D frame is
+/// better than a late GUI. llvmpipe's rasteriser threads are lowered to it too
+/// (lowerRasteriserThreads).
 class RenderThread {
  public:
   RenderThread() {
     thread_.setObjectName("pats-cloud-render");
     anchor_.moveToThread(&thread_);
+    errno = 0;
+    const int base = ::getpriority(PRIO_PROCESS, static_cast<id_t>(::gettid()));
     thread_.start();
+    // Before anything else runs there (the first context is made by a later post).
+    if (errno == 0) {
+      post([base] {
+        ::setpriority(PRIO_PROCESS, static_cast<id_t>(::gettid()),
+                      std::min(base + pats::ui::CloudView::kRenderThreadNice, 19));
+      });
+    }
   }
   ~RenderThread() {
     thread_.quit();
@@ -81,6 +103,28 @@ void onSupportsOpenGL(vtkObject*, unsigned long, void*, void* callData) {
 
 void onIsDirect(vtkObject*, unsigned long, void*, void* callData) {
   *static_cast<int*>(callData) = 1;
+}
+
+/// Mesa's llvmpipe rasterises on threads of its own ("llvmpipe-N"), started when the GL
+/// platform is set up — on the GUI thread, at its priority. They only work for our 3D view (the
+/// rest of the window is painted without OpenGL), so they get the render thread's nice value.
+/// Render thread only; a thread that is gone or not ours to renice is skipped.
+void lowerRasteriserThreads() {
+  errno = 0;
+  const int nice = ::getpriority(PRIO_PROCESS, static_cast<id_t>(::gettid()));
+  if (errno != 0) return;
+  std::error_code ec;
+  for (const auto& task : std::filesystem::directory_iterator("/proc/self/task", ec)) {
+    std::ifstream comm(task.path() / "comm");
+    std::string name;
+    if (!std::getline(comm, name) || name.rfind("llvmpipe", 0) != 0) continue;
+    char* end = nullptr;
+    const long tid = std::strtol(task.path().filename().c_str(), &end, 10);
+    if (end == nullptr || *end != '\0' || tid <= 0) continue;
+    errno = 0;
+    const int current = ::getpriority(PRIO_PROCESS, static_cast<id_t>(tid));
+    if (errno == 0 && current < nice) ::setpriority(PRIO_PROCESS, static_cast<id_t>(tid), nice);
+  }
 }
 
 }  // namespace
@@ -214,6 +258,7 @@ void CloudRenderer::render() {
     window->SetSize(width_, height_);
     window->OpenGLInitContext();
     glReady_ = true;
+    lowerRasteriserThreads();
   }
   const int w = width_, h = height_;
 

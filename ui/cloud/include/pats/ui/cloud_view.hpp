@@ -10,7 +10,10 @@
 /// return at once), the render thread applies the changes in order, renders one frame for
 /// everything that arrived meanwhile and hands back an image, which the widget (a plain QWidget,
 /// so the window needs no GL composition) just draws. The GUI thread never waits for a render,
-/// except in the query functions marked "waits" (tests and tools).
+/// except in the query functions marked "waits" (tests and tools). The render thread (named
+/// "pats-cloud-render") runs kRenderThreadNice nicer than the GUI thread that started it; Mesa
+/// llvmpipe's rasteriser threads ("llvmpipe-N", started on the GUI thread when GL is set up)
+/// are given the same nice value when a view's context is first made.
 /// Geometry is in the robot's `base` frame (x forward, z up), metres.
 
 #include <array>
@@ -42,6 +45,9 @@ class CloudView : public QWidget {
   Q_OBJECT
 
  public:
+  /// Nice increment of the shared render thread over the thread that starts it (the GUI's).
+  static constexpr int kRenderThreadNice = 10;
+
   explicit CloudView(QWidget* parent = nullptr);
   ~CloudView() override;
   CloudView(const CloudView&) = delete;
