@@ -5,8 +5,8 @@
 // the simulator's truth. Objects that fail stay where they are, like in the trial.
 //
 // Grasp points as the trial taps them: the front face, the same face lower and higher, the
-// interior, the next one when the planner rejects one. Place: the free table spots of the truth,
-// nearest the robot's base first, up to 6 on rejection.
+// interior, the next one when the planner rejects one. Place: the free table spots of the truth
+// in the trial's order (place_order.hpp), up to 6 on rejection.
 //
 // Prints per object the outcome and the reason of a failure (planning rejection, the step during
 // which the object slipped out, fell over, off target), the object's slip in the hand (its
@@ -27,6 +27,7 @@
 
 #include "attempt_judge.hpp"
 #include "execution_steps.hpp"
+#include "place_order.hpp"
 #include "pats/comms/messages.hpp"
 #include "pats/motion/robot_configs.hpp"
 #include "pats/sim/scene_truth.hpp"
@@ -397,14 +398,10 @@ struct Target {
   trial::Vec3 point{};
 };
 
-// Free spots of `truth` nearest the robot's base first, at most `count`.
+// Free spots of `truth` in the trial's order (place_order.hpp), at most `count`.
 std::vector<Target> tableTargets(const trial::SceneTruthFile& truth, std::size_t count) {
-  auto spots = truth.free_spots;
-  std::stable_sort(spots.begin(), spots.end(), [](const trial::TruthSpot& a, const trial::TruthSpot& b) {
-    return std::hypot(a.point[0], a.point[1]) < std::hypot(b.point[0], b.point[1]);
-  });
   std::vector<Target> out;
-  for (const auto& spot : spots) {
+  for (const auto& spot : trial::placeOrder(truth.free_spots)) {
     if (out.size() >= count) break;
     out.push_back({spot.pixel, spot.point});
   }
@@ -476,6 +473,11 @@ Result pickAndPlace(sim::Simulator& s, ex::TaskPlanner& planner, const Options& 
   mask.height = object->mask.rows;
   mask.data.assign(object->mask.begin(), object->mask.end());
   const Eigen::VectorXd start = armOf(s);
+  if (options.verbose) {
+    std::printf("      arm at");
+    for (Eigen::Index j = 0; j < start.size(); ++j) std::printf(" %.4f", start[j]);
+    std::printf("\n");
+  }
   std::optional<ex::PlannedGrasp> grasp;
   std::string rejections;
   for (const auto& pixel : graspCandidates(*object)) {
@@ -513,7 +515,7 @@ Result pickAndPlace(sim::Simulator& s, ex::TaskPlanner& planner, const Options& 
   s.advance(kBetweenRequestsS);  // the operator looks and taps the target
   obs.after_grasp = truthNow(s);
 
-  // Place: free spots nearest the base first.
+  // Place: free spots in the trial's order.
   const PlaceRun place = placeHeld(s, planner, options, runner, *grasp, tableTargets(*obs.after_grasp, kPlaceTargets), home);
   obs.target = place.target;
   obs.workflow_error = place.error;
