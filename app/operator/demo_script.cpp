@@ -3,8 +3,10 @@
 #include <QAction>
 #include <QApplication>
 #include <QDir>
+#include <QElapsedTimer>
 #include <QEventLoop>
 #include <QMouseEvent>
+#include <QTimer>
 #include <QToolButton>
 #include <algorithm>
 #include <cmath>
@@ -80,6 +82,21 @@ void DemoScript::succeed() {
 
 void DemoScript::screenshot(const QString& name) {
   QWidget& w = app_.window();
+  // The scene view builds a new selection's overlay on a background thread: let it arrive (up
+  // to 1 s) so the screenshot shows the selection of the moment.
+  if (ui::SceneView& scene = app_.window().sceneView(); !scene.selectionOverlayCurrent()) {
+    inScreenshot_ = true;
+    QEventLoop loop;
+    QTimer poll;
+    QElapsedTimer waited;
+    waited.start();
+    connect(&poll, &QTimer::timeout, &loop, [&] {
+      if (scene.selectionOverlayCurrent() || waited.elapsed() > 1000) loop.quit();
+    });
+    poll.start(2);
+    loop.exec();
+    inScreenshot_ = false;
+  }
 #ifdef PATS_UI_HAS_CLOUD
   // The 3D view renders on its own thread: let its frame catch up with the state shown (up to
   // 1 s), so the screenshot shows one moment. tick() does nothing meanwhile.

@@ -69,9 +69,11 @@ void printFigures(pats::operator_app::OperatorApp& app) {
   std::printf("figure: GUI-thread CPU time per gap: p50 %.1f ms, p99 %.1f ms, max %.1f ms\n",
               percentile(st.gapsCpuMs(), 50), percentile(st.gapsCpuMs(), 99), st.maxBusyMs());
   const auto& paint = app.window().sceneView().paintStats();
-  std::printf("figure: scene view paints: %ld, mean %.1f ms, max %.1f ms (GUI thread)\n",
+  std::printf("figure: scene view paints: %ld, mean %.1f ms, max %.1f ms wall, max %.1f ms CPU "
+              "(GUI thread); selection drawn from its cached layer %ld times, painted directly "
+              "(view moved) %ld times\n",
               paint.paints, paint.paints > 0 ? paint.totalMs / static_cast<double>(paint.paints) : 0.0,
-              paint.maxMs);
+              paint.maxMs, paint.maxCpuMs, paint.layerBlits, paint.directPaints);
   if (!cloudFrameMs.empty())
     std::printf("figure: 3D view frames (render thread: VTK render + read-back): %zu, median "
                 "%.1f ms, p90 %.1f ms, max %.1f ms\n",

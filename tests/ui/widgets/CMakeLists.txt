@@ -29,3 +29,9 @@ target_link_libraries(pats-bench-live-tap PRIVATE pats::ui pats::session_test_su
 target_compile_definitions(pats-bench-live-tap PRIVATE PATS_SHARED_DATA_DIR="${PATS_SHARED_DATA_DIR}")
 set_target_properties(pats-bench-live-tap PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bin)
 pats_warnings(pats-bench-live-tap)
+
+# The scene view's cached selection layer equals the direct paint (private overlay_painter).
+pats_add_ui_test(ui_selection_layer_tests NO_MAIN LABELS unit TIMEOUT 60
+  SOURCES selection_layer_test.cpp
+  LIBS pats::ui pats_ui_widgets_test_scene)
+target_include_directories(ui_selection_layer_tests PRIVATE ${PROJECT_SOURCE_DIR}/ui/widgets/src)

@@ -60,6 +60,10 @@ struct Harness {
   /// The window as drawn; the layout must keep the pinned size whatever it shows.
   QImage grab() {
     test::settle(30);
+    // The selection's overlay is built on the scene view's background thread.
+    for (int i = 0; i < 1000 && !window.sceneView().selectionOverlayCurrent(); ++i)
+      test::settle(5);
+    test::settle(5);  // its repaint
 #ifdef PATS_UI_HAS_CLOUD
     // The 3D view renders on its own thread: wait for the frame with every change so far.
     if (CloudView* cloud = window.cloudView())

@@ -204,6 +204,39 @@ TEST_F(WidgetsGolden, LinkLost) {
   EXPECT_TRUE(matchesGolden(h_->grab(), "operator_link_lost"));
 }
 
+// A new selection's overlay is built and painted into a layer off the GUI thread: right after
+// the tap it is not current (the view still shows the old state), then it arrives and repaints
+// only draw the layer; after a zoom the view paints it directly until the layer for the new
+// view is made.
+TEST_F(WidgetsGolden, SelectionOverlayIsCachedAndBlitted) {
+  SceneView& view = h_->window.sceneView();
+  selectA();
+  EXPECT_FALSE(view.selectionOverlayCurrent());
+  for (int i = 0; i < 400 && !view.selectionOverlayCurrent(); ++i) test::settle(5);
+  ASSERT_TRUE(view.selectionOverlayCurrent());
+  test::settle(20);
+  view.resetPaintStats();
+  for (int i = 0; i < 5; ++i) view.repaint();
+  EXPECT_EQ(view.paintStats().layerBlits, 5);
+  EXPECT_EQ(view.paintStats().directPaints, 0);
+  view.zoomBy(1.5, QPointF(view.width() / 2.0, view.height() / 2.0));
+  view.repaint();
+  EXPECT_GE(view.paintStats().directPaints, 1);
+  test::settle(200);  // the layer for the zoomed view
+  view.resetPaintStats();
+  view.repaint();
+  EXPECT_EQ(view.paintStats().layerBlits, 1);
+  EXPECT_EQ(view.paintStats().directPaints, 0);
+  // An edit (Down) is current again only once its overlay is built.
+  const std::uint64_t before = h_->controller.workflow().selection()->revision();
+  h_->window.actions().down->trigger();
+  ASSERT_NE(h_->controller.workflow().selection()->revision(), before)
+      << h_->controller.lastMessage().toStdString();
+  EXPECT_FALSE(view.selectionOverlayCurrent());
+  for (int i = 0; i < 400 && !view.selectionOverlayCurrent(); ++i) test::settle(5);
+  EXPECT_TRUE(view.selectionOverlayCurrent());
+}
+
 // Hover (mouse) previews what a tap would select — dashed outline and a label — without changing
 // the selection; press-and-hold does the same for touch.
 TEST_F(WidgetsGolden, HoverPreview) {

@@ -1,6 +1,9 @@
 #include "overlay_painter.hpp"
 
+#include <QPainter>
+#include <QPen>
 #include <algorithm>
+#include <cmath>
 #include <vector>
 
 #include <opencv2/imgproc.hpp>
@@ -12,6 +15,14 @@ namespace {
 constexpr int kFillAlpha = 80;       ///< selected pixels: translucent green
 constexpr int kSubtractAlpha = 70;   ///< subtracted pixels: translucent red
 constexpr double kThumbDim = 0.35;   ///< brightness of the pixels outside a thumbnail's node
+
+constexpr double kWidestPen = 5.0;   ///< the active outline's halo (widget pixels)
+
+QPen cosmeticPen(const QColor& c, double width, Qt::PenStyle style = Qt::SolidLine) {
+  QPen pen(c, width, style, Qt::RoundCap, Qt::RoundJoin);
+  pen.setCosmetic(true);
+  return pen;
+}
 
 /// Leaves of `node` as a lookup table over leaf ids.
 std::vector<std::uint8_t> leafTable(const vision::PartitionTree& tree, vision::NodeId node) {
@@ -102,6 +113,50 @@ SelectionOverlay buildSelectionOverlay(const session::Selection& selection) {
     cv::Mat1b mask = nodeMask(tree, parts[*active].node, box);
     out.activeOutline = contourPath(mask, box.tl());
   }
+  return out;
+}
+
+void paintSelectionOverlay(QPainter& p, const SelectionOverlay& o,
+                           const QTransform& imageToTarget) {
+  p.save();
+  p.setRenderHint(QPainter::Antialiasing);
+  p.setRenderHint(QPainter::SmoothPixmapTransform, false);
+  p.setTransform(imageToTarget);
+  p.drawImage(QPointF(0, 0), o.fill);
+  p.setBrush(Qt::NoBrush);
+  p.setPen(cosmeticPen(QColor(kSubtractRed), 2.0, Qt::DashLine));
+  p.drawPath(o.subtractedOutline);
+  p.setPen(cosmeticPen(QColor(63, 208, 122, 200), 1.5));
+  p.drawPath(o.selectionOutline);
+  // The active segment: a dark halo under a bright border reads on any background.
+  p.setPen(cosmeticPen(QColor(0, 0, 0, 150), kWidestPen));
+  p.drawPath(o.activeOutline);
+  p.setPen(cosmeticPen(QColor(kSelectionGreen), 3.0));
+  p.drawPath(o.activeOutline);
+  p.restore();
+}
+
+SelectionLayer renderSelectionLayer(const SelectionOverlay& o, const QTransform& imageToTarget,
+                                    QSize targetSize, qreal dpr) {
+  SelectionLayer out;
+  // The fill lies inside the selection's and the subtracted parts' outlines.
+  const QRectF imageBounds = o.selectionOutline.boundingRect()
+                                 .united(o.subtractedOutline.boundingRect())
+                                 .united(o.activeOutline.boundingRect());
+  if (imageBounds.isEmpty() || targetSize.isEmpty() || dpr <= 0) return out;
+  const int pad = static_cast<int>(std::ceil(kWidestPen)) + 2;
+  const QRect bounds = imageToTarget.mapRect(imageBounds).toAlignedRect()
+                           .adjusted(-pad, -pad, pad, pad)
+                           .intersected(QRect(QPoint(0, 0), targetSize));
+  if (bounds.isEmpty()) return out;
+  out.offset = bounds.topLeft();
+  out.image = QImage(QSize(static_cast<int>(std::ceil(bounds.width() * dpr)),
+                           static_cast<int>(std::ceil(bounds.height() * dpr))),
+                     QImage::Format_ARGB32_Premultiplied);
+  out.image.setDevicePixelRatio(dpr);
+  out.image.fill(Qt::transparent);
+  QPainter p(&out.image);
+  paintSelectionOverlay(p, o, imageToTarget * QTransform::fromTranslate(-bounds.x(), -bounds.y()));
   return out;
 }
 

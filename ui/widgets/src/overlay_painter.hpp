@@ -3,6 +3,10 @@
 
 #include <QImage>
 #include <QPainterPath>
+#include <QPoint>
+#include <QTransform>
+
+class QPainter;
 
 #include <opencv2/core.hpp>
 
@@ -35,6 +39,24 @@ struct SelectionOverlay {
   QPainterPath subtractedOutline;   ///< borders of subtracted parts (where still cleared)
 };
 SelectionOverlay buildSelectionOverlay(const session::Selection& selection);
+
+/// Paints `o` as the scene view shows a selection: the fill, then the outlines with cosmetic
+/// (widget-pixel), antialiased pens; `imageToTarget` maps image to target coordinates. Leaves
+/// the painter's state as it found it. Any thread (QPainter on a QImage).
+void paintSelectionOverlay(QPainter& p, const SelectionOverlay& o, const QTransform& imageToTarget);
+
+/// `o` painted once, as paintSelectionOverlay would under `imageToTarget` on a target of
+/// `targetSize` logical pixels at device pixel ratio `dpr`, into a transparent premultiplied
+/// layer: only the part the overlay covers (its outlines' bounds plus the widest pen), `offset`
+/// its top-left in target coordinates. Drawing `image` at `offset` (identity transform,
+/// SourceOver) gives the direct paint up to rounding. Null image when nothing is visible.
+/// Any thread.
+struct SelectionLayer {
+  QImage image;  ///< premultiplied ARGB, devicePixelRatio dpr
+  QPoint offset;
+};
+SelectionLayer renderSelectionLayer(const SelectionOverlay& o, const QTransform& imageToTarget,
+                                    QSize targetSize, qreal dpr);
 
 /// A square thumbnail (side `size` px) of `node`: the snapshot image around the node's bounding
 /// box, the node tinted green and the rest dimmed. Works on a subsampled grid, O(size²).

@@ -4,10 +4,12 @@
 #include <QMouseEvent>
 #include <QPainter>
 #include <QPinchGesture>
+#include <QThreadPool>
 #include <QWheelEvent>
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <ctime>
 
 #include "overlay_painter.hpp"
 #include "pats/ui/operator_controller.hpp"
@@ -38,6 +40,13 @@ struct Colours {
   QColor muted{139, 152, 169};
 };
 const Colours kColours;
+
+/// CPU time of the calling thread, ms.
+double threadCpuMs() {
+  timespec ts{};
+  ::clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
+  return static_cast<double>(ts.tv_sec) * 1e3 + static_cast<double>(ts.tv_nsec) * 1e-6;
+}
 
 QPen cosmetic(const QColor& c, double width, Qt::PenStyle style = Qt::SolidLine) {
   QPen pen(c, width, style, Qt::RoundCap, Qt::RoundJoin);
@@ -90,8 +99,31 @@ QString graspSummary(const session::Proposal& p) {
 
 }  // namespace
 
+/// What is painted for a selection: its overlay (paths + fill, built on the overlay thread for
+/// one selection revision) and that overlay painted once into a layer for one view transform.
 struct SceneView::Overlay {
-  detail::SelectionOverlay selection;
+  const void* snapshot = nullptr;
+  std::uint64_t revision = 0;
+  std::shared_ptr<const detail::SelectionOverlay> selection;
+  detail::SelectionLayer layer;
+  QTransform layerTransform;
+  QSize layerSize;
+  qreal layerDpr = 0;
+  bool layerFor(const QTransform& t, QSize size, qreal dpr) const {
+    return layerTransform == t && layerSize == size && layerDpr == dpr;
+  }
+};
+
+/// The overlay thread: one job at a time; a request made while one runs is made again (for the
+/// state of that moment) when it is done.
+struct SceneView::OverlayJobs {
+  QThreadPool pool;
+  bool running = false;
+  bool again = false;
+  OverlayJobs() {
+    pool.setMaxThreadCount(1);
+    pool.setObjectName("pats-scene-overlay");
+  }
 };
 
 struct SceneView::Preview {
@@ -104,7 +136,7 @@ struct SceneView::Preview {
 };
 
 SceneView::SceneView(OperatorController& controller, QWidget* parent)
-    : QWidget(parent), controller_(controller) {
+    : QWidget(parent), controller_(controller), jobs_(std::make_unique<OverlayJobs>()) {
   setObjectName("sceneView");
   setMouseTracking(true);
   setAttribute(Qt::WA_AcceptTouchEvents);
@@ -128,7 +160,10 @@ SceneView::SceneView(OperatorController& controller, QWidget* parent)
   connect(&controller_, &OperatorController::cloudChanged, this, [this] { update(); });
 }
 
-SceneView::~SceneView() = default;
+SceneView::~SceneView() {
+  // A job in flight posts its result to this object; Qt drops posted events of a deleted one.
+  jobs_->pool.waitForDone();
+}
 
 // --- geometry ---
 
@@ -204,19 +239,62 @@ void SceneView::refreshImage() {
   if (shown_.size() != before) fitToView();
 }
 
+bool SceneView::selectionOverlayCurrent() const {
+  const session::Selection* selection = controller_.workflow().selection();
+  if (selection == nullptr || !controller_.showsSnapshot()) return true;
+  return overlay_ && overlay_->snapshot == selection->sharedSnapshot().get() &&
+         overlay_->revision == selection->revision();
+}
+
 void SceneView::refreshOverlay() {
   const session::Selection* selection = controller_.workflow().selection();
   if (selection == nullptr || !controller_.showsSnapshot()) {
     overlay_.reset();
-    overlaySnapshot_ = nullptr;
     return;
   }
+  const QTransform t = imageToWidget();
+  const qreal dpr = devicePixelRatioF();
+  if (selectionOverlayCurrent() && overlay_->layerFor(t, size(), dpr)) return;
+  if (jobs_->running) {
+    jobs_->again = true;
+    return;
+  }
+  // Built and painted on the overlay thread, from a copy of the selection (its snapshot is
+  // shared and immutable); the GUI thread paints what it has meanwhile (paintSelection).
+  std::shared_ptr<const session::Selection> copy;
+  std::shared_ptr<const detail::SelectionOverlay> built;
+  if (selectionOverlayCurrent()) {
+    built = overlay_->selection;
+  } else {
+    copy = std::make_shared<const session::Selection>(*selection);
+  }
   const void* snap = selection->sharedSnapshot().get();
-  if (overlay_ && overlaySnapshot_ == snap && overlayKey_ == selection->revision()) return;
-  overlay_ = std::make_unique<Overlay>();
-  overlay_->selection = detail::buildSelectionOverlay(*selection);
-  overlaySnapshot_ = snap;
-  overlayKey_ = selection->revision();
+  const std::uint64_t revision = selection->revision();
+  const QSize target = size();
+  jobs_->running = true;
+  jobs_->again = false;
+  jobs_->pool.start([this, copy, built, snap, revision, t, target, dpr]() mutable {
+    if (!built) built = std::make_shared<const detail::SelectionOverlay>(
+                    detail::buildSelectionOverlay(*copy));
+    auto layer = detail::renderSelectionLayer(*built, t, target, dpr);
+    QMetaObject::invokeMethod(
+        this,
+        [this, built, snap, revision, t, target, dpr, layer = std::move(layer)]() mutable {
+          auto o = std::make_unique<Overlay>();
+          o->snapshot = snap;
+          o->revision = revision;
+          o->selection = std::move(built);
+          o->layer = std::move(layer);
+          o->layerTransform = t;
+          o->layerSize = target;
+          o->layerDpr = dpr;
+          overlay_ = std::move(o);
+          jobs_->running = false;
+          jobs_->again = false;
+          update();  // the next paint shows it, or asks again for what changed meanwhile
+        },
+        Qt::QueuedConnection);
+  });
 }
 
 void SceneView::refreshProjection() {
@@ -357,6 +435,7 @@ void SceneView::leaveEvent(QEvent* e) {
 void SceneView::paintEvent(QPaintEvent*) {
   QElapsedTimer timer;
   timer.start();
+  const double cpuStart = threadCpuMs();
   const std::uint64_t revision = controller_.revision();
   refreshImage();
   refreshOverlay();
@@ -388,31 +467,34 @@ void SceneView::paintEvent(QPaintEvent*) {
   p.setFont(chipFont);
   paintBadges(p);
   paintHint(p);
-  controller_.notePainted(revision);
+  // A tap's result counts as painted once its selection is (not a stale overlay).
+  if (selectionOverlayCurrent()) controller_.notePainted(revision);
   const double ms = static_cast<double>(timer.nsecsElapsed()) * 1e-6;
   ++paintStats_.paints;
   paintStats_.totalMs += ms;
   paintStats_.maxMs = std::max(paintStats_.maxMs, ms);
+  paintStats_.maxCpuMs = std::max(paintStats_.maxCpuMs, threadCpuMs() - cpuStart);
 }
 
 void SceneView::paintSelection(QPainter& p, const QTransform& t) {
-  if (!overlay_) return;
-  const auto& o = overlay_->selection;
-  p.save();
-  p.setTransform(t);
-  p.setRenderHint(QPainter::SmoothPixmapTransform, false);
-  p.drawImage(QPointF(0, 0), o.fill);
-  p.setBrush(Qt::NoBrush);
-  p.setPen(cosmetic(kColours.red, 2.0, Qt::DashLine));
-  p.drawPath(o.subtractedOutline);
-  p.setPen(cosmetic(QColor(63, 208, 122, 200), 1.5));
-  p.drawPath(o.selectionOutline);
-  // The active segment: a dark halo under a bright border reads on any background.
-  p.setPen(cosmetic(QColor(0, 0, 0, 150), 5.0));
-  p.drawPath(o.activeOutline);
-  p.setPen(cosmetic(kColours.green, 3.0));
-  p.drawPath(o.activeOutline);
-  p.restore();
+  // The overlay of the shown snapshot, possibly one edit old while the new one is being built
+  // (a new snapshot's selection appears when its overlay is ready).
+  const session::Selection* selection = controller_.workflow().selection();
+  if (!overlay_ || selection == nullptr ||
+      overlay_->snapshot != selection->sharedSnapshot().get())
+    return;
+  if (overlay_->layerFor(t, size(), devicePixelRatioF())) {
+    ++paintStats_.layerBlits;
+    if (overlay_->layer.image.isNull()) return;
+    p.save();
+    p.resetTransform();
+    p.drawImage(QPointF(overlay_->layer.offset), overlay_->layer.image);
+    p.restore();
+    return;
+  }
+  // The view moved (zoom, pan, resize) since the layer was made: paint directly meanwhile.
+  ++paintStats_.directPaints;
+  detail::paintSelectionOverlay(p, *overlay_->selection, t);
 }
 
 void SceneView::paintPreview(QPainter& p, const QTransform& t) {

@@ -4,7 +4,8 @@
 /// the selection (green border around the active segment, translucent fill, subtracted parts in
 /// red), the tap preview, grasp / place markers, the ghost gripper of the proposal, a frame-age
 /// badge and a hint line. Tap to act; hover (mouse) or press-and-hold (touch) previews a tap;
-/// pinch or wheel zooms, drag pans when zoomed. GUI thread only.
+/// pinch or wheel zooms, drag pans when zoomed. GUI thread only (the selection's overlay is
+/// built and rasterised on a private background thread, see selectionOverlayCurrent).
 
 #include <QElapsedTimer>
 #include <QImage>
@@ -12,6 +13,7 @@
 #include <QTimer>
 #include <QWidget>
 #include <cstdint>
+#include <memory>
 #include <optional>
 
 #include <opencv2/core.hpp>
@@ -44,10 +46,19 @@ class SceneView : public QWidget {
   /// Size of the shown image (pixels); empty before the first frame.
   QSize imageSize() const { return shown_.size(); }
 
-  /// Time spent in paintEvent (GUI thread), for the figures.
+  /// True when the selection painted is the current one (its overlay has been built), or no
+  /// selection is shown. A new selection or edit is built and painted once into a layer on a
+  /// background thread; the GUI thread then only draws that layer (and, while the view is
+  /// zoomed or panned away from the layer's transform, paints the overlay directly).
+  bool selectionOverlayCurrent() const;
+
+  /// Time spent in paintEvent (GUI thread), for the figures; how the selection was painted
+  /// (its cached layer drawn, or painted directly because the view had moved).
   struct PaintStats {
     long paints = 0;
-    double totalMs = 0, maxMs = 0;
+    double totalMs = 0, maxMs = 0;  ///< wall time
+    double maxCpuMs = 0;            ///< GUI-thread CPU time of the costliest paint
+    long layerBlits = 0, directPaints = 0;
   };
   const PaintStats& paintStats() const { return paintStats_; }
   void resetPaintStats() { paintStats_ = {}; }
@@ -87,10 +98,10 @@ class SceneView : public QWidget {
   // What is shown, and the caches built from it.
   const void* shownSource_ = nullptr;  ///< data pointer of the Mat behind shown_
   QImage shown_;
-  std::uint64_t overlayKey_ = 0;
-  const void* overlaySnapshot_ = nullptr;
   struct Overlay;
   std::unique_ptr<Overlay> overlay_;
+  struct OverlayJobs;
+  std::unique_ptr<OverlayJobs> jobs_;
   const void* projectionCloud_ = nullptr;
   std::optional<ImageProjection> projection_;
   std::unique_ptr<Preview> preview_;
