@@ -69,6 +69,16 @@ motion::Outcome<motion::JointPath> checkedPath(motion::MotionPlanner& planner, c
   return path;
 }
 
+// rad: a measured start this little past a joint limit (a stop under load, sensor noise) is
+// planned from the limit itself; farther out it is refused as outside the limits.
+constexpr double kStartLimitSlack = 0.01;
+
+Eigen::VectorXd slightlyClamped(const motion::ArmModel& model, const Eigen::VectorXd& q) {
+  if (q.size() != model.dof() || !q.allFinite() || model.withinLimits(q)) return q;
+  const Eigen::VectorXd clamped = model.clampToLimits(q);
+  return (clamped - q).lpNorm<Eigen::Infinity>() <= kStartLimitSlack ? clamped : q;
+}
+
 }  // namespace
 
 struct TaskPlanner::Rig {
@@ -240,8 +250,9 @@ motion::EnvironmentCloud TaskPlanner::environment(const CameraCloud& cloud,
 PlanOutcome<PlannedGrasp> TaskPlanner::planGrasp(const CameraCloud& cloud, const grasp::Mask& mask,
                                                  grasp::Pixel pixel,
                                                  const Eigen::Isometry3d& base_from_camera,
-                                                 const Eigen::VectorXd& start,
+                                                 const Eigen::VectorXd& measured_start,
                                                  const Eigen::VectorXd& home) {
+  const Eigen::VectorXd start = slightlyClamped(*model_, measured_start);
   const Eigen::Isometry3d camera_from_base = base_from_camera.inverse();
   const Eigen::Vector3d gravity_camera = camera_from_base.linear() * -Eigen::Vector3d::UnitZ();
   const auto geometry = grasp_geometry_.planGrasp(cloud.cloud, mask.view(), pixel, gravity_camera);
@@ -315,8 +326,9 @@ PlanOutcome<PlannedGrasp> TaskPlanner::planGrasp(const CameraCloud& cloud, const
 PlanOutcome<PlannedPlace> TaskPlanner::planPlace(const CameraCloud& cloud, grasp::Pixel pixel,
                                                  const Eigen::Isometry3d& base_from_camera,
                                                  const grasp::HeldObject& held,
-                                                 const Eigen::VectorXd& start,
+                                                 const Eigen::VectorXd& measured_start,
                                                  const Eigen::VectorXd& home, double opening) {
+  const Eigen::VectorXd start = slightlyClamped(*model_, measured_start);
   const Eigen::Isometry3d camera_from_base = base_from_camera.inverse();
   const Eigen::Vector3d gravity_camera = camera_from_base.linear() * -Eigen::Vector3d::UnitZ();
   const auto geometry = place_geometry_.planPlace(cloud.cloud, pixel, gravity_camera, held);
@@ -360,6 +372,7 @@ PlanOutcome<PlannedPlace> TaskPlanner::planPlace(const CameraCloud& cloud, grasp
   if (scene.inCollision(start, &report)) {
     return noPath("the arm's current configuration is in collision (" + report.describe() + ")");
   }
+  const std::optional<motion::HeldBox> held_box = scene.heldBox();
 
   // Alternatives turn the hand and the object it holds about the vertical through the TCP only,
   // so the object stays upright (a turn about the tool axis would roll a side-grasped object over):
@@ -414,8 +427,16 @@ PlanOutcome<PlannedPlace> TaskPlanner::planPlace(const CameraCloud& cloud, grasp
       out.lower = timed(lower);
       out.retreat = timed(retreat);
       if (home.size() == start.size()) {
+        // The object now stands where it was let go: an obstacle of the way home (the cloud saw
+        // it in the hand, where it was filtered out).
         const HeldBoxSet released(scene, std::nullopt);
+        constexpr const char* kPlaced = "the object just set down";
+        if (held_box) {
+          const Eigen::Isometry3d box_pose = pose * held_box->tcpFromBox;
+          scene.addBox(2.0 * held_box->halfExtents, box_pose, kPlaced);
+        }
         const auto back = checkedPath(planner, retreat.waypoints.back(), home, "the move home");
+        scene.removeBoxes(kPlaced);
         if (back) out.home = timed(back.value());
       }
       return out;

@@ -157,12 +157,24 @@ std::size_t CollisionScene::setEnvironmentCloud(const EnvironmentCloud& cloud,
   return sceneryKeys.size() + targetKeys.size();
 }
 
-void CollisionScene::addBox(const Eigen::Vector3d& size, const Eigen::Isometry3d& pose) {
+void CollisionScene::addBox(const Eigen::Vector3d& size, const Eigen::Isometry3d& pose, const std::string& name) {
   auto object = std::make_unique<fcl::CollisionObjectd>(std::make_shared<fcl::Boxd>(size.x(), size.y(), size.z()));
   object->setTransform(pose);
   object->computeAABB();
   impl_->environment.push_back(std::move(object));
-  impl_->environmentNames.emplace_back("box obstacle");
+  impl_->environmentNames.emplace_back(name);
+}
+
+void CollisionScene::removeBoxes(const std::string& name) {
+  if (name == kEnvironmentName || name == kTargetName) return;  // the octrees are not boxes
+  for (std::size_t i = 0; i < impl_->environment.size();) {
+    if (impl_->environmentNames[i] == name) {
+      impl_->environment.erase(impl_->environment.begin() + static_cast<std::ptrdiff_t>(i));
+      impl_->environmentNames.erase(impl_->environmentNames.begin() + static_cast<std::ptrdiff_t>(i));
+    } else {
+      ++i;
+    }
+  }
 }
 
 void CollisionScene::setHeldBox(std::optional<HeldBox> box) {

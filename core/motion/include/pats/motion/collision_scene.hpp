@@ -63,8 +63,10 @@ class CollisionScene {
   /// Returns the number of occupied voxels (both octrees).
   std::size_t setEnvironmentCloud(const EnvironmentCloud& cloud, const Eigen::Vector3d& graspPoint,
                                   const EnvironmentParams& params = {});
-  /// \brief Adds a box obstacle (edges in m) at `pose` (base frame, box centre).
-  void addBox(const Eigen::Vector3d& size, const Eigen::Isometry3d& pose);
+  /// \brief Adds a box obstacle (edges in m) at `pose` (base frame, box centre), reported as `name`.
+  void addBox(const Eigen::Vector3d& size, const Eigen::Isometry3d& pose, const std::string& name = "box obstacle");
+  /// \brief Removes the boxes added with `name`.
+  void removeBoxes(const std::string& name);
   /// \brief Removes every environment object.
   void clearEnvironment();
   /// \brief While true, the "target object" octree is not an obstacle (the hand holds it).
