@@ -1,6 +1,7 @@
 #include "task_planner.hpp"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <utility>
 
@@ -133,9 +134,7 @@ std::pair<Eigen::Isometry3d, Eigen::Vector3d> objectBox(const CameraCloud& cloud
   const Eigen::Vector3d z = Eigen::Vector3d::UnitZ();
   Eigen::Matrix3d axes;
   axes << x, z.cross(x), z;
-  Eigen::Vector3d lo = Eigen::Vector3d::Constant(std::numeric_limits<double>::infinity());
-  Eigen::Vector3d hi = -lo;
-  std::size_t count = 0;
+  std::array<std::vector<double>, 3> along;
   const std::size_t n = std::min(mask.size(), cloud.cloud.points.size());
   for (std::size_t i = 0; i < n; ++i) {
     if (mask[i] == 0) continue;
@@ -144,12 +143,24 @@ std::pair<Eigen::Isometry3d, Eigen::Vector3d> objectBox(const CameraCloud& cloud
     const Eigen::Vector3d q = base_from_camera * p.cast<double>();
     if ((q - grasp_point).norm() > radius) continue;
     const Eigen::Vector3d local = axes.transpose() * q;
-    lo = lo.cwiseMin(local);
-    hi = hi.cwiseMax(local);
-    ++count;
+    for (int k = 0; k < 3; ++k) along[static_cast<std::size_t>(k)].push_back(local[k]);
   }
   Eigen::Isometry3d pose = Eigen::Isometry3d::Identity();
+  const std::size_t count = along[0].size();
   if (count < 10) return {pose, Eigen::Vector3d::Zero()};
+  // Robust extents: a selection's rim may hold a few pixels of what lies behind the object.
+  constexpr double kTail = 0.02;
+  Eigen::Vector3d lo, hi;
+  for (int k = 0; k < 3; ++k) {
+    auto& v = along[static_cast<std::size_t>(k)];
+    const auto at = [&](double f) {
+      const auto index = static_cast<std::ptrdiff_t>(std::lround(f * static_cast<double>(v.size() - 1)));
+      std::nth_element(v.begin(), v.begin() + index, v.end());
+      return v[static_cast<std::size_t>(index)];
+    };
+    lo[k] = at(kTail);
+    hi[k] = at(1.0 - kTail);
+  }
   hi.x() = std::max(hi.x(), lo.x() + min_depth);
   lo.head<2>() -= Eigen::Vector2d::Constant(margin);
   hi += Eigen::Vector3d::Constant(margin);
@@ -265,8 +276,19 @@ PlanOutcome<PlannedGrasp> TaskPlanner::planGrasp(const CameraCloud& cloud, const
   Rig& rig = rigFor(out.preshape);
   motion::CollisionScene& scene = rig.scene;
   motion::MotionPlanner& planner = rig.planner;
-  const motion::EnvironmentCloud env = environment(cloud, base_from_camera, start, &mask.data);
+  motion::EnvironmentCloud env = environment(cloud, base_from_camera, start, &mask.data);
   const Eigen::Isometry3d grasp_in_base = base_from_camera * out.geometry.tcpPose;
+  // The object as a box: every point inside it is the object, whether or not the selection's
+  // mask reaches that far (its rim), so the box does not collide with its own edge when lifted.
+  const auto [object_pose, object_half] =
+      objectBox(cloud, mask.data, base_from_camera, grasp_in_base.translation(), grasp_in_base.linear().col(2),
+                out.geometry.width, options_.heldBoxMargin, options_.heldBoxBottomClearance);
+  if ((object_half.array() > 0.0).all()) {
+    const Eigen::Isometry3d box_from_base = object_pose.inverse();
+    for (std::size_t i = 0; i < env.points.size(); ++i) {
+      if (((box_from_base * env.points[i]).cwiseAbs() - object_half).maxCoeff() <= 0.0) env.target[i] = true;
+    }
+  }
   scene.setTargetIgnored(false);
   motion::EnvironmentParams env_params;
   env_params.targetContactRadius = options_.targetContactRadius;
@@ -281,9 +303,8 @@ PlanOutcome<PlannedGrasp> TaskPlanner::planGrasp(const CameraCloud& cloud, const
   if (out.geometry.type == grasp::GraspType::Side) {
     request.alternativeGrasps = tiltedDown(grasp_in_base, options_.sideGraspTilts);
   }
-  std::tie(request.objectPose, request.objectHalfExtents) =
-      objectBox(cloud, mask.data, base_from_camera, grasp_in_base.translation(), grasp_in_base.linear().col(2),
-                out.geometry.width, options_.heldBoxMargin, options_.heldBoxBottomClearance);
+  request.objectPose = object_pose;
+  request.objectHalfExtents = object_half;
   auto motion = planner.planGrasp(request);
   if (!motion) return noPath(motion.rejection().reason);
   out.motion = std::move(motion.value());
