@@ -42,7 +42,7 @@ if(TARGET pats::session AND TARGET pats::comms_link)
   find_package(Threads REQUIRED)
   add_library(pats_cli_trial STATIC
       trial/trial_runner.cpp trial/child_process.cpp trial/scene_truth_file.cpp
-      trial/attempt_judge.cpp trial/trial_table.cpp trial/place_order.cpp)
+      trial/attempt_judge.cpp trial/trial_table.cpp trial/operator_taps.cpp)
   target_include_directories(pats_cli_trial PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/trial)
   target_link_libraries(pats_cli_trial
       PUBLIC pats::session nlohmann_json::nlohmann_json opencv_imgproc

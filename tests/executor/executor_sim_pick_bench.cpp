@@ -6,7 +6,7 @@
 //
 // Grasp points as the trial taps them: the front face, the same face lower and higher, the
 // interior, the next one when the planner rejects one. Place: the free table spots of the truth
-// in the trial's order (place_order.hpp), up to 6 on rejection.
+// in the trial's order (operator_taps.hpp), up to 6 on rejection.
 //
 // Prints per object the outcome and the reason of a failure (planning rejection, the step during
 // which the object slipped out, fell over, off target), the object's slip in the hand (its
@@ -27,7 +27,7 @@
 
 #include "attempt_judge.hpp"
 #include "execution_steps.hpp"
-#include "place_order.hpp"
+#include "operator_taps.hpp"
 #include "pats/comms/messages.hpp"
 #include "pats/motion/robot_configs.hpp"
 #include "pats/sim/scene_truth.hpp"
@@ -368,15 +368,7 @@ class StepRunner {
 // The trial's grasp points: front face, the same face lower and higher (half-way to the mask's
 // edge in the column), the interior; each inside the mask, no repeats.
 std::vector<pats::grasp::Pixel> graspCandidates(const trial::TruthObject& object) {
-  std::vector<cv::Point> ordered;
-  if (object.front_face) {
-    const cv::Point f = *object.front_face;
-    int top = f.y;
-    int bottom = f.y;
-    while (top > 0 && object.mask(top - 1, f.x) != 0) --top;
-    while (bottom + 1 < object.mask.rows && object.mask(bottom + 1, f.x) != 0) ++bottom;
-    ordered = {f, cv::Point(f.x, f.y + (bottom - f.y) / 2), cv::Point(f.x, f.y - (f.y - top) / 2)};
-  }
+  std::vector<cv::Point> ordered = trial::frontFacePoints(object);
   ordered.push_back(object.interior);
   std::vector<pats::grasp::Pixel> out;
   std::vector<cv::Point> seen;
@@ -398,7 +390,7 @@ struct Target {
   trial::Vec3 point{};
 };
 
-// Free spots of `truth` in the trial's order (place_order.hpp), at most `count`.
+// Free spots of `truth` in the trial's order (operator_taps.hpp), at most `count`.
 std::vector<Target> tableTargets(const trial::SceneTruthFile& truth, std::size_t count) {
   std::vector<Target> out;
   for (const auto& spot : trial::placeOrder(truth.free_spots)) {

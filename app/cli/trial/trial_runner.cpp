@@ -28,7 +28,7 @@
 #include "pats/session/snapshot.hpp"
 #include "pats/session/workflow.hpp"
 #include "pats/vision/segmenter.hpp"
-#include "place_order.hpp"
+#include "operator_taps.hpp"
 #include "scene_truth_file.hpp"
 
 namespace pats::cli::trial {
@@ -394,16 +394,7 @@ class SceneRun {
 
   static std::vector<cv::Point> graspCandidates(const TruthObject& object,
                                                 const session::Selection& selection, int number) {
-    std::vector<cv::Point> front_face;
-    if (object.front_face) {
-      const cv::Point f = *object.front_face;
-      int top = f.y;
-      int bottom = f.y;
-      while (top > 0 && object.mask(top - 1, f.x) != 0) --top;
-      while (bottom + 1 < object.mask.rows && object.mask(bottom + 1, f.x) != 0) ++bottom;
-      front_face = {f, cv::Point(f.x, f.y + (bottom - f.y) / 2),
-                    cv::Point(f.x, f.y - (f.y - top) / 2)};
-    }
+    const std::vector<cv::Point> front_face = frontFacePoints(object);
     std::vector<cv::Point> ordered;
     if (number % 2 == 1) {
       ordered = front_face;

@@ -1,13 +1,21 @@
 #pragma once
 /// \file
-/// \brief Where the simulated operator taps to place: the order in which free table spots are
-/// tried. Metres in the robot's `base` frame (z up, the arm's base at the origin).
+/// \brief Where the simulated operator taps: the grasp points on an object's face towards the
+/// camera, and the order in which free table spots are tried for a place. Pixels u = column,
+/// v = row; metres in the robot's `base` frame (z up, the arm's base at the origin).
 
 #include <vector>
+
+#include <opencv2/core.hpp>
 
 #include "scene_truth_file.hpp"
 
 namespace pats::cli::trial {
+
+/// \brief The grasp points an operator taps on the side of `object` facing the camera: its
+/// front-face pixel, then the same mask column half-way down and half-way up to the mask's edge;
+/// empty when the truth has no front face.
+std::vector<cv::Point> frontFacePoints(const TruthObject& object);
 
 /// m, horizontal distance from the base within which an operator expects the arm to set an
 /// object down comfortably (the Panda reaches 0.855 m from its shoulder; a held object's wrist
