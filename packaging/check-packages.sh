@@ -170,7 +170,7 @@ if dpkg -S /usr/bin/pats-operator >/dev/null 2>&1 && dpkg -S /usr/bin/pats-execu
   out=$(mktemp)
   "$xvfb_wrapper" timeout -s TERM 10 /usr/bin/pats-operator >"$out" 2>&1
   rc=$?
-  if [ "$rc" -eq 124 ] && grep -q "started pats-sim (pid [0-9]*): /usr/bin/pats-sim" "$out" &&
+  if [ "$rc" -eq 124 ] && grep -q "started pats-sim (pid [0-9]*[^)]*): /usr/bin/pats-sim" "$out" &&
       grep -q "pats-executor: .*ready" "$out" && grep -q "children stopped" "$out"; then
     echo "   ok: pats-operator ran 10 s with /usr/bin/pats-sim and /usr/bin/pats-executor, stopped on SIGTERM"
   else

@@ -41,7 +41,7 @@ TEST(OperatorChildProcess, StartsWithTheNiceIncrementOverOurs) {
   ASSERT_TRUE(child.start());
   ASSERT_GT(child.pid(), 0);
   EXPECT_EQ(niceOf(child.pid()), std::min(ourNice() + 10, 19));
-  EXPECT_GT(niceOf(child.pid()), niceOf(::getpid()));
+  if (ourNice() < 19) EXPECT_GT(niceOf(child.pid()), niceOf(::getpid()));  // (19 is the floor)
   child.stop(2000);
   EXPECT_FALSE(child.running());
   EXPECT_FALSE(child.problem().has_value());

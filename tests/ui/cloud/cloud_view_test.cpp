@@ -320,7 +320,7 @@ TEST_F(CloudViewMosd, RenderThreadIsNicerThanTheGuiThread) {
   std::printf("%zu threads named like the render thread\n", render.size());
   for (const int n : threadNices("llvmpipe")) {
     std::printf("llvmpipe thread nice %d (GUI %d)\n", n, gui);
-    EXPECT_GT(n, gui);
+    EXPECT_EQ(n, std::min(gui + CloudView::kRenderThreadNice, 19));  // (19 is the lowest priority)
   }
 }
 
