@@ -227,11 +227,17 @@ void DemoScript::tick() {
                                 .arg(ratio, 0, 'f', 2));
       return;
     }
-    case Step::kGraspPoint:
+    case Step::kGraspPoint: {
       clickAction(app_.window().actions().graspPoint);
-      tapImage(pickPixel_);
+      // A side grasp inside the cabinet: the object's face towards the camera, when the
+      // selection holds it.
+      const TruthObject* o = truth_->object(pickedName_);
+      const cv::Point grasp = o != nullptr ? o->graspPixel() : pickPixel_;
+      const auto* sel = c.workflow().selection();
+      tapImage(sel != nullptr && sel->contains(grasp.x, grasp.y) ? grasp : pickPixel_);
       go(Step::kWaitGraspProposal, "grasp point tapped: waiting for the robot's proposal");
       return;
+    }
     case Step::kWaitGraspProposal:
       if (s == WorkflowState::kGraspProposalShown) {
         const auto& p = *c.workflow().proposal();

@@ -27,6 +27,9 @@ std::optional<SceneTruthFile> readTruthFile(const std::string& path) {
       const auto& ip = o.at("interior_pixel");
       x.interior = {ip.at("u").get<int>(), ip.at("v").get<int>()};
       x.interiorDistancePx = ip.at("distance_px").get<double>();
+      if (const auto f = o.find("front_face_pixel"); f != o.end() && !f->is_null()) {
+        x.frontFace = cv::Point(f->at("u").get<int>(), f->at("v").get<int>());
+      }
       const auto& b = o.at("bbox");
       x.box = cv::Rect(cv::Point(b.at("u_min").get<int>(), b.at("v_min").get<int>()),
                        cv::Point(b.at("u_max").get<int>() + 1, b.at("v_max").get<int>() + 1));

@@ -17,6 +17,10 @@ struct TruthObject {
   long visiblePixels = 0;
   cv::Point interior;          ///< pixel farthest from the visible mask's border
   double interiorDistancePx = 0;
+  /// the same on its side facing the camera (where a side grasp closes; none when hidden)
+  std::optional<cv::Point> frontFace;
+  /// Where an operator taps the grasp point: the front face when there is one, else the interior.
+  [[nodiscard]] cv::Point graspPixel() const { return frontFace.value_or(interior); }
   cv::Rect box;                ///< visible bounding box
   cv::Vec3d positionBase;      ///< m, frame base
   bool upright = false;

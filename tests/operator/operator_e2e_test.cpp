@@ -143,7 +143,10 @@ TEST_F(OperatorEndToEnd, SelectGraspConfirmPlaceDone) {
       click(app_->window().actions().down);
     EXPECT_LT(sel->area(), 3.0 * static_cast<double>(o->visiblePixels)) << o->name;
     click(app_->window().actions().graspPoint);
-    tap(o->interior);
+    // The grasp point on the object's face towards the camera (a side grasp inside the cabinet;
+    // a tap on its top gives a top grasp, which the board above blocks), when selected.
+    const cv::Point grasp = o->graspPixel();
+    tap(sel->contains(grasp.x, grasp.y) ? grasp : o->interior);
     ASSERT_TRUE(waitState({WorkflowState::kGraspProposalShown, WorkflowState::kGraspRejected},
                           kAnswerMs))
         << o->name << " in " << session::toString(state());
