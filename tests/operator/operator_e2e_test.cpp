@@ -214,7 +214,11 @@ TEST_F(OperatorEndToEnd, SelectGraspConfirmPlaceDone) {
                                 o->positionBase[1] - spot->pointBase[1]);
   EXPECT_LT(off, kPlaceToleranceM) << picked->name << " lies at (" << o->positionBase[0] << ", "
                                    << o->positionBase[1] << ", " << o->positionBase[2] << ")";
-  EXPECT_NEAR(o->positionBase[2], spot->pointBase[2], 0.1);
+  // Standing on the table: upright, its centre above the table top by at most half the tallest
+  // object's height (the bottle's centre is 0.115 m up) plus a margin.
+  EXPECT_TRUE(o->upright) << picked->name;
+  EXPECT_GT(o->positionBase[2], spot->pointBase[2]) << picked->name;
+  EXPECT_LT(o->positionBase[2] - spot->pointBase[2], 0.15) << picked->name;
   for (const auto& t : c().tapLatencies())
     std::printf("tap -> highlight %.1f ms%s\n", t.milliseconds, t.segmented ? " (segmented)" : "");
   std::printf("longest GUI stall %.1f ms\n", app_->stalls().maxStallMs());
