@@ -20,35 +20,40 @@ comms::Rejection noPath(std::string reason) {
   return comms::Rejection{pats_msgs_msg_dds__Plan_Constants_REJECT_NO_PATH_, std::move(reason)};
 }
 
-// Restores the scene's "target ignored" switch when leaving a scope.
-class TargetIgnored {
+// Sets one of the scene's settings for a scope and restores its previous value when leaving it.
+template <typename Value>
+class ScopedSceneSetting {
  public:
-  TargetIgnored(motion::CollisionScene& scene, bool ignored) : scene_(scene), was_(scene.targetIgnored()) {
-    scene_.setTargetIgnored(ignored);
+  using Getter = Value (*)(const motion::CollisionScene&);
+  using Setter = void (*)(motion::CollisionScene&, Value);
+  ScopedSceneSetting(motion::CollisionScene& scene, Value value, Getter get, Setter set)
+      : scene_(scene), was_(get(scene)), set_(set) {
+    set_(scene_, std::move(value));
   }
-  ~TargetIgnored() { scene_.setTargetIgnored(was_); }
-  TargetIgnored(const TargetIgnored&) = delete;
-  TargetIgnored& operator=(const TargetIgnored&) = delete;
+  ~ScopedSceneSetting() { set_(scene_, std::move(was_)); }
+  ScopedSceneSetting(const ScopedSceneSetting&) = delete;
+  ScopedSceneSetting& operator=(const ScopedSceneSetting&) = delete;
 
  private:
   motion::CollisionScene& scene_;
-  bool was_;
+  Value was_;
+  Setter set_;
 };
 
-// Sets the scene's held box for a scope and restores the previous one when leaving it.
-class HeldBoxSet {
- public:
-  HeldBoxSet(motion::CollisionScene& scene, std::optional<motion::HeldBox> box)
-      : scene_(scene), was_(scene.heldBox()) {
-    scene_.setHeldBox(box);
-  }
-  ~HeldBoxSet() { scene_.setHeldBox(was_); }
-  HeldBoxSet(const HeldBoxSet&) = delete;
-  HeldBoxSet& operator=(const HeldBoxSet&) = delete;
+// The scene's "target ignored" switch for a scope (the lift carries the object away from its points).
+struct TargetIgnored : ScopedSceneSetting<bool> {
+  TargetIgnored(motion::CollisionScene& scene, bool ignored)
+      : ScopedSceneSetting(
+            scene, ignored, [](const motion::CollisionScene& s) { return s.targetIgnored(); },
+            [](motion::CollisionScene& s, bool v) { s.setTargetIgnored(v); }) {}
+};
 
- private:
-  motion::CollisionScene& scene_;
-  std::optional<motion::HeldBox> was_;
+// The scene's held box for a scope.
+struct HeldBoxSet : ScopedSceneSetting<std::optional<motion::HeldBox>> {
+  HeldBoxSet(motion::CollisionScene& scene, std::optional<motion::HeldBox> box)
+      : ScopedSceneSetting(
+            scene, std::move(box), [](const motion::CollisionScene& s) { return s.heldBox(); },
+            [](motion::CollisionScene& s, std::optional<motion::HeldBox> v) { s.setHeldBox(std::move(v)); }) {}
 };
 
 // OMPL's paths are checked at the planner's resolution; a path that then fails the fine re-check
