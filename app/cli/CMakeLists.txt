@@ -38,7 +38,7 @@ endif()
 # pats trial (issue 6): present when the session and comms link layers are built; it runs
 # pats-sim and pats-executor as child processes (found next to pats or on PATH). The harness is
 # a library of its own so that tests/cli can test its parts.
-if(TARGET pats::session AND TARGET pats::comms_link)
+if(TARGET pats::session AND TARGET pats::comms_link AND TARGET pats::sim_truth)
   find_package(Threads REQUIRED)
   add_library(pats_cli_trial STATIC
       trial/trial_runner.cpp trial/child_process.cpp trial/scene_truth_file.cpp
@@ -46,7 +46,7 @@ if(TARGET pats::session AND TARGET pats::comms_link)
   target_include_directories(pats_cli_trial PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/trial)
   target_link_libraries(pats_cli_trial
       PUBLIC pats::session nlohmann_json::nlohmann_json opencv_imgproc
-      PRIVATE pats::comms_link pats::vision opencv_imgcodecs Threads::Threads)
+      PRIVATE pats::comms_link pats::vision pats::sim_truth opencv_imgcodecs Threads::Threads)
   pats_warnings(pats_cli_trial)
   target_sources(pats PRIVATE trial/trial_command.cpp)
   target_link_libraries(pats PRIVATE pats_cli_trial)

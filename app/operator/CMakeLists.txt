@@ -1,7 +1,7 @@
 # pats-operator: the operator station (issue 7) — pats::ui over pats::comms_link, the embedded
 # default's child processes, the scripted demo. The wiring is a small library so the end-to-end
 # test (tests/operator) drives the real app in-process.
-if(NOT TARGET pats::ui OR NOT TARGET pats::comms_link)
+if(NOT TARGET pats::ui OR NOT TARGET pats::comms_link OR NOT TARGET pats::sim_truth)
   return()
 endif()
 find_package(Qt6 6.4 REQUIRED COMPONENTS Core Gui Widgets)
@@ -15,14 +15,14 @@ add_library(pats_operator_core STATIC
   demo_script.hpp
   operator_app.cpp
   operator_app.hpp
-  scene_truth_file.cpp
-  scene_truth_file.hpp
   stall_monitor.cpp
-  stall_monitor.hpp)
+  stall_monitor.hpp
+  truth_taps.cpp
+  truth_taps.hpp)
 set_target_properties(pats_operator_core PROPERTIES AUTOMOC ON)
 target_include_directories(pats_operator_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(pats_operator_core PUBLIC pats::ui pats::comms_link Qt6::Widgets
-                      PRIVATE nlohmann_json::nlohmann_json)
+target_link_libraries(pats_operator_core PUBLIC pats::ui pats::comms_link pats::sim_truth
+                      Qt6::Widgets PRIVATE nlohmann_json::nlohmann_json)
 pats_warnings(pats_operator_core)
 
 add_executable(pats_operator_app main.cpp)

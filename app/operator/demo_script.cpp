@@ -28,7 +28,7 @@ using session::WorkflowState;
 
 namespace {
 constexpr int kTickMs = 50;
-constexpr long kMinVisiblePixels = 400;
+constexpr std::size_t kMinVisiblePixels = 400;
 constexpr double kPlaceToleranceM = 0.06;
 constexpr int kMaxRefinements = 8;
 constexpr int kMaxPicks = 3;  ///< executions tried before the demo gives up
@@ -146,11 +146,20 @@ void DemoScript::clickAction(QAction* action) {
   }
 }
 
+std::optional<sim::SceneTruth> DemoScript::readTruth() {
+  try {
+    return readTruthIfWritten(options_.truthJson.toStdString());
+  } catch (const std::exception& e) {
+    fail(QString::fromStdString(e.what()));
+    return std::nullopt;
+  }
+}
+
 bool DemoScript::nextObject() {
   while (candidate_ < candidates_.size()) {
-    const TruthObject* o = candidates_[candidate_++];
+    const sim::VisibleObject* o = candidates_[candidate_++];
     pickedName_ = o->name;
-    pickPixel_ = o->interior;
+    pickPixel_ = imagePoint(o->interior);
     return true;
   }
   return false;
@@ -162,7 +171,8 @@ void DemoScript::tick() {
   const WorkflowState s = c.state();
   switch (step_) {
     case Step::kWaitReady: {
-      if (!truth_) truth_ = readTruthFile(options_.truthJson.toStdString());
+      if (!truth_) truth_ = readTruth();
+      if (step_ == Step::kFinished) return;  // a malformed truth file
       const bool ready = truth_ && c.liveFrame() && c.previewCloud() && app_.link().executorAlive();
       if (!ready) {
         if (timedOut(options_.readyTimeoutS))
@@ -175,12 +185,12 @@ void DemoScript::tick() {
         return;
       }
       for (const auto& o : truth_->objects)
-        if (o.visiblePixels >= kMinVisiblePixels) candidates_.push_back(&o);
+        if (o.visible_pixels >= kMinVisiblePixels) candidates_.push_back(&o);
       std::stable_sort(candidates_.begin(), candidates_.end(), [](auto* a, auto* b) {
         if (a->upright != b->upright) return a->upright;
-        return a->interiorDistancePx > b->interiorDistancePx;
+        return a->interior.distance_px > b->interior.distance_px;
       });
-      if (candidates_.empty() || truth_->freeSpots.empty()) {
+      if (candidates_.empty() || truth_->free_spots.empty()) {
         fail("the scene truth has no visible object or no free table spot");
         return;
       }
@@ -191,7 +201,7 @@ void DemoScript::tick() {
       app_.window().sceneView().resetPaintStats();
       go(Step::kSelect, QString("ready: %1 objects visible, %2 free spots")
                             .arg(candidates_.size())
-                            .arg(truth_->freeSpots.size()));
+                            .arg(truth_->free_spots.size()));
       return;
     }
     case Step::kSelect:
@@ -209,9 +219,9 @@ void DemoScript::tick() {
       // Refine like an operator: coarser when the selection is much smaller than the object,
       // finer when it spills far over it.
       const auto* sel = c.workflow().selection();
-      const TruthObject* o = truth_->object(pickedName_);
+      const sim::VisibleObject* o = truth_->find(pickedName_);
       for (int i = 0; i < kMaxRefinements && o != nullptr; ++i) {
-        const double ratio = sel->area() / static_cast<double>(o->visiblePixels);
+        const double ratio = sel->area() / static_cast<double>(o->visible_pixels);
         if (ratio > 2.0 && app_.window().actions().down->isEnabled()) {
           clickAction(app_.window().actions().down);
         } else if (ratio < 0.4 && app_.window().actions().up->isEnabled()) {
@@ -220,7 +230,7 @@ void DemoScript::tick() {
           break;
         }
       }
-      const double ratio = o ? sel->area() / static_cast<double>(o->visiblePixels) : 0;
+      const double ratio = o ? sel->area() / static_cast<double>(o->visible_pixels) : 0;
       screenshot("02_selection");
       go(Step::kGraspPoint, QString("selected %1 px (%2 × the object's visible pixels)")
                                 .arg(sel->area())
@@ -231,8 +241,8 @@ void DemoScript::tick() {
       clickAction(app_.window().actions().graspPoint);
       // A side grasp inside the cabinet: the object's face towards the camera, when the
       // selection holds it.
-      const TruthObject* o = truth_->object(pickedName_);
-      const cv::Point grasp = o != nullptr ? o->graspPixel() : pickPixel_;
+      const sim::VisibleObject* o = truth_->find(pickedName_);
+      const cv::Point grasp = o != nullptr ? graspPixel(*o) : pickPixel_;
       const auto* sel = c.workflow().selection();
       tapImage(sel != nullptr && sel->contains(grasp.x, grasp.y) ? grasp : pickPixel_);
       go(Step::kWaitGraspProposal, "grasp point tapped: waiting for the robot's proposal");
@@ -291,11 +301,11 @@ void DemoScript::tick() {
       return;
     }
     case Step::kPlaceTap: {
-      const TruthSpot& spot = truth_->freeSpots[spot_];
-      tapImage(spot.pixel);
+      const sim::FreeSpot& spot = truth_->free_spots[spot_];
+      tapImage(cv::Point(spot.u, spot.v));
       go(Step::kWaitPlaceProposal, QString("place target tapped at pixel (%1, %2)")
-                                       .arg(spot.pixel.x)
-                                       .arg(spot.pixel.y));
+                                       .arg(spot.u)
+                                       .arg(spot.v));
       return;
     }
     case Step::kWaitPlaceProposal:
@@ -305,7 +315,7 @@ void DemoScript::tick() {
                                     .arg(c.workflow().proposal()->planningTime, 0, 'f', 2));
       } else if (s == WorkflowState::kPlaceRejected) {
         const QString reason = QString::fromStdString(c.workflow().reason());
-        if (++spot_ >= truth_->freeSpots.size()) {
+        if (++spot_ >= truth_->free_spots.size()) {
           fail("every place target was rejected; last: " + reason);
           return;
         }
@@ -338,25 +348,26 @@ void DemoScript::tick() {
       }
       return;
     case Step::kWaitTruth: {
-      auto now = readTruthFile(options_.truthJson.toStdString());
+      auto now = readTruth();
+      if (step_ == Step::kFinished) return;  // a malformed truth file
       if (!now || now->sequence <= truthSequenceAsked_) {
         if (timedOut(20)) fail("the simulator wrote no new truth");
         return;
       }
-      const TruthObject* o = now->object(pickedName_);
-      const TruthSpot& spot = truth_->freeSpots[spot_];
+      const sim::VisibleObject* o = now->find(pickedName_);
+      const sim::FreeSpot& spot = truth_->free_spots[spot_];
       if (o == nullptr) {
         fail("the picked object is not in the truth any more");
         return;
       }
-      const double dx = o->positionBase[0] - spot.pointBase[0];
-      const double dy = o->positionBase[1] - spot.pointBase[1];
+      const double dx = o->position_base.x() - spot.point_base.x();
+      const double dy = o->position_base.y() - spot.point_base.y();
       const double off = std::hypot(dx, dy);
       std::printf("demo truth: %s at (%.3f, %.3f, %.3f) m, %.3f m from the target; held: %s\n",
-                  pickedName_.c_str(), o->positionBase[0], o->positionBase[1], o->positionBase[2],
-                  off, now->heldObject ? now->heldObject->c_str() : "nothing");
-      if (now->heldObject) {
-        fail("the gripper still holds " + QString::fromStdString(*now->heldObject));
+                  pickedName_.c_str(), o->position_base.x(), o->position_base.y(), o->position_base.z(),
+                  off, now->held_object ? now->held_object->c_str() : "nothing");
+      if (now->held_object) {
+        fail("the gripper still holds " + QString::fromStdString(*now->held_object));
       } else if (off > kPlaceToleranceM) {
         fail(QString("the object is %1 m from the place target").arg(off, 0, 'f', 3));
       } else {

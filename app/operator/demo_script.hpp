@@ -12,12 +12,13 @@
 #include <QObject>
 #include <QString>
 #include <QTimer>
+#include <cstdint>
 #include <functional>
 #include <optional>
 
 #include <opencv2/core.hpp>
 
-#include "scene_truth_file.hpp"
+#include "truth_taps.hpp"
 
 namespace pats::operator_app {
 
@@ -60,19 +61,21 @@ class DemoScript : public QObject {
   void clickAction(QAction* action);
   void screenshot(const QString& name);
   bool nextObject();
+  /// The truth file (nullopt while not written yet); a malformed one fails the demo.
+  std::optional<sim::SceneTruth> readTruth();
 
   OperatorApp& app_;
   DemoOptions options_;
   QTimer timer_;
   QElapsedTimer stepClock_, totalClock_;
   Step step_ = Step::kWaitReady;
-  std::optional<SceneTruthFile> truth_;
-  std::vector<const TruthObject*> candidates_;
+  std::optional<sim::SceneTruth> truth_;
+  std::vector<const sim::VisibleObject*> candidates_;
   std::size_t candidate_ = 0;
   std::size_t spot_ = 0;
   std::string pickedName_;
   cv::Point pickPixel_;
-  long truthSequenceAsked_ = -1;
+  std::uint64_t truthSequenceAsked_ = 0;
   bool shotExecuting_ = false, shotPlacing_ = false;
   int failedPicks_ = 0;
   bool ok_ = false;

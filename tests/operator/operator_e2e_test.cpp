@@ -23,7 +23,7 @@
 #include "pats/ui/scene_view.hpp"
 #include "pats/ui/status_strip.hpp"
 #include "pats/ui/theme.hpp"
-#include "scene_truth_file.hpp"
+#include "truth_taps.hpp"
 
 namespace pats::operator_app {
 namespace {
@@ -85,14 +85,14 @@ class OperatorEndToEnd : public ::testing::Test {
         ms);
   }
   /// Asks pats-sim for a new truth (SIGUSR1) and reads it.
-  std::optional<SceneTruthFile> freshTruth(long after) {
+  std::optional<sim::SceneTruth> freshTruth(std::uint64_t after) {
     ChildProcess* sim = app_->child("pats-sim");
     if (sim == nullptr || !sim->running()) return std::nullopt;
     ::kill(static_cast<pid_t>(sim->pid()), SIGUSR1);
-    std::optional<SceneTruthFile> t;
+    std::optional<sim::SceneTruth> t;
     QTest::qWaitFor(
         [&] {
-          t = readTruthFile(truthPath());
+          t = readTruthIfWritten(truthPath());
           return t && t->sequence > after;
         },
         20'000);
@@ -106,22 +106,22 @@ class OperatorEndToEnd : public ::testing::Test {
 
 TEST_F(OperatorEndToEnd, SelectGraspConfirmPlaceDone) {
   // Ready: camera frames, cloud preview, a live executor, the simulator's first truth.
-  std::optional<SceneTruthFile> truth;
+  std::optional<sim::SceneTruth> truth;
   ASSERT_TRUE(QTest::qWaitFor(
       [&] {
-        if (!truth) truth = readTruthFile(truthPath());
+        if (!truth) truth = readTruthIfWritten(truthPath());
         return truth && c().liveFrame() && c().previewCloud() && app_->link().executorAlive();
       },
       kReadyMs))
       << "camera " << c().liveFrame().has_value() << " cloud " << (c().previewCloud() != nullptr)
       << " executor " << app_->link().executorAlive() << " truth " << truth.has_value();
-  ASSERT_FALSE(truth->freeSpots.empty());
-  std::vector<const TruthObject*> objects;
+  ASSERT_FALSE(truth->free_spots.empty());
+  std::vector<const sim::VisibleObject*> objects;
   for (const auto& o : truth->objects)
-    if (o.visiblePixels >= 400) objects.push_back(&o);
+    if (o.visible_pixels >= 400) objects.push_back(&o);
   std::stable_sort(objects.begin(), objects.end(), [](auto* a, auto* b) {
     if (a->upright != b->upright) return a->upright;
-    return a->interiorDistancePx > b->interiorDistancePx;
+    return a->interior.distance_px > b->interior.distance_px;
   });
   ASSERT_FALSE(objects.empty());
 
@@ -130,23 +130,24 @@ TEST_F(OperatorEndToEnd, SelectGraspConfirmPlaceDone) {
   // operator would — at most kMaxPicks executions.
   constexpr int kMaxPicks = 3;
   int picks = 0;
-  const TruthObject* picked = nullptr;
-  for (const TruthObject* o : objects) {
+  const sim::VisibleObject* picked = nullptr;
+  for (const sim::VisibleObject* o : objects) {
     ASSERT_EQ(state(), WorkflowState::kLive);
-    tap(o->interior);
+    const cv::Point interior = imagePoint(o->interior);
+    tap(interior);
     ASSERT_TRUE(waitState({WorkflowState::kSelecting}, kAnswerMs)) << o->name;
     const auto* sel = c().workflow().selection();
-    ASSERT_TRUE(sel->contains(o->interior.x, o->interior.y));
+    ASSERT_TRUE(sel->contains(interior.x, interior.y));
     // Refine like an operator: "Down" while the selection spills far over the object (the
     // most salient segment at a small object's pixel can be the shelf around it).
-    for (int i = 0; i < 8 && sel->area() > 2.0 * static_cast<double>(o->visiblePixels); ++i)
+    for (int i = 0; i < 8 && sel->area() > 2.0 * static_cast<double>(o->visible_pixels); ++i)
       click(app_->window().actions().down);
-    EXPECT_LT(sel->area(), 3.0 * static_cast<double>(o->visiblePixels)) << o->name;
+    EXPECT_LT(sel->area(), 3.0 * static_cast<double>(o->visible_pixels)) << o->name;
     click(app_->window().actions().graspPoint);
     // The grasp point on the object's face towards the camera (a side grasp inside the cabinet;
     // a tap on its top gives a top grasp, which the board above blocks), when selected.
-    const cv::Point grasp = o->graspPixel();
-    tap(sel->contains(grasp.x, grasp.y) ? grasp : o->interior);
+    const cv::Point grasp = graspPixel(*o);
+    tap(sel->contains(grasp.x, grasp.y) ? grasp : interior);
     ASSERT_TRUE(waitState({WorkflowState::kGraspProposalShown, WorkflowState::kGraspRejected},
                           kAnswerMs))
         << o->name << " in " << session::toString(state());
@@ -178,13 +179,13 @@ TEST_F(OperatorEndToEnd, SelectGraspConfirmPlaceDone) {
   ASSERT_NE(picked, nullptr) << "no object was picked";
   auto held = freshTruth(truth->sequence);
   ASSERT_TRUE(held);
-  ASSERT_TRUE(held->heldObject.has_value()) << "the simulator says nothing is in the hand";
-  EXPECT_EQ(*held->heldObject, picked->name);
+  ASSERT_TRUE(held->held_object.has_value()) << "the simulator says nothing is in the hand";
+  EXPECT_EQ(*held->held_object, picked->name);
 
   // Place: free spots until one is proposed.
-  const TruthSpot* spot = nullptr;
-  for (const TruthSpot& s : truth->freeSpots) {
-    tap(s.pixel);
+  const sim::FreeSpot* spot = nullptr;
+  for (const sim::FreeSpot& s : truth->free_spots) {
+    tap(cv::Point(s.u, s.v));
     ASSERT_TRUE(waitState({WorkflowState::kPlaceProposalShown, WorkflowState::kPlaceRejected},
                           kAnswerMs))
         << session::toString(state());
@@ -207,18 +208,18 @@ TEST_F(OperatorEndToEnd, SelectGraspConfirmPlaceDone) {
   EXPECT_EQ(counters.dropped, 0u) << counters.lastDropReason;
   auto after = freshTruth(held->sequence);
   ASSERT_TRUE(after);
-  EXPECT_FALSE(after->heldObject.has_value());
-  const TruthObject* o = after->object(picked->name);
+  EXPECT_FALSE(after->held_object.has_value());
+  const sim::VisibleObject* o = after->find(picked->name);
   ASSERT_NE(o, nullptr);
-  const double off = std::hypot(o->positionBase[0] - spot->pointBase[0],
-                                o->positionBase[1] - spot->pointBase[1]);
-  EXPECT_LT(off, kPlaceToleranceM) << picked->name << " lies at (" << o->positionBase[0] << ", "
-                                   << o->positionBase[1] << ", " << o->positionBase[2] << ")";
+  const double off = std::hypot(o->position_base[0] - spot->point_base[0],
+                                o->position_base[1] - spot->point_base[1]);
+  EXPECT_LT(off, kPlaceToleranceM) << picked->name << " lies at (" << o->position_base[0] << ", "
+                                   << o->position_base[1] << ", " << o->position_base[2] << ")";
   // Standing on the table: upright, its centre above the table top by at most half the tallest
   // object's height (the bottle's centre is 0.115 m up) plus a margin.
   EXPECT_TRUE(o->upright) << picked->name;
-  EXPECT_GT(o->positionBase[2], spot->pointBase[2]) << picked->name;
-  EXPECT_LT(o->positionBase[2] - spot->pointBase[2], 0.15) << picked->name;
+  EXPECT_GT(o->position_base[2], spot->point_base[2]) << picked->name;
+  EXPECT_LT(o->position_base[2] - spot->point_base[2], 0.15) << picked->name;
   for (const auto& t : c().tapLatencies())
     std::printf("tap -> highlight %.1f ms%s\n", t.milliseconds, t.segmented ? " (segmented)" : "");
   std::printf("longest GUI stall %.1f ms\n", app_->stalls().maxStallMs());

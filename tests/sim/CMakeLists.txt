@@ -1,3 +1,11 @@
+# The truth file's writer and reader alone: pats::sim_truth links no MuJoCo.
+if(TARGET pats::sim_truth)
+  find_package(nlohmann_json REQUIRED)
+  pats_add_gtest(pats_sim_truth_unit_tests LABELS unit
+      SOURCES scene_truth_file_test.cpp
+      LIBS pats::sim_truth nlohmann_json::nlohmann_json)
+endif()
+
 if(NOT TARGET pats::sim)
   return()
 endif()

@@ -121,6 +121,17 @@ TEST(SceneTruth, JsonCarriesEveryField) {
   EXPECT_DOUBLE_EQ(first["position_base"][2].get<double>(), truth.objects[0].position_base.z());
   ASSERT_EQ(json["free_table_spots"].size(), truth.free_spots.size());
   EXPECT_EQ(json["free_table_spots"][0]["pixel"]["u"], truth.free_spots[0].u);
+  // The one reader gets the captured truth back (the unit tests compare every field).
+  const SceneTruth read = parseSceneTruth(toJson(truth));
+  ASSERT_EQ(read.objects.size(), truth.objects.size());
+  for (std::size_t i = 0; i < truth.objects.size(); ++i) {
+    EXPECT_EQ(read.objects[i].mask_runs, truth.objects[i].mask_runs) << truth.objects[i].name;
+    EXPECT_EQ(read.objects[i].position_base, truth.objects[i].position_base);
+    EXPECT_EQ(read.objects[i].front_face.has_value(), truth.objects[i].front_face.has_value());
+  }
+  ASSERT_EQ(read.free_spots.size(), truth.free_spots.size());
+  EXPECT_EQ(read.free_spots[0].point_base, truth.free_spots[0].point_base);
+  EXPECT_EQ(read.held_object, truth.held_object);
 }
 
 TEST(SceneTruth, NoFreeSpotWhenTheClearanceCannotBeMetAndBadOptionsThrow) {

@@ -1,7 +1,9 @@
 #pragma once
 /// \file
-/// \brief pats-sim's `--truth-json` file as the trial harness reads it (schema:
-/// core/sim/README.md, "Scene truth"). Pixels u = column, v = row; metres in the robot's `base`.
+/// \brief pats-sim's `--truth-json` file as the trial harness uses it: the file is read by
+/// pats::sim::parseSceneTruth (pats/sim/scene_truth_file.hpp, the one reader, schema in
+/// core/sim/README.md "Scene truth"); this is that truth in OpenCV terms, the masks decoded.
+/// Pixels u = column (cv::Point::x), v = row (y); metres in the robot's `base`.
 
 #include <array>
 #include <cstdint>
@@ -47,8 +49,9 @@ struct SceneTruthFile {
   const TruthObject* find(const std::string& name) const;
 };
 
-/// \throws std::runtime_error with one line naming the first problem (not JSON, missing or
-/// mistyped field, mask run outside the image).
+/// \brief The truth in the text of a truth file (pats::sim::parseSceneTruth, then decoded).
+/// \throws std::runtime_error (pats::sim::SimError) with one line naming the first problem (not
+/// JSON, missing, mistyped or non-finite field, pixel or mask run outside the image).
 SceneTruthFile parseSceneTruth(const std::string& text);
 
 }  // namespace pats::cli::trial

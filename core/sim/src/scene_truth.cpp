@@ -1,7 +1,5 @@
 #include "pats/sim/scene_truth.hpp"
 
-#include <nlohmann/json.hpp>
-
 #include <algorithm>
 #include <cmath>
 #include <limits>
@@ -255,70 +253,6 @@ SceneTruth captureSceneTruth(Simulator& simulator, const FreeSpotOptions& option
   truth.table_height = simulator.surfaceHeight(kPlaceTableGeom);
   truth.held_object = simulator.heldObject();
   return truth;
-}
-
-std::vector<std::uint8_t> maskFromRuns(const std::vector<std::pair<std::size_t, std::size_t>>& runs,
-                                       int width, int height) {
-  if (width <= 0 || height <= 0) throw SimError("mask runs: image size must be positive");
-  const auto pixels = static_cast<std::size_t>(width) * static_cast<std::size_t>(height);
-  std::vector<std::uint8_t> mask(pixels, 0);
-  for (const auto& [first, length] : runs) {
-    if (first >= pixels || length > pixels - first) {
-      throw SimError("mask run " + std::to_string(first) + "+" + std::to_string(length) +
-                     " leaves the " + std::to_string(width) + "x" + std::to_string(height) +
-                     " image");
-    }
-    std::fill_n(mask.begin() + static_cast<std::ptrdiff_t>(first), length, kMaskOn);
-  }
-  return mask;
-}
-
-std::string toJson(const SceneTruth& truth) {
-  nlohmann::ordered_json out;
-  out["scene"] = truth.scene;
-  out["sequence"] = truth.sequence;
-  out["stamp_s"] = truth.stamp;
-  out["image"] = {{"width", truth.width}, {"height", truth.height}};
-  out["frame"] = kBaseFrame;
-  auto& objects = out["objects"] = nlohmann::ordered_json::array();
-  for (const auto& object : truth.objects) {
-    nlohmann::ordered_json o;
-    o["name"] = object.name;
-    o["visible_pixels"] = object.visible_pixels;
-    o["bbox"] = {{"u_min", object.box.u_min},
-                 {"v_min", object.box.v_min},
-                 {"u_max", object.box.u_max},
-                 {"v_max", object.box.v_max}};
-    o["front_face_pixel"] =
-        object.front_face ? nlohmann::ordered_json{{"u", object.front_face->u},
-                                                   {"v", object.front_face->v},
-                                                   {"distance_px", object.front_face->distance_px}}
-                          : nlohmann::ordered_json();
-    o["interior_pixel"] = {{"u", object.interior.u},
-                           {"v", object.interior.v},
-                           {"distance_px", object.interior.distance_px}};
-    o["position_base"] = {object.position_base.x(), object.position_base.y(),
-                          object.position_base.z()};
-    o["half_extents"] = {object.half_extents.x(), object.half_extents.y(), object.half_extents.z()};
-    o["upright"] = object.upright;
-    auto& runs = o["mask_rle"] = nlohmann::ordered_json::array();
-    for (const auto& [first, length] : object.mask_runs) {
-      runs.push_back(first);
-      runs.push_back(length);
-    }
-    objects.push_back(std::move(o));
-  }
-  out["table_height"] = truth.table_height;
-  out["held_object"] =
-      truth.held_object ? nlohmann::ordered_json(*truth.held_object) : nlohmann::ordered_json();
-  auto& spots = out["free_table_spots"] = nlohmann::ordered_json::array();
-  for (const auto& spot : truth.free_spots) {
-    spots.push_back(
-        {{"pixel", {{"u", spot.u}, {"v", spot.v}}},
-         {"point_base", {spot.point_base.x(), spot.point_base.y(), spot.point_base.z()}},
-         {"clearance_m", spot.clearance_m}});
-  }
-  return out.dump(2) + "\n";
 }
 
 }  // namespace pats::sim
