@@ -410,13 +410,17 @@ PlanOutcome<PlannedPlace> TaskPlanner::planPlace(const CameraCloud& cloud, grasp
   for (const auto& pose : releases) {
     Eigen::Isometry3d pre = pose;
     pre.translation() = pre_place;
-    const auto goals = ik.solveAll(pre, start, kPlaceGoalCandidates);
-    any_ik = any_ik || !goals.empty();
+    // Only collision-free pre-place configurations count: among objects already set down the
+    // first solutions of a pose often put the elbow or forearm into one of them.
+    bool refused = false;
+    const auto goals = ik.solveAll(pre, start, kPlaceGoalCandidates, [&](const Eigen::VectorXd& q) {
+      any_ik = true;
+      if (!scene.inCollision(q, &report)) return true;
+      if (!refused) last = noPath("the pre-place configuration collides (" + report.describe() + ")");
+      refused = true;
+      return false;
+    });
     for (const auto& goal : goals) {
-      if (scene.inCollision(goal, &report)) {
-        last = noPath("the pre-place configuration collides (" + report.describe() + ")");
-        continue;
-      }
       motion::JointPath lower, retreat;
       {
         const TargetIgnored ignore(scene, true);

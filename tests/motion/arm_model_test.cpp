@@ -116,5 +116,34 @@ TEST(InverseKinematics, FarTargetIsUnreachable) {
   EXPECT_NE(result.rejection().reason.find("unreachable"), std::string::npos);
 }
 
+// Refused solutions do not end the search: the restarts go on until accepted ones are found
+// (the planners pass "collision-free" here).
+TEST(InverseKinematics, SolveAllSkipsRefusedSolutionsAndKeepsSearching) {
+  PATS_REQUIRE_ROBOTS();
+  const auto model = test::panda();
+  InverseKinematics ik(model, IkParams{});
+  const Eigen::Isometry3d target = model->forwardKinematics(test::pandaReady());
+  // Unfiltered, the first solution is the seed's own (joint 3 at 0).
+  const auto plain = ik.solveAll(target, test::pandaReady(), 1);
+  ASSERT_EQ(plain.size(), 1U);
+  EXPECT_LT(std::abs(plain[0][2]), 0.1);
+  int refused = 0;
+  const auto swung = [&](const Eigen::VectorXd& q) {
+    if (q[2] > 0.4) return true;
+    ++refused;
+    return false;
+  };
+  const auto accepted = ik.solveAll(target, test::pandaReady(), 2, swung);
+  EXPECT_GE(refused, 1);
+  ASSERT_FALSE(accepted.empty());
+  for (const auto& q : accepted) {
+    EXPECT_GT(q[2], 0.4);
+    EXPECT_TRUE(model->withinLimits(q));
+    EXPECT_LT((model->forwardKinematics(q).translation() - target.translation()).norm(), 1e-4);
+  }
+  // Nothing acceptable: empty, not the refused ones.
+  EXPECT_TRUE(ik.solveAll(target, test::pandaReady(), 2, [](const Eigen::VectorXd&) { return false; }).empty());
+}
+
 }  // namespace
 }  // namespace pats::motion

@@ -135,14 +135,24 @@ Outcome<Eigen::VectorXd> InverseKinematics::solve(const Eigen::Isometry3d& targe
 std::vector<Eigen::VectorXd> InverseKinematics::solveAll(const Eigen::Isometry3d& target,
                                                          const Eigen::VectorXd& seed,
                                                          std::size_t maxSolutions) {
+  return solveAll(target, seed, maxSolutions, [](const Eigen::VectorXd&) { return true; });
+}
+
+std::vector<Eigen::VectorXd> InverseKinematics::solveAll(
+    const Eigen::Isometry3d& target, const Eigen::VectorXd& seed, std::size_t maxSolutions,
+    const std::function<bool(const Eigen::VectorXd&)>& accept) {
   std::vector<Eigen::VectorXd> solutions;
   if (seed.size() != model_->dof() || !seed.allFinite() || !target.matrix().allFinite()) return solutions;
+  std::vector<Eigen::VectorXd> refused;
+  const auto near = [&](const std::vector<Eigen::VectorXd>& seen, const Eigen::VectorXd& q) {
+    return std::any_of(seen.begin(), seen.end(), [&](const Eigen::VectorXd& s) {
+      return (s - q).lpNorm<Eigen::Infinity>() < params_.distinctSolutions;
+    });
+  };
   auto consider = [&](const Eigen::VectorXd& start) {
     Eigen::VectorXd q;
-    if (!attempt(target, start, q)) return;
-    for (const auto& s : solutions)
-      if ((s - q).lpNorm<Eigen::Infinity>() < params_.distinctSolutions) return;
-    solutions.push_back(q);
+    if (!attempt(target, start, q) || near(solutions, q) || near(refused, q)) return;
+    (accept(q) ? solutions : refused).push_back(q);
   };
   consider(seed);
   for (int r = 0; r < params_.restarts && solutions.size() < maxSolutions; ++r) consider(randomConfiguration());

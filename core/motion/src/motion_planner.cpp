@@ -193,13 +193,19 @@ Outcome<GraspMotionPlan> MotionPlanner::planGrasp(const GraspMotionRequest& requ
   bool anyIk = false;
   for (const auto& grasp : grasps) {
     const Eigen::Isometry3d preGrasp = grasp * Eigen::Translation3d(0.0, 0.0, -request.approachDistance);
-    const auto goals = ik_.solveAll(preGrasp, request.start, params_.goalCandidates);
-    anyIk = anyIk || !goals.empty();
-    for (const auto& goal : goals) {
-      if (scene_.inCollision(goal, &report)) {
+    // Only collision-free pre-grasp configurations count: the restarts go on past colliding ones
+    // (the first solutions of a pose often put the elbow into a shelf or a neighbour).
+    bool refused = false;
+    const auto goals = ik_.solveAll(preGrasp, request.start, params_.goalCandidates, [&](const Eigen::VectorXd& q) {
+      anyIk = true;
+      if (!scene_.inCollision(q, &report)) return true;
+      if (!refused) {
         last = reject(RejectionCode::GoalInCollision, "the pre-grasp configuration collides (" + report.describe() + ")");
-        continue;
       }
+      refused = true;
+      return false;
+    });
+    for (const auto& goal : goals) {
       ++plan.goalsTried;
       auto approach = planCartesianLine(goal, grasp, "the approach");
       if (!approach) {

@@ -3,6 +3,7 @@
 // enforced at every step, random restarts.
 
 #include <cstdint>
+#include <functional>
 #include <memory>
 #include <random>
 #include <vector>
@@ -52,6 +53,13 @@ class InverseKinematics {
   /// sorted by distance to the seed.
   [[nodiscard]] std::vector<Eigen::VectorXd> solveAll(const Eigen::Isometry3d& target,
                                                       const Eigen::VectorXd& seed, std::size_t maxSolutions);
+
+  /// \brief The same, counting only solutions `accept` takes (e.g. collision-free ones): the
+  /// restarts go on past refused solutions, so a pose whose first solutions all collide still
+  /// finds the free ones among the `IkParams::restarts` seeds. `accept` runs on this thread.
+  [[nodiscard]] std::vector<Eigen::VectorXd> solveAll(const Eigen::Isometry3d& target,
+                                                      const Eigen::VectorXd& seed, std::size_t maxSolutions,
+                                                      const std::function<bool(const Eigen::VectorXd&)>& accept);
 
   /// \brief Restarts the random sequence (deterministic tests).
   void reseed(std::uint32_t seed) { rng_.seed(seed); }
