@@ -400,6 +400,19 @@ std::vector<Target> tableTargets(const trial::SceneTruthFile& truth, std::size_t
   return out;
 }
 
+// The table as the operator sees it before a place: objects on it and the spots in tap order (base, m).
+void printTable(const trial::SceneTruthFile& truth) {
+  for (const auto& o : truth.objects) {
+    if (std::abs(o.position[2] - o.half_extents[2] - truth.table_height) > 0.03) continue;
+    std::printf("      on the table: %-18s at (%.2f, %.2f), half extents (%.3f, %.3f, %.3f)\n", o.name.c_str(),
+                o.position[0], o.position[1], o.half_extents[0], o.half_extents[1], o.half_extents[2]);
+  }
+  for (const auto& spot : trial::placeOrder(truth.free_spots)) {
+    std::printf("      spot (%d, %d) at (%.2f, %.2f), reach %.2f m, clearance %.2f m\n", spot.pixel.x, spot.pixel.y,
+                spot.point[0], spot.point[1], std::hypot(spot.point[0], spot.point[1]), spot.clearance_m);
+  }
+}
+
 struct PlaceRun {
   std::optional<trial::Vec3> target;  // where the accepted place aims
   std::string error;                  // rejections or the failed step; empty when it ran
@@ -508,6 +521,7 @@ Result pickAndPlace(sim::Simulator& s, ex::TaskPlanner& planner, const Options& 
   obs.after_grasp = truthNow(s);
 
   // Place: free spots in the trial's order.
+  if (options.verbose) printTable(*obs.after_grasp);
   const PlaceRun place = placeHeld(s, planner, options, runner, *grasp, tableTargets(*obs.after_grasp, kPlaceTargets), home);
   obs.target = place.target;
   obs.workflow_error = place.error;

@@ -4,6 +4,7 @@
 #include <nlohmann/json.hpp>
 
 #include <cmath>
+#include <limits>
 
 #include "pats/sim/sim_error.hpp"
 #include "pats/sim/simulator.hpp"
@@ -91,6 +92,25 @@ TEST_P(SceneTruthOf, TapsLandOnTheObjectsAndSpotsOnTheFreeTable) {
                 options.min_separation_m);
       EXPECT_GE(truth.free_spots[t].clearance_m, spot.clearance_m);
     }
+  }
+}
+
+// The kept spots cover the whole free table: every free grid point is near a kept spot, so the
+// spots within the arm's reach are there even when farther ones have more clearance.
+TEST_P(SceneTruthOf, FreeSpotsCoverTheWholeFreeTable) {
+  auto sim = Simulator::loadScene(GetParam());
+  const FreeSpotOptions options;
+  FreeSpotOptions every = options;
+  every.min_separation_m = 0.0;
+  every.max_spots = 100000;
+  const SceneTruth kept = captureSceneTruth(*sim, options);
+  const SceneTruth all = captureSceneTruth(*sim, every);
+  ASSERT_GT(all.free_spots.size(), kept.free_spots.size());
+  for (const auto& spot : all.free_spots) {
+    double nearest = std::numeric_limits<double>::infinity();
+    for (const auto& k : kept.free_spots) nearest = std::min(nearest, (k.point_base - spot.point_base).norm());
+    EXPECT_LT(nearest, options.min_separation_m)
+        << "free point (" << spot.point_base.x() << ", " << spot.point_base.y() << ") has no kept spot near it";
   }
 }
 

@@ -26,14 +26,16 @@ std::optional<InteriorPixel> farthestInteriorPixel(const std::vector<std::uint8_
 /// `edge_margin_m` inside its edges and `min_clearance_m` from every object's bounding circle,
 /// visible (the rendered depth at its pixel agrees within `visibility_tolerance_m`, and the pixel
 /// shows no object). The `max_spots` best (largest clearance, ties: nearest the table centre)
-/// that are at least `min_separation_m` apart are kept.
+/// that are at least `min_separation_m` apart are kept: enough to cover the whole table, so the
+/// spots within the arm's reach are there too when the far ones have more clearance (with 12,
+/// the far half of the table took them all once a few objects stood on it).
 struct FreeSpotOptions {
   double grid_step_m = 0.02;
   double edge_margin_m = 0.06;
   double min_clearance_m = 0.06;
   double visibility_tolerance_m = 0.01;
   double min_separation_m = 0.08;
-  int max_spots = 12;
+  int max_spots = 48;
 };
 
 /// \brief Renders the current state and computes its truth. Thread-safe like the Simulator's
