@@ -39,14 +39,13 @@ endif()
 # pats-sim and pats-executor as child processes (found next to pats or on PATH). The harness is
 # a library of its own so that tests/cli can test its parts.
 if(TARGET pats::session AND TARGET pats::comms_link AND TARGET pats::sim_truth)
-  find_package(Threads REQUIRED)
   add_library(pats_cli_trial STATIC
-      trial/trial_runner.cpp trial/child_process.cpp trial/scene_truth_file.cpp
+      trial/trial_runner.cpp trial/scene_truth_file.cpp
       trial/attempt_judge.cpp trial/trial_table.cpp trial/operator_taps.cpp)
   target_include_directories(pats_cli_trial PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/trial)
   target_link_libraries(pats_cli_trial
       PUBLIC pats::session nlohmann_json::nlohmann_json opencv_imgproc
-      PRIVATE pats::comms_link pats::vision pats::sim_truth opencv_imgcodecs Threads::Threads)
+      PRIVATE pats::comms_link pats::vision pats::sim_truth pats::process opencv_imgcodecs)
   pats_warnings(pats_cli_trial)
   target_sources(pats PRIVATE trial/trial_command.cpp)
   target_link_libraries(pats PRIVATE pats_cli_trial)

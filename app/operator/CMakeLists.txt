@@ -9,20 +9,20 @@ find_package(CLI11 REQUIRED)
 find_package(nlohmann_json REQUIRED)
 
 add_library(pats_operator_core STATIC
-  child_process.cpp
-  child_process.hpp
   demo_script.cpp
   demo_script.hpp
   operator_app.cpp
   operator_app.hpp
   stall_monitor.cpp
   stall_monitor.hpp
+  supervised_child.cpp
+  supervised_child.hpp
   truth_taps.cpp
   truth_taps.hpp)
 set_target_properties(pats_operator_core PROPERTIES AUTOMOC ON)
 target_include_directories(pats_operator_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(pats_operator_core PUBLIC pats::ui pats::comms_link pats::sim_truth
-                      Qt6::Widgets PRIVATE nlohmann_json::nlohmann_json)
+                      Qt6::Widgets PRIVATE pats::process nlohmann_json::nlohmann_json)
 pats_warnings(pats_operator_core)
 
 add_executable(pats_operator_app main.cpp)

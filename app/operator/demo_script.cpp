@@ -13,7 +13,7 @@
 #include <csignal>
 #include <cstdio>
 
-#include "child_process.hpp"
+#include "supervised_child.hpp"
 #include "operator_app.hpp"
 #include "pats/ui/control_panel.hpp"
 #include "pats/ui/operator_actions.hpp"
@@ -337,7 +337,7 @@ void DemoScript::tick() {
       if (s == WorkflowState::kDone) {
         screenshot("08_done");
         truthSequenceAsked_ = truth_->sequence;
-        if (ChildProcess* sim = app_.child("pats-sim"); sim && sim->running())
+        if (SupervisedChild* sim = app_.child("pats-sim"); sim && sim->running())
           ::kill(static_cast<pid_t>(sim->pid()), SIGUSR1);
         go(Step::kWaitTruth, "done: asking the simulator where the object is");
       } else if (s == WorkflowState::kFailed || s == WorkflowState::kStopped) {

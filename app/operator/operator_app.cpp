@@ -10,7 +10,7 @@
 #include <thread>
 #include <unistd.h>
 
-#include "child_process.hpp"
+#include "supervised_child.hpp"
 #include "pats/comms/dds_environment.hpp"
 #include "pats/ui/status_strip.hpp"
 
@@ -114,12 +114,12 @@ OperatorApp::OperatorApp(AppOptions options, QObject* parent)
     if (!options_.truthJson.isEmpty()) simArgs << "--truth-json" << options_.truthJson;
     QStringList execArgs{"--domain", domainArg, "--namespace", ns, "--loopback"};
     if (options_.verboseChildren) execArgs << "--verbose";
-    children_.push_back(new ChildProcess("pats-sim", programIn(dir, "pats-sim"), simArgs,
-                                         options_.childNice, this));
-    children_.push_back(new ChildProcess("pats-executor", programIn(dir, "pats-executor"),
-                                         execArgs, options_.childNice, this));
-    for (ChildProcess* c : children_) {
-      connect(c, &ChildProcess::failed, this, [this] { refreshHealth(); });
+    children_.push_back(new SupervisedChild("pats-sim", programIn(dir, "pats-sim"), simArgs,
+                                            options_.childNice, this));
+    children_.push_back(new SupervisedChild("pats-executor", programIn(dir, "pats-executor"),
+                                            execArgs, options_.childNice, this));
+    for (SupervisedChild* c : children_) {
+      connect(c, &SupervisedChild::failed, this, [this] { refreshHealth(); });
       if (!c->start()) throw std::runtime_error(c->problem()->toStdString());
     }
   }
@@ -135,8 +135,8 @@ OperatorApp::~OperatorApp() {
   controller_.reset();
 }
 
-ChildProcess* OperatorApp::child(const QString& name) const {
-  for (ChildProcess* c : children_)
+SupervisedChild* OperatorApp::child(const QString& name) const {
+  for (SupervisedChild* c : children_)
     if (c->name() == name) return c;
   return nullptr;
 }
@@ -147,7 +147,7 @@ void OperatorApp::stopChildren() {
 }
 
 void OperatorApp::restartChild(const QString& name) {
-  if (ChildProcess* c = child(name)) {
+  if (SupervisedChild* c = child(name)) {
     std::printf("pats-operator: restarting %s\n", qPrintable(name));
     std::fflush(stdout);
     c->start();
@@ -193,7 +193,7 @@ void OperatorApp::refreshHealth() {
     v.stale = t.stale;
     h.topics.push_back(v);
   }
-  for (ChildProcess* c : children_)
+  for (SupervisedChild* c : children_)
     if (!c->running() && c->problem())
       h.children.push_back({c->name().toStdString(), c->problem()->toStdString()});
   controller_->setLinkHealth(std::move(h));

@@ -26,7 +26,7 @@
 
 namespace pats::operator_app {
 
-class ChildProcess;
+class SupervisedChild;
 
 struct AppOptions {
   /// false: the embedded default (start pats-sim and pats-executor); true: join a robot.
@@ -67,8 +67,8 @@ class OperatorApp : public QObject {
   comms::OperatorFeeds& feeds() { return *feeds_; }
   StallMonitor& stalls() { return stalls_; }
   /// The embedded children (empty when joining a robot).
-  const std::vector<ChildProcess*>& children() const { return children_; }
-  ChildProcess* child(const QString& name) const;
+  const std::vector<SupervisedChild*>& children() const { return children_; }
+  SupervisedChild* child(const QString& name) const;
   /// Stops the children (idempotent).
   void stopChildren();
 
@@ -87,7 +87,7 @@ class OperatorApp : public QObject {
   std::unique_ptr<ui::OperatorController> controller_;
   std::unique_ptr<ui::MainWindow> window_;
   std::unique_ptr<ui::QueuedWakeup> feedWakeup_;
-  std::vector<ChildProcess*> children_;
+  std::vector<SupervisedChild*> children_;
   QTimer healthTimer_;
   StallMonitor stalls_;
   session::TimeNs lastColorStamp_ = -1;

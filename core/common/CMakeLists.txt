@@ -1,5 +1,15 @@
-# Header-only vocabulary shared by the layers (no dependencies).
+# pats::common — header-only vocabulary shared by the layers (no dependencies).
 add_library(pats_common INTERFACE)
 add_library(pats::common ALIAS pats_common)
 target_include_directories(pats_common INTERFACE
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>)
+
+# pats::process — one run of a child program (POSIX fork + exec, no Qt): the embedded default's
+# children (app/operator), pats trial's (app/cli/trial), the cross-process tests' peers.
+find_package(Threads REQUIRED)
+add_library(pats_process src/child_process.cpp)
+add_library(pats::process ALIAS pats_process)
+target_include_directories(pats_process PUBLIC
+  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>)
+target_link_libraries(pats_process PUBLIC Threads::Threads)
+pats_warnings(pats_process)

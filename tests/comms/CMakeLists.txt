@@ -18,7 +18,7 @@ find_program(PATS_DDSPERF ddsperf)
 pats_add_gtest(pats_comms_integration_tests LABELS integration
     SOURCES round_trip_test.cpp cdr_test.cpp qos_test.cpp cross_process_test.cpp
             ddsperf_test.cpp
-    LIBS pats::comms)
+    LIBS pats::comms pats::process)
 add_dependencies(pats_comms_integration_tests pats_comms_test_peer)
 target_compile_definitions(pats_comms_integration_tests PRIVATE
     PATS_COMMS_TEST_PEER="$<TARGET_FILE:pats_comms_test_peer>"
@@ -36,7 +36,7 @@ pats_warnings(pats_bench_dds_driver)
 set_target_properties(pats_bench_dds_driver PROPERTIES
                       RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bin)
 pats_add_gtest(pats_comms_bench_tests LABELS bench SOURCES bench_dds_test.cpp
-               LIBS pats::comms nlohmann_json::nlohmann_json)
+               LIBS pats::comms nlohmann_json::nlohmann_json pats::process)
 add_dependencies(pats_comms_bench_tests pats_bench_dds_driver)
 target_compile_definitions(pats_comms_bench_tests PRIVATE
     PATS_BENCH_DDS_DRIVER="$<TARGET_FILE:pats_bench_dds_driver>")
@@ -50,7 +50,7 @@ if(TARGET pats::comms_link AND TARGET pats::session_test_support)
   # session tests (tests/session/hand_built_tree.hpp) is included from there.
   pats_add_gtest(pats_comms_link_integration_tests LABELS integration
       SOURCES workflow_over_dds_test.cpp dds_robot_link_test.cpp operator_feeds_test.cpp
-      LIBS pats::comms_link pats::session_test_support)
+      LIBS pats::comms_link pats::session_test_support pats::process)
   target_include_directories(pats_comms_link_integration_tests PRIVATE
       ${PROJECT_SOURCE_DIR}/tests/session)
   add_dependencies(pats_comms_link_integration_tests pats_comms_test_peer)

@@ -7,7 +7,7 @@
 #include <string>
 #include <vector>
 
-#include "child_process.hpp"
+#include "pats/common/child_process.hpp"
 
 namespace pats::comms {
 namespace {
@@ -19,7 +19,7 @@ void checkShortRun(const std::string& domain, const std::string& extra, bool cal
   std::vector<std::string> args{PATS_BENCH_DDS_DRIVER, "bench-dds", "--json", "--seconds", "2",
                                 "--ramp-seconds", "1", "--domain", domain};
   if (!extra.empty()) args.push_back(extra);
-  testing::ChildProcess bench(args);
+  common::ChildProcess bench(args);
   std::string text;
   while (auto line = bench.readLine(90s)) text += *line + "\n";
   ASSERT_EQ(bench.wait(30s), 0) << text;

@@ -8,7 +8,7 @@
 #include <string>
 #include <thread>
 
-#include "child_process.hpp"
+#include "pats/common/child_process.hpp"
 #include <opencv2/core.hpp>
 
 #include "pats/comms/dds_environment.hpp"
@@ -23,7 +23,7 @@
 namespace pats::comms {
 namespace {
 
-using testing::ChildProcess;
+using common::ChildProcess;
 using namespace std::chrono_literals;
 
 TEST(CrossProcessTest, KilledWriterLosesLivelinessWithinLease) {

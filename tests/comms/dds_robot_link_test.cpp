@@ -13,7 +13,7 @@
 #include <variant>
 #include <vector>
 
-#include "child_process.hpp"
+#include "pats/common/child_process.hpp"
 #include "hand_built_tree.hpp"
 #include "pats/comms/executor_protocol.hpp"
 #include "pats/comms/request_validation.hpp"
@@ -297,7 +297,7 @@ TEST(DdsRobotLinkProcessTest, KilledExecutorIsNoLongerAlive) {
   const TopicCatalog topics;
   DdsRobotLink link(participant, topics);
   EXPECT_FALSE(link.executorAlive());
-  testing::ChildProcess child({PATS_COMMS_TEST_PEER, "status-writer", std::to_string(kDomain)});
+  common::ChildProcess child({PATS_COMMS_TEST_PEER, "status-writer", std::to_string(kDomain)});
   ASSERT_TRUE(child.waitForLine("ready", kDeadline));
   ASSERT_TRUE(waitFor<session::RobotStatus>(link).has_value());
   const auto deadline = std::chrono::steady_clock::now() + kDeadline;
@@ -348,7 +348,7 @@ TEST_F(ScriptedExecutorTest, PickAndPlaceAcrossProcesses) {
   const TopicCatalog topics;
   DdsRobotLink link(participant, topics);
   wakeOn(link);
-  testing::ChildProcess executor(
+  common::ChildProcess executor(
       {PATS_COMMS_TEST_PEER, "scripted-executor", std::to_string(kDomain)});
   ASSERT_TRUE(executor.waitForLine("ready", kDeadline));
   const auto matchDeadline = std::chrono::steady_clock::now() + kDeadline;
@@ -425,7 +425,7 @@ TEST_F(ScriptedExecutorTest, ExpiredRequestIsRejectedAndCancelEndsAProposedReque
   Participant participant(kDomain);
   const TopicCatalog topics;
   DdsRobotLink link(participant, topics);
-  testing::ChildProcess executor(
+  common::ChildProcess executor(
       {PATS_COMMS_TEST_PEER, "scripted-executor", std::to_string(kDomain)});
   ASSERT_TRUE(executor.waitForLine("ready", kDeadline));
   const auto matchDeadline = std::chrono::steady_clock::now() + kDeadline;

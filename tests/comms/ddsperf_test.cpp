@@ -4,13 +4,13 @@
 
 #include <string>
 
-#include "child_process.hpp"
+#include "pats/common/child_process.hpp"
 #include "pats/comms/dds_environment.hpp"
 
 namespace pats::comms {
 namespace {
 
-using testing::ChildProcess;
+using common::ChildProcess;
 using namespace std::chrono_literals;
 
 TEST(DdsperfTest, PingPongOverLoopbackConfig) {

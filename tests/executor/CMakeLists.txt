@@ -12,9 +12,8 @@ pats_add_gtest(pats_executor_unit_tests LABELS unit
 if(TARGET pats_executor_app)
   pats_add_gtest(pats_executor_daemon_tests LABELS integration TIMEOUT 120
       SOURCES executor_daemon_test.cpp
-      LIBS pats_executor_core)
+      LIBS pats_executor_core pats::process)
   add_dependencies(pats_executor_daemon_tests pats_executor_app)
-  target_include_directories(pats_executor_daemon_tests PRIVATE ${PROJECT_SOURCE_DIR}/tests/comms)
   target_compile_definitions(pats_executor_daemon_tests PRIVATE
       PATS_EXECUTOR_EXE="$<TARGET_FILE:pats_executor_app>")
 endif()
@@ -28,7 +27,7 @@ if(TARGET pats_sim_app AND TARGET pats::sim)
       LIBS pats_executor_core pats::sim)
   pats_add_gtest(pats_executor_integration_tests LABELS integration physics TIMEOUT 180
       SOURCES executor_sim_test.cpp
-      LIBS pats_executor_core pats::sim)
+      LIBS pats_executor_core pats::sim pats::process)
   add_dependencies(pats_executor_integration_tests pats_sim_app pats_executor_app)
   # Planning figures on the simulator's three scenes: prints, asserts nothing.
   add_executable(executor_sim_planning_bench executor_sim_planning_bench.cpp)
@@ -49,7 +48,6 @@ if(TARGET pats_sim_app AND TARGET pats::sim)
     add_test(NAME executor_sim_pick_bench COMMAND executor_sim_pick_bench)
     set_tests_properties(executor_sim_pick_bench PROPERTIES LABELS bench TIMEOUT 1800)
   endif()
-  target_include_directories(pats_executor_integration_tests PRIVATE ${PROJECT_SOURCE_DIR}/tests/comms)
   target_compile_definitions(pats_executor_integration_tests PRIVATE
       PATS_SIM_EXE="$<TARGET_FILE:pats_sim_app>"
       PATS_EXECUTOR_EXE="$<TARGET_FILE:pats_executor_app>")

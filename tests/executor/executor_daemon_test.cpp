@@ -14,7 +14,7 @@
 #include <thread>
 #include <vector>
 
-#include "child_process.hpp"
+#include "pats/common/child_process.hpp"
 #include "pats/comms/dds_environment.hpp"
 #include "pats/comms/executor_protocol.hpp"
 #include "pats/comms/image_conversion.hpp"
@@ -34,7 +34,7 @@ namespace {
 
 using namespace std::chrono_literals;
 using comms::Clock;
-using comms::testing::ChildProcess;
+using common::ChildProcess;
 
 constexpr int kDomain = 72;  // private to this test, outside the operator's 100-199 and the trial's 200-229
 constexpr std::uint32_t kW = 64;

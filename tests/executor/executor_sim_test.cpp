@@ -24,7 +24,7 @@
 #include <thread>
 #include <vector>
 
-#include "child_process.hpp"
+#include "pats/common/child_process.hpp"
 #include "pats/comms/dds_environment.hpp"
 #include "pats/comms/executor_protocol.hpp"
 #include "pats/comms/image_conversion.hpp"
@@ -46,7 +46,7 @@ namespace {
 
 using namespace std::chrono_literals;
 using comms::Clock;
-using comms::testing::ChildProcess;
+using common::ChildProcess;
 
 // Private to this test, outside the operator's pid-chosen 100-199 and the trial's 200-229
 // (an OperatorEndToEnd that draws this id would answer this test's commands and vice versa).

@@ -9,7 +9,7 @@ pats_add_ui_test(operator_stall_monitor_test NO_MAIN LABELS unit TIMEOUT 60
   LIBS pats_operator_core)
 pats_add_ui_test(operator_child_process_test NO_MAIN LABELS unit TIMEOUT 60
   SOURCES child_process_test.cpp
-  LIBS pats_operator_core)
+  LIBS pats_operator_core Qt6::Test)
 
 if(NOT TARGET pats_sim_app OR NOT TARGET pats_executor_app)
   return()

@@ -1,4 +1,4 @@
-// ChildProcess: the embedded default's children start at a lower CPU priority than the station
+// SupervisedChild: the embedded default's children start at a lower CPU priority than the station
 // (a nice increment over ours, read back from /proc/<pid>/stat), an increment of 0 keeps ours,
 // and a child stops cleanly (SIGTERM) and is not reported as a problem.
 #include <gtest/gtest.h>
@@ -6,13 +6,14 @@
 #include <unistd.h>
 
 #include <QCoreApplication>
+#include <QSignalSpy>
 #include <algorithm>
 #include <cerrno>
 #include <fstream>
 #include <sstream>
 #include <string>
 
-#include "child_process.hpp"
+#include "supervised_child.hpp"
 
 namespace pats::operator_app {
 namespace {
@@ -37,11 +38,13 @@ int ourNice() {
 }
 
 TEST(OperatorChildProcess, StartsWithTheNiceIncrementOverOurs) {
-  ChildProcess child("sleeper", "/bin/sleep", {"30"}, 10);
+  SupervisedChild child("sleeper", "/bin/sleep", {"30"}, 10);
   ASSERT_TRUE(child.start());
   ASSERT_GT(child.pid(), 0);
   EXPECT_EQ(niceOf(child.pid()), std::min(ourNice() + 10, 19));
-  if (ourNice() < 19) EXPECT_GT(niceOf(child.pid()), niceOf(::getpid()));  // (19 is the floor)
+  if (ourNice() < 19) {  // (19 is the floor)
+    EXPECT_GT(niceOf(child.pid()), niceOf(::getpid()));
+  }
   child.stop(2000);
   EXPECT_FALSE(child.running());
   EXPECT_FALSE(child.problem().has_value());
@@ -49,12 +52,12 @@ TEST(OperatorChildProcess, StartsWithTheNiceIncrementOverOurs) {
 }
 
 TEST(OperatorChildProcess, IncrementZeroKeepsOurPriorityAndRestartsKeepTheIncrement) {
-  ChildProcess same("sleeper", "/bin/sleep", {"30"});
+  SupervisedChild same("sleeper", "/bin/sleep", {"30"});
   ASSERT_TRUE(same.start());
   EXPECT_EQ(niceOf(same.pid()), ourNice());
   same.stop(2000);
 
-  ChildProcess nicer("sleeper", "/bin/sleep", {"30"}, 5);
+  SupervisedChild nicer("sleeper", "/bin/sleep", {"30"}, 5);
   ASSERT_TRUE(nicer.start());
   const long long first = nicer.pid();
   nicer.stop(2000);
@@ -63,6 +66,44 @@ TEST(OperatorChildProcess, IncrementZeroKeepsOurPriorityAndRestartsKeepTheIncrem
   EXPECT_EQ(niceOf(nicer.pid()), std::min(ourNice() + 5, 19));
   nicer.stop(2000);
   EXPECT_FALSE(nicer.running());
+}
+
+TEST(OperatorChildProcess, AnUnexpectedEndIsReportedOnceAndARestartClearsIt) {
+  SupervisedChild quitter("quitter", "/bin/sh", {"-c", "exit 3"});
+  QSignalSpy failed(&quitter, &SupervisedChild::failed);
+  ASSERT_TRUE(quitter.start());
+  ASSERT_TRUE(failed.wait(5000));
+  EXPECT_EQ(failed.at(0).at(0).toString(), "quitter");
+  EXPECT_EQ(failed.at(0).at(1).toString(), "exited with code 3");
+  EXPECT_FALSE(quitter.running());
+  ASSERT_TRUE(quitter.problem().has_value());
+  EXPECT_EQ(*quitter.problem(), "exited with code 3");
+  EXPECT_FALSE(failed.wait(3 * SupervisedChild::kWatchPeriodMs));  // once, not on every look
+  EXPECT_EQ(quitter.unexpectedExits(), 1);
+
+  SupervisedChild crasher("crasher", "/bin/sh", {"-c", "kill -KILL $$"});
+  QSignalSpy crashed(&crasher, &SupervisedChild::failed);
+  ASSERT_TRUE(crasher.start());
+  ASSERT_TRUE(crashed.wait(5000));
+  EXPECT_EQ(*crasher.problem(), "crashed (signal 9)");
+
+  QSignalSpy crashedAgain(&crasher, &SupervisedChild::failed);
+  ASSERT_TRUE(crasher.start());  // the strip's Restart
+  EXPECT_FALSE(crasher.problem().has_value());
+  ASSERT_TRUE(crashedAgain.wait(5000));  // the new run is watched too
+  EXPECT_EQ(crasher.unexpectedExits(), 2);
+}
+
+TEST(OperatorChildProcess, AProgramThatCannotStartIsAProblemNotACrash) {
+  SupervisedChild missing("missing", "/nonexistent/pats-sim", {});
+  QSignalSpy failed(&missing, &SupervisedChild::failed);
+  EXPECT_FALSE(missing.start());
+  EXPECT_FALSE(missing.running());
+  ASSERT_TRUE(missing.problem().has_value());
+  EXPECT_TRUE(missing.problem()->contains("/nonexistent/pats-sim")) << missing.problem()->toStdString();
+  EXPECT_TRUE(missing.problem()->contains("No such file")) << missing.problem()->toStdString();
+  EXPECT_EQ(missing.unexpectedExits(), 0);
+  EXPECT_EQ(failed.count(), 0);
 }
 
 }  // namespace

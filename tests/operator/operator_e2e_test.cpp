@@ -15,7 +15,7 @@
 #include <string>
 #include <unistd.h>
 
-#include "child_process.hpp"
+#include "supervised_child.hpp"
 #include "pats/comms/dds_environment.hpp"
 #include "operator_app.hpp"
 #include "pats/ui/control_panel.hpp"
@@ -56,7 +56,7 @@ class OperatorEndToEnd : public ::testing::Test {
   void TearDown() override {
     if (app_) {
       app_->stopChildren();
-      for (ChildProcess* c : app_->children()) EXPECT_FALSE(c->running()) << c->name().toStdString();
+      for (SupervisedChild* c : app_->children()) EXPECT_FALSE(c->running()) << c->name().toStdString();
     }
     app_.reset();
   }
@@ -86,17 +86,17 @@ class OperatorEndToEnd : public ::testing::Test {
   }
   /// Asks pats-sim for a new truth (SIGUSR1) and reads it.
   std::optional<sim::SceneTruth> freshTruth(std::uint64_t after) {
-    ChildProcess* sim = app_->child("pats-sim");
+    SupervisedChild* sim = app_->child("pats-sim");
     if (sim == nullptr || !sim->running()) return std::nullopt;
     ::kill(static_cast<pid_t>(sim->pid()), SIGUSR1);
     std::optional<sim::SceneTruth> t;
-    QTest::qWaitFor(
+    const bool fresh = QTest::qWaitFor(
         [&] {
           t = readTruthIfWritten(truthPath());
           return t && t->sequence > after;
         },
         20'000);
-    if (!t || t->sequence <= after) return std::nullopt;
+    if (!fresh) return std::nullopt;
     return t;
   }
 
@@ -230,13 +230,13 @@ TEST_F(OperatorEndToEnd, SelectGraspConfirmPlaceDone) {
 // one and the link sees a live executor again.
 TEST_F(OperatorEndToEnd, CrashedExecutorIsReportedAndRestarted) {
   ASSERT_TRUE(QTest::qWaitFor([&] { return app_->link().executorAlive(); }, kReadyMs));
-  ChildProcess* executor = app_->child("pats-executor");
+  SupervisedChild* executor = app_->child("pats-executor");
   ASSERT_NE(executor, nullptr);
   const qint64 firstPid = executor->pid();
   ::kill(static_cast<pid_t>(firstPid), SIGKILL);
   ASSERT_TRUE(QTest::qWaitFor([&] { return !c().linkHealth().children.empty(); }, 10'000));
   EXPECT_EQ(c().linkHealth().children.front().name, "pats-executor");
-  EXPECT_EQ(c().linkHealth().children.front().message, "crashed");
+  EXPECT_EQ(c().linkHealth().children.front().message, "crashed (signal 9)");
   auto* restart = app_->window().statusStrip().findChild<QToolButton*>("restartButton");
   ASSERT_NE(restart, nullptr);
   ASSERT_TRUE(QTest::qWaitFor([&] { return restart->isVisible(); }, 2'000));
@@ -259,8 +259,8 @@ TEST_F(OperatorEndToEnd, CrashedExecutorIsReportedAndRestarted) {
 TEST(OperatorDomain, SkipsADomainAnotherRobotUses) {
   comms::useLoopbackConfigUnlessUserSet();
   const int first = 100 + static_cast<int>(getpid() % 100);
-  ChildProcess other("other pats-sim", QString(PATS_BIN_DIR) + "/pats-sim",
-                     {"--scene", "tabletop", "--domain", QString::number(first), "--loopback"});
+  SupervisedChild other("other pats-sim", QString(PATS_BIN_DIR) + "/pats-sim",
+                        {"--scene", "tabletop", "--domain", QString::number(first), "--loopback"});
   ASSERT_TRUE(other.start());
   {
     // Wait until it publishes camera frames on that domain.

@@ -34,8 +34,7 @@ endif()
 if(TARGET pats_sim_app)
   pats_add_gtest(pats_sim_cli_tests LABELS integration
       SOURCES sim_cli_test.cpp
-      LIBS nlohmann_json::nlohmann_json)
-  target_include_directories(pats_sim_cli_tests PRIVATE ${PROJECT_SOURCE_DIR}/tests/comms)
+      LIBS nlohmann_json::nlohmann_json pats::process)
   add_dependencies(pats_sim_cli_tests pats_sim_app)
 endif()
 
@@ -43,7 +42,6 @@ endif()
 if(TARGET pats_sim_app)
   pats_add_gtest(pats_sim_camera_bench LABELS bench
       SOURCES camera_rate_bench.cpp
-      LIBS pats::comms)
-  target_include_directories(pats_sim_camera_bench PRIVATE ${PROJECT_SOURCE_DIR}/tests/comms)
+      LIBS pats::comms pats::process)
   add_dependencies(pats_sim_camera_bench pats_sim_app)
 endif()

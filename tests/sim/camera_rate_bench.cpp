@@ -13,7 +13,7 @@
 #include <thread>
 #include <vector>
 
-#include "child_process.hpp"
+#include "pats/common/child_process.hpp"
 #include "pats/comms/dds_environment.hpp"
 #include "pats/comms/messages.hpp"
 #include "pats/comms/participant.hpp"
@@ -74,7 +74,7 @@ void measure(const std::vector<std::string>& extra, const char* label, dds_domai
                                    "--domain",
                                    std::to_string(domain)};
   argv.insert(argv.end(), extra.begin(), extra.end());
-  comms::testing::ChildProcess sim(argv);
+  common::ChildProcess sim(argv);
   // Counting starts once frames flow (the scene load takes a few seconds).
   const auto give_up = SteadyClock::now() + 120s;
   while (colour.within(SteadyClock::time_point{}, SteadyClock::now()).first == 0 &&

@@ -8,7 +8,7 @@
 #include <fstream>
 #include <stdexcept>
 
-#include "child_process.hpp"
+#include "pats/common/child_process.hpp"
 
 namespace pats::sim {
 namespace {
@@ -28,7 +28,7 @@ TEST(PatsSimCli, WritesTheSceneTruthAfterTheFirstFrameAndOnEverySigusr1) {
   fs::remove_all(dir);
   fs::create_directories(dir);
   const fs::path truth = dir / "truth.json";
-  comms::testing::ChildProcess sim({std::string(PATS_BINARY_DIR) + "/bin/pats-sim", "--scene",
+  common::ChildProcess sim({std::string(PATS_BINARY_DIR) + "/bin/pats-sim", "--scene",
                                     "tabletop", "--loopback", "--domain", kDomain, "--no-cloud",
                                     "--truth-json", truth.string()});
   ASSERT_TRUE(sim.waitForLine("pats-sim: truth 0 written to " + truth.string(), 120s));
@@ -77,7 +77,7 @@ TEST(PatsSimCli, WritesTheSceneTruthAfterTheFirstFrameAndOnEverySigusr1) {
 }
 
 TEST(PatsSimCli, HelpDocumentsTheTruthFile) {
-  comms::testing::ChildProcess sim({std::string(PATS_BINARY_DIR) + "/bin/pats-sim", "--help"});
+  common::ChildProcess sim({std::string(PATS_BINARY_DIR) + "/bin/pats-sim", "--help"});
   std::string help;
   while (auto line = sim.readLine(30s)) help += *line + "\n";
   EXPECT_EQ(sim.wait(10s), 0);

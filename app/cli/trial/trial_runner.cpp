@@ -17,7 +17,7 @@
 #include <stdexcept>
 #include <thread>
 
-#include "child_process.hpp"
+#include "pats/common/child_process.hpp"
 #include "pats/comms/dds_environment.hpp"
 #include "pats/comms/dds_robot_link.hpp"
 #include "pats/comms/operator_feeds.hpp"
@@ -37,6 +37,7 @@ namespace {
 volatile std::sig_atomic_t g_stop_requested = 0;
 
 namespace fs = std::filesystem;
+using common::ChildProcess;
 using session::WorkflowState;
 using SteadyClock = std::chrono::steady_clock;
 

@@ -1,0 +1,7 @@
+# pats::process: real child programs (/bin/sh, /bin/sleep, nice), no fakes.
+if(NOT TARGET pats::process)
+  return()
+endif()
+pats_add_gtest(pats_process_unit_tests LABELS unit TIMEOUT 60
+    SOURCES child_process_test.cpp
+    LIBS pats::process)
