@@ -128,11 +128,42 @@ std::vector<Eigen::Isometry3d> releaseCandidates(const Eigen::Isometry3d& releas
   return out;
 }
 
+std::optional<double> occluderAboveTop(const CameraCloud& cloud, const std::vector<std::uint8_t>& mask,
+                                       const Eigen::Isometry3d& base_from_camera) {
+  constexpr int kLook = 3;             // px above the topmost mask pixel
+  constexpr double kNearer = 0.03;     // m nearer the camera than the object's top point
+  const grasp::OrganizedCloud& c = cloud.cloud;
+  if (c.width <= 0 || c.height <= 0 || mask.size() != c.points.size()) return std::nullopt;
+  int columns = 0;
+  std::vector<double> heights;  // base z of the occluding points
+  for (int u = 0; u < c.width; ++u) {
+    int top = -1;
+    for (int v = 0; v < c.height && top < 0; ++v) {
+      if (mask[c.index(u, v)] != 0 && c.points[c.index(u, v)].allFinite()) top = v;
+    }
+    if (top < 0) continue;
+    ++columns;
+    const float depth = c.points[c.index(u, top)].z();
+    for (int v = top - 1; v >= std::max(0, top - kLook); --v) {
+      const Eigen::Vector3f& p = c.points[c.index(u, v)];
+      if (mask[c.index(u, v)] != 0 || !p.allFinite()) continue;
+      if (p.z() < depth - kNearer) heights.push_back((base_from_camera * p.cast<double>()).z());
+      break;
+    }
+  }
+  // A third of the top edge must be hidden (a round object's rim columns show what lies behind it);
+  // fewer are the rim of what stands in front.
+  if (columns == 0 || 3 * static_cast<int>(heights.size()) < columns) return std::nullopt;
+  std::nth_element(heights.begin(), heights.begin() + static_cast<std::ptrdiff_t>(heights.size() / 2), heights.end());
+  return heights[heights.size() / 2];
+}
+
 std::pair<Eigen::Isometry3d, Eigen::Vector3d> objectBox(const CameraCloud& cloud, const std::vector<std::uint8_t>& mask,
                                                         const Eigen::Isometry3d& base_from_camera,
                                                         const Eigen::Vector3d& grasp_point,
                                                         const Eigen::Vector3d& approach, double min_depth,
-                                                        double margin, double bottom_clearance, double radius) {
+                                                        double margin, double bottom_clearance,
+                                                        double hidden_top_reserve, double radius) {
   Eigen::Vector3d x(approach.x(), approach.y(), 0.0);
   if (x.norm() < 0.3) x = Eigen::Vector3d::UnitX();  // vertical approach: any horizontal axis
   x.normalize();
@@ -167,6 +198,12 @@ std::pair<Eigen::Isometry3d, Eigen::Vector3d> objectBox(const CameraCloud& cloud
     hi[k] = at(1.0 - kTail);
   }
   hi.x() = std::max(hi.x(), lo.x() + min_depth);
+  if (const auto occluder = occluderAboveTop(cloud, mask, base_from_camera)) {
+    // The top is hidden behind something nearer the camera (a shelf board's front edge): the
+    // object may reach up to it. Grow the box up to `hidden_top_reserve` below it, the room the
+    // shortest lift needs.
+    hi.z() = std::max(hi.z(), *occluder - hidden_top_reserve - margin);
+  }
   lo.head<2>() -= Eigen::Vector2d::Constant(margin);
   hi += Eigen::Vector3d::Constant(margin);
   lo.z() += bottom_clearance;
@@ -287,7 +324,8 @@ PlanOutcome<PlannedGrasp> TaskPlanner::planGrasp(const CameraCloud& cloud, const
   // mask reaches that far (its rim), so the box does not collide with its own edge when lifted.
   const auto [object_pose, object_half] =
       objectBox(cloud, mask.data, base_from_camera, grasp_in_base.translation(), grasp_in_base.linear().col(2),
-                out.geometry.width, options_.heldBoxMargin, options_.heldBoxBottomClearance);
+                out.geometry.width, options_.heldBoxMargin, options_.heldBoxBottomClearance,
+                options_.heldBoxHiddenTopReserve);
   if ((object_half.array() > 0.0).all()) {
     const Eigen::Isometry3d box_from_base = object_pose.inverse();
     for (std::size_t i = 0; i < env.points.size(); ++i) {

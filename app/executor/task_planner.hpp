@@ -72,6 +72,9 @@ struct TaskPlannerOptions {
   /// ... whose bottom is this far (m) above the object's lowest point, so the surface it stands
   /// on (at the grasp) or is set down on (at the release) is not a collision.
   double heldBoxBottomClearance = 0.02;
+  /// When the object's top is hidden behind something nearer the camera (a shelf board above it),
+  /// its box reaches up to this far (m) below that occluder (the shortest lift, 3 cm, and room).
+  double heldBoxHiddenTopReserve = 0.05;
   /// The finger joint whose position is half the opening (Panda: panda_finger_joint1; the other
   /// finger mimics it); empty for a robot without one (the model's own finger positions are used).
   std::string fingerJoint = "panda_finger_joint1";
@@ -118,12 +121,22 @@ std::vector<Eigen::Isometry3d> releaseCandidates(const Eigen::Isometry3d& releas
 /// base): axes x = the horizontal part of the approach (the closing axis for a vertical
 /// approach), z = up; bounding its visible points within `radius` of `grasp_point`, at least
 /// `min_depth` deep along x (its hidden back), grown by `margin` except at the bottom, which is
-/// raised by `bottom_clearance`. Zero half extents when fewer than 10 points remain.
+/// raised by `bottom_clearance`. When most of its top edge in the image is hidden behind
+/// something nearer the camera (occluderAboveTop), the top reaches up to `hidden_top_reserve`
+/// below that occluder. Zero half extents when fewer than 10 points remain.
 std::pair<Eigen::Isometry3d, Eigen::Vector3d> objectBox(const CameraCloud& cloud, const std::vector<std::uint8_t>& mask,
                                                         const Eigen::Isometry3d& base_from_camera,
                                                         const Eigen::Vector3d& grasp_point,
                                                         const Eigen::Vector3d& approach, double min_depth,
-                                                        double margin, double bottom_clearance, double radius = 0.3);
+                                                        double margin, double bottom_clearance,
+                                                        double hidden_top_reserve, double radius = 0.3);
+
+/// \brief Base height (m) of what hides the top of `mask`'s object: in each image column the first
+/// valid pixel above its topmost mask pixel (within 3 px), when it is at least 3 cm nearer the
+/// camera; the median of those heights when at least a third of the columns are hidden so,
+/// nullopt otherwise (the top is seen). `mask` has the cloud's size (else nullopt).
+std::optional<double> occluderAboveTop(const CameraCloud& cloud, const std::vector<std::uint8_t>& mask,
+                                       const Eigen::Isometry3d& base_from_camera);
 
 /// \brief `grasp` (base, z = approach, y = closing axis) turned about its closing axis by each of
 /// `tilts` (rad), the way that points the approach further down.

@@ -5,7 +5,7 @@ endif()
 pats_add_gtest(pats_executor_unit_tests LABELS unit
     SOURCES camera_cloud_test.cpp cloud_ring_test.cpp request_intake_test.cpp
             status_board_test.cpp trajectory_building_test.cpp execution_steps_test.cpp
-            driver_link_test.cpp
+            driver_link_test.cpp object_box_test.cpp
     LIBS pats_executor_core)
 
 # The daemon alone, the test as its driver and operator: /tf_static, preview, bad input.

@@ -492,6 +492,13 @@ Result pickAndPlace(sim::Simulator& s, ex::TaskPlanner& planner, const Options& 
       if (options.verbose) {
         std::printf("      grasp at (%d, %d): %s, %.1f cm wide\n", pixel.u, pixel.v,
                     pats::grasp::toString(grasp->geometry.type), 100.0 * grasp->geometry.width);
+        // The held object's box (from the visible points) against the truth, in base.
+        const Eigen::Isometry3d box = grasp->graspPose * grasp->held.tcpFromBox;
+        const Eigen::Vector3d h = grasp->held.boxHalfExtents;
+        std::printf("      held box: z %.3f .. %.3f m (truth %.3f .. %.3f), half extents %.3f %.3f %.3f (truth %.3f %.3f %.3f)\n",
+                    box.translation().z() - h.z(), box.translation().z() + h.z(),
+                    object->position[2] - object->half_extents[2], object->position[2] + object->half_extents[2], h.x(),
+                    h.y(), h.z(), object->half_extents[0], object->half_extents[1], object->half_extents[2]);
       }
       break;
     }
