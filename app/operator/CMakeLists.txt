@@ -11,6 +11,8 @@ find_package(nlohmann_json REQUIRED)
 add_library(pats_operator_core STATIC
   demo_script.cpp
   demo_script.hpp
+  nicer_participant.cpp
+  nicer_participant.hpp
   operator_app.cpp
   operator_app.hpp
   stall_monitor.cpp
@@ -22,7 +24,7 @@ add_library(pats_operator_core STATIC
 set_target_properties(pats_operator_core PROPERTIES AUTOMOC ON)
 target_include_directories(pats_operator_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(pats_operator_core PUBLIC pats::ui pats::comms_link pats::sim_truth
-                      Qt6::Widgets PRIVATE pats::process nlohmann_json::nlohmann_json)
+                      Qt6::Widgets PRIVATE pats::common pats::process nlohmann_json::nlohmann_json)
 pats_warnings(pats_operator_core)
 
 add_executable(pats_operator_app main.cpp)

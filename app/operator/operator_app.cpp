@@ -10,6 +10,7 @@
 #include <thread>
 #include <unistd.h>
 
+#include "nicer_participant.hpp"
 #include "supervised_child.hpp"
 #include "pats/comms/dds_environment.hpp"
 #include "pats/ui/status_strip.hpp"
@@ -40,9 +41,9 @@ QString programIn(const QString& dir, const char* name) {
 /// True when something already publishes pats' camera or status topics on `domain` (another
 /// station's embedded robot on this host): listened to for `ms`.
 bool domainInUse(int domain, const std::string& robotNamespace, int ms) {
-  const comms::Participant participant(domain);
+  const auto participant = makeNicerParticipant(domain);
   const comms::TopicCatalog topics(robotNamespace);
-  const comms::OperatorFeeds probe(participant, topics);
+  const comms::OperatorFeeds probe(*participant, topics);
   const auto until = std::chrono::steady_clock::now() + std::chrono::milliseconds(ms);
   while (std::chrono::steady_clock::now() < until) {
     for (const auto& t : probe.health())
@@ -82,7 +83,7 @@ OperatorApp::OperatorApp(AppOptions options, QObject* parent)
               embedded ? "embedded simulated robot" : "joining a robot", domain_,
               comms::describeDdsConfig().c_str(), options_.robotNamespace.c_str());
   std::fflush(stdout);
-  participant_ = std::make_unique<comms::Participant>(domain_);
+  participant_ = makeNicerParticipant(domain_);
   topics_ = std::make_unique<comms::TopicCatalog>(options_.robotNamespace);
   link_ = std::make_unique<comms::DdsRobotLink>(*participant_, *topics_);
   feeds_ = std::make_unique<comms::OperatorFeeds>(*participant_, *topics_);

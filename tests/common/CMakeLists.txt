@@ -1,3 +1,8 @@
+find_package(Threads REQUIRED)
+pats_add_gtest(pats_common_unit_tests LABELS unit TIMEOUT 60
+    SOURCES thread_priority_test.cpp
+    LIBS pats::common Threads::Threads)
+
 # pats::process: real child programs (/bin/sh, /bin/sleep, nice), no fakes.
 if(NOT TARGET pats::process)
   return()

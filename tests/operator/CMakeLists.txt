@@ -7,6 +7,9 @@ find_package(Qt6 REQUIRED COMPONENTS Test)
 pats_add_ui_test(operator_stall_monitor_test NO_MAIN LABELS unit TIMEOUT 60
   SOURCES stall_monitor_test.cpp
   LIBS pats_operator_core)
+pats_add_gtest(operator_nicer_participant_test LABELS unit TIMEOUT 60
+  SOURCES nicer_participant_test.cpp
+  LIBS pats_operator_core pats::common)
 pats_add_ui_test(operator_child_process_test NO_MAIN LABELS unit TIMEOUT 60
   SOURCES child_process_test.cpp
   LIBS pats_operator_core Qt6::Test)

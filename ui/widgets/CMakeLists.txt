@@ -26,7 +26,7 @@ add_library(pats::ui ALIAS pats_ui)
 set_target_properties(pats_ui PROPERTIES AUTOMOC ON AUTORCC ON)
 target_include_directories(pats_ui PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include
                                    PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
-target_link_libraries(pats_ui PUBLIC pats::session pats::vision Qt6::Core Qt6::Gui Qt6::Widgets
+target_link_libraries(pats_ui PUBLIC pats::common pats::session pats::vision Qt6::Core Qt6::Gui Qt6::Widgets
                                      opencv_core
                               PRIVATE opencv_imgproc)
 # The 3D cloud view (ui/cloud) joins the main window once it is part of the build.

@@ -8,11 +8,15 @@
 
 #include <QCoreApplication>
 #include <QElapsedTimer>
+#include <filesystem>
+#include <fstream>
 #include <functional>
+#include <string>
 
 #include <opencv2/core.hpp>
 #include <opencv2/imgproc.hpp>
 
+#include "pats/common/thread_priority.hpp"
 #include "pats/session/testing/fake_robot_link.hpp"
 #include "pats/ui/operator_controller.hpp"
 #include "pats/vision/segmenter.hpp"
@@ -31,6 +35,20 @@ bool waitFor(const std::function<bool()>& done) {
   while (!done() && timer.elapsed() < 60'000)
     QCoreApplication::processEvents(QEventLoop::AllEvents, 10);
   return done();
+}
+
+/// Nice values of this process's Qt pool threads ("Thread (pooled)").
+std::vector<int> pooledThreadNices() {
+  std::vector<int> out;
+  for (const auto& task : std::filesystem::directory_iterator("/proc/self/task")) {
+    std::ifstream comm(task.path() / "comm");
+    std::string name;
+    if (!std::getline(comm, name) || name != "Thread (pooled)") continue;
+    errno = 0;
+    const int nice = ::getpriority(PRIO_PROCESS, static_cast<id_t>(std::stol(task.path().filename().string())));
+    if (errno == 0) out.push_back(nice);
+  }
+  return out;
 }
 
 bool samePixels(const cv::Mat& a, const cv::Mat& b) {
@@ -173,6 +191,10 @@ TEST_F(Speculation, TapOnAFrameNewerThanTheJobInFlightSegmentsThatFrame) {
   EXPECT_EQ(frozen().stamp, stamp_ + 200 * kMs);
   EXPECT_TRUE(samePixels(frozen().image, upsideDown));
   EXPECT_TRUE(sameLeaves(frozen().tree, vision::segment(upsideDown, {}).tree));
+  // Both workers (speculative, on-tap) ran below the GUI thread's priority.
+  const int want = std::min(common::currentThreadNice() + OperatorController::kWorkerThreadNice, common::kLowestNice);
+  const auto nices = pooledThreadNices();
+  EXPECT_GE(std::count(nices.begin(), nices.end(), want), 2) << "pool threads: " << nices.size();
 }
 
 TEST_F(Speculation, NothingIsSegmentedOutsideTheSelectState) {

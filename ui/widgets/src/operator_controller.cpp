@@ -8,6 +8,7 @@
 #include <exception>
 #include <utility>
 
+#include "pats/common/thread_priority.hpp"
 #include "pats/session/selection.hpp"
 
 namespace pats::ui {
@@ -122,6 +123,7 @@ OperatorController::OperatorController(session::RobotLink& link, const session::
       options_(std::move(options)),
       workflow_(link, clock, options_.workflow),
       wakeup_(this, [this] { pump(); }) {
+  workerNice_ = common::currentThreadNice() + kWorkerThreadNice;
   pool_.setMaxThreadCount(1);
   specPool_.setMaxThreadCount(1);
   workflow_.setStateObserver(
@@ -175,7 +177,8 @@ void OperatorController::speculate() {
   const std::uint64_t seq = liveSeq_;
   const LiveFrame frame = *live_;
   const vision::SegmenterOptions segmenter = options_.segmenter;
-  specPool_.start([this, seq, frame, segmenter] {
+  specPool_.start([this, seq, frame, segmenter, nice = workerNice_] {
+    common::lowerCurrentThreadTo(nice);
     QString error;
     auto snapshot = segmentFrame(frame, segmenter, error);
     QMetaObject::invokeMethod(
@@ -283,7 +286,8 @@ ActionResult OperatorController::startLiveSelection(cv::Point px) {
   } else {
     ++segmentationsStarted_;
     const vision::SegmenterOptions segmenter = options_.segmenter;
-    pool_.start([this, frame, segmenter, px, tapTime] {
+    pool_.start([this, frame, segmenter, px, tapTime, nice = workerNice_] {
+      common::lowerCurrentThreadTo(nice);
       QString error;
       auto snapshot = segmentFrame(frame, segmenter, error);
       QMetaObject::invokeMethod(

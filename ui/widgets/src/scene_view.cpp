@@ -12,6 +12,7 @@
 #include <ctime>
 
 #include "overlay_painter.hpp"
+#include "pats/common/thread_priority.hpp"
 #include "pats/ui/operator_controller.hpp"
 
 namespace pats::ui {
@@ -116,10 +117,12 @@ struct SceneView::Overlay {
 
 /// The overlay thread: one job at a time; a request made while one runs is made again (for the
 /// state of that moment) when it is done.
+/// It runs OperatorController::kWorkerThreadNice nicer than the GUI thread.
 struct SceneView::OverlayJobs {
   QThreadPool pool;
   bool running = false;
   bool again = false;
+  int nice = common::currentThreadNice() + OperatorController::kWorkerThreadNice;
   OverlayJobs() {
     pool.setMaxThreadCount(1);
     pool.setObjectName("pats-scene-overlay");
@@ -273,7 +276,8 @@ void SceneView::refreshOverlay() {
   const QSize target = size();
   jobs_->running = true;
   jobs_->again = false;
-  jobs_->pool.start([this, copy, built, snap, revision, t, target, dpr]() mutable {
+  jobs_->pool.start([this, copy, built, snap, revision, t, target, dpr, nice = jobs_->nice]() mutable {
+    common::lowerCurrentThreadTo(nice);
     if (!built) built = std::make_shared<const detail::SelectionOverlay>(
                     detail::buildSelectionOverlay(*copy));
     auto layer = detail::renderSelectionLayer(*built, t, target, dpr);

@@ -105,6 +105,10 @@ class OperatorController : public QObject {
  public:
   using Clock = std::chrono::steady_clock;
 
+  /// The controller's segmentation threads (on-tap and speculative) run this much nicer than the
+  /// GUI thread that made the controller: only the GUI thread keeps the station's priority.
+  static constexpr int kWorkerThreadNice = 5;
+
   /// `link` and `clock` are borrowed and must outlive the controller.
   OperatorController(session::RobotLink& link, const session::Clock& clock,
                      ControllerOptions options = {}, QObject* parent = nullptr);
@@ -221,6 +225,7 @@ class OperatorController : public QObject {
   ControllerOptions options_;
   session::Workflow workflow_;
   QueuedWakeup wakeup_;
+  int workerNice_ = 0;    ///< nice value of the segmentation threads
   QThreadPool pool_;      ///< on-tap segmentation
   QThreadPool specPool_;  ///< speculative segmentation
   QTimer tick_;
