@@ -97,6 +97,11 @@ struct Executor::Impl {
   std::condition_variable job_ready;
   std::deque<Job> jobs;
 
+  // Motion commands of an execution and the stop of an abort go through this gate: an abort
+  // sets `abort` and stops the arm under it, a step sends its trajectory or gripper command under
+  // it only when not aborted — so no command of the execution can follow a STOP.
+  std::mutex motion_gate;
+
   // Request state.
   std::mutex state_mutex;
   std::condition_variable execution_ready;
@@ -184,12 +189,10 @@ struct Executor::Impl {
       was_executing = !executing_id.empty();
     }
     running.store(false);
-    abort.store(Abort::kStop);
     if (was_executing) {
-      try {
-        driver.stopAll();
-      } catch (const std::exception&) {
-      }
+      (void)abortMotion(Abort::kStop);
+    } else {
+      abort.store(Abort::kStop);
     }
     job_ready.notify_all();
     execution_ready.notify_all();
@@ -264,12 +267,7 @@ struct Executor::Impl {
   }
 
   void onStop(const std::string& id) {
-    try {
-      driver.stopAll();  // at once, whatever the state
-    } catch (const std::exception& error) {
-      log(std::string("stop: ") + error.what());
-    }
-    abort.store(Abort::kStop);
+    if (const auto error = abortMotion(Abort::kStop)) log("stop: " + *error);  // at once, whatever the state
     driver.interrupt();
     log("STOP");
     const std::lock_guard<std::mutex> lock(state_mutex);
@@ -332,12 +330,7 @@ struct Executor::Impl {
       pending.reset();
       board.finished(id, kResultCancelled, "cancelled by the operator", board.value().holding);
     } else if (executing_id == id) {
-      abort.store(Abort::kCancel);
-      try {
-        driver.stopAll();
-      } catch (const std::exception& error) {
-        log(std::string("cancel: ") + error.what());
-      }
+      if (const auto error = abortMotion(Abort::kCancel)) log("cancel: " + *error);
       driver.interrupt();
     } else if (planning_id == id) {
       planning_aborted = true;
@@ -551,6 +544,19 @@ struct Executor::Impl {
 
   bool aborted() const { return abort.load() != Abort::kNone; }
 
+  // Sets the abort and stops the arm (and a moving hand) under the motion gate. Returns the
+  // driver's error, if any (the abort stands either way).
+  std::optional<std::string> abortMotion(Abort why) {
+    const std::lock_guard<std::mutex> gate(motion_gate);
+    abort.store(why);
+    try {
+      driver.stopAll();
+    } catch (const std::exception& error) {
+      return std::string(error.what());
+    }
+    return std::nullopt;
+  }
+
   std::optional<StepFailure> abortFailure(const std::string& what) const {
     if (abort.load() == Abort::kStop) return StepFailure{kResultStopped, "stopped by the operator during " + what};
     if (abort.load() == Abort::kCancel) {
@@ -564,7 +570,11 @@ struct Executor::Impl {
     const ExecutionStep& step = steps[index];
     const motion::Trajectory& t = step.trajectory;
     if (t.positions.empty()) return std::nullopt;
-    driver.sendTrajectory(t);
+    {
+      const std::lock_guard<std::mutex> gate(motion_gate);
+      if (aborted()) return abortFailure(step.what);
+      driver.sendTrajectory(t);
+    }
     const Eigen::VectorXd& goal = t.positions.back();
     const auto started = std::chrono::steady_clock::now();
     const auto limit = std::chrono::duration_cast<std::chrono::milliseconds>(
@@ -600,8 +610,12 @@ struct Executor::Impl {
   }
 
   std::optional<StepFailure> runGripper(const ExecutionStep& step) {
-    const std::string command = driver.sendGripper(step.gripperMode, step.gripperWidth, step.gripperSpeed,
-                                                   step.gripperForce);
+    std::string command;
+    {
+      const std::lock_guard<std::mutex> gate(motion_gate);
+      if (aborted()) return abortFailure(step.what);
+      command = driver.sendGripper(step.gripperMode, step.gripperWidth, step.gripperSpeed, step.gripperForce);
+    }
     GripperReading reading;
     const WaitResult r = driver.waitForGripper(command, options.gripperTimeout, [this] { return aborted(); }, &reading);
     if (r == WaitResult::kAborted) return abortFailure(step.what);
