@@ -107,7 +107,9 @@ TEST(StallMonitor, ASkippedGapIsNotAStall) {
   spin(100);
   EXPECT_GT(monitor.gapsMs().size(), 3u) << "the monitor ticked";
   EXPECT_LT(monitor.maxBusyMs(), 50.0) << "the 60 ms of CPU were skipped";
-  for (const auto& s : monitor.longStalls()) EXPECT_LT(s.wallMs, 50.0) << s.top.text();
+  // Judged by CPU time, not wall time: on a loaded machine an unrelated gap can be long too
+  // (waiting for a core), but none holds the blocker's 60 ms of CPU.
+  for (const auto& s : monitor.longStalls()) EXPECT_LT(s.busyMs, 50.0) << s.top.text();
 }
 
 TEST(StallMonitor, Percentiles) {
