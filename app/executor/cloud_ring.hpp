@@ -25,7 +25,10 @@ namespace pats::executor {
 
 /// \brief Ring settings.
 struct CloudRingParams {
-  std::size_t capacity = 6;              ///< distinct clouds kept
+  /// Distinct clouds kept: 2 s of a scene that changes in every frame at 10 Hz (the arm
+  /// settling at home after a place changes every cloud a little, and the operator's snapshot
+  /// from then must still be found ~1 s later); ≈ 6 MB each at 640×480.
+  std::size_t capacity = 20;
   std::size_t maxStampsPerEntry = 36000; ///< stamps remembered per cloud (1 h at 10 Hz)
   double duplicateTolerance = 0.003;     ///< m, see nearlyIdentical()
   double duplicateFraction = 0.995;      ///< share of pixels that must agree
