@@ -216,6 +216,10 @@ TEST(TrialTable, MarksCountsAndReasonsAsInTableI) {
   EXPECT_EQ(j["table"][1]["result"], "second_try");
   EXPECT_EQ(j["table"][1]["tries"][0]["reason"], "fell over");
   EXPECT_EQ(j["table"][2]["mark"], "✗");
+  // A try that made no selection (the object still in the hand) has no IoU, not 0.
+  EXPECT_TRUE(j["table"][1]["tries"][0]["selection_iou"].is_null());
+  results[1].tries[0].selection_iou = 0.97;
+  EXPECT_DOUBLE_EQ(toJson(results)["table"][1]["tries"][0]["selection_iou"].get<double>(), 0.97);
 }
 
 }  // namespace

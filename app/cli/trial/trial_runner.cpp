@@ -520,7 +520,7 @@ class SceneRun {
       }
       say(name + " try " + std::to_string(number) + ": selection " +
           std::to_string(record.selection_clicks) + " click(s), IoU " +
-          std::to_string(record.selection_iou).substr(0, 4));
+          std::to_string(*record.selection_iou).substr(0, 4));
       const auto since_frame = SteadyClock::now() - frame_taken;
       if (since_frame < kCloudLag) std::this_thread::sleep_for(kCloudLag - since_frame);
       std::string rejections;

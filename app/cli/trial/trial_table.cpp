@@ -111,7 +111,7 @@ nlohmann::ordered_json toJson(const std::vector<ObjectResult>& results) {
                                  : nlohmann::ordered_json();
       tj["disturbed"] = t.verdict.disturbed;
       tj["selection_clicks"] = t.selection_clicks;
-      tj["selection_iou"] = t.selection_iou;
+      tj["selection_iou"] = t.selection_iou ? nlohmann::ordered_json(*t.selection_iou) : nlohmann::ordered_json();
       tj["grasp_points"] = t.grasp_points;
       tj["image"] = t.image;
       tj["seconds"] = t.seconds;

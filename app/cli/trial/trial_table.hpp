@@ -4,6 +4,7 @@
 /// ✓ first try, (✓) second try, ✗ failed, with each failure's reason; as Markdown and JSON.
 
 #include <cstdint>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -19,7 +20,9 @@ struct TryRecord {
   std::string image;         ///< file name of the attempt's picture (relative to the output folder)
   double seconds = 0.0;      ///< wall time of the try
   int selection_clicks = 0;  ///< operator clicks on the selection (tap + refinements)
-  double selection_iou = 0.0;  ///< selection vs the truth mask when the grasp was requested
+  /// Selection vs the truth mask when the grasp was requested; none when the try made no
+  /// selection (it started with the object still in the hand, or ended before selecting).
+  std::optional<double> selection_iou;
   int grasp_points = 0;        ///< grasp points tapped (another one after each rejection)
 };
 
