@@ -450,14 +450,10 @@ PlanOutcome<PlannedPlace> TaskPlanner::planPlace(const CameraCloud& cloud, grasp
     pre.translation() = pre_place;
     // Only collision-free pre-place configurations count: among objects already set down the
     // first solutions of a pose often put the elbow or forearm into one of them.
-    bool refused = false;
-    const auto goals = ik.solveAll(pre, start, kPlaceGoalCandidates, [&](const Eigen::VectorXd& q) {
-      any_ik = true;
-      if (!scene.inCollision(q, &report)) return true;
-      if (!refused) last = noPath("the pre-place configuration collides (" + report.describe() + ")");
-      refused = true;
-      return false;
-    });
+    const motion::GoalSearch search = motion::collisionFreeGoals(ik, scene, pre, start, kPlaceGoalCandidates);
+    any_ik = any_ik || search.anyIk;
+    if (!search.firstCollision.empty()) last = noPath("the pre-place configuration collides (" + search.firstCollision + ")");
+    const std::vector<Eigen::VectorXd>& goals = search.goals;
     for (const auto& goal : goals) {
       motion::JointPath lower, retreat;
       {

@@ -56,6 +56,46 @@ TEST(MotionPlanner, PathAroundABoxIsCollisionFreeAtFineResolution) {
   std::printf("around the box: %zu waypoints, %.2f rad, %.2f s\n", path->waypoints.size(), path->length(), t.duration());
 }
 
+TEST(CollisionFreeGoals, GoalsAvoidAnObstacleAtTheSeedsElbowAndNameTheFirstCollision) {
+  PATS_REQUIRE_ROBOTS();
+  const auto model = test::panda();
+  CollisionScene scene(model);
+  InverseKinematics ik(model, IkParams{});
+  ik.reseed(7);
+  const Eigen::Isometry3d target = model->forwardKinematics(test::pandaReady());
+  // Free space: the seed's own solution first, nothing refused.
+  const GoalSearch free = collisionFreeGoals(ik, scene, target, test::pandaReady(), 3);
+  ASSERT_FALSE(free.goals.empty());
+  EXPECT_TRUE(free.anyIk);
+  // (Some random restarts collide with the arm itself: not the box's.)
+  EXPECT_EQ(free.firstCollision.find("elbow block"), std::string::npos);
+  EXPECT_LT((free.goals.front() - test::pandaReady()).norm(), 1e-3);
+
+  // A box where the seed's elbow is (frame 3: joint 4): its solution and those near it collide; the search goes on
+  // to solutions with the elbow swung elsewhere and says what the first refused one hit.
+  const std::vector<Eigen::Isometry3d> frames = model->chainFrames(test::pandaReady());
+  ASSERT_GE(frames.size(), 4U);
+  scene.addBox(Eigen::Vector3d::Constant(0.08), Eigen::Isometry3d(Eigen::Translation3d(frames[3].translation())),
+               "elbow block");
+  ASSERT_TRUE(scene.inCollision(test::pandaReady()));
+  const GoalSearch blocked = collisionFreeGoals(ik, scene, target, test::pandaReady(), 3);
+  EXPECT_TRUE(blocked.anyIk);
+  EXPECT_NE(blocked.firstCollision.find("elbow block"), std::string::npos) << blocked.firstCollision;
+  ASSERT_FALSE(blocked.goals.empty());
+  for (const Eigen::VectorXd& q : blocked.goals) {
+    EXPECT_FALSE(scene.inCollision(q));
+    EXPECT_LT((model->forwardKinematics(q).translation() - target.translation()).norm(), 1e-4);
+  }
+
+  // Out of reach: no solution at all, and none refused.
+  Eigen::Isometry3d far = target;
+  far.translation() = Eigen::Vector3d(3.0, 0.0, 0.5);
+  const GoalSearch none = collisionFreeGoals(ik, scene, far, test::pandaReady(), 3);
+  EXPECT_TRUE(none.goals.empty());
+  EXPECT_FALSE(none.anyIk);
+  EXPECT_TRUE(none.firstCollision.empty());
+}
+
 TEST(MotionPlanner, SeededPlanningIsDeterministic) {
   PATS_REQUIRE_ROBOTS();
   CollisionScene scene(test::panda());

@@ -38,6 +38,19 @@ void reseedOmpl(std::uint32_t seed) {
 
 }  // namespace
 
+GoalSearch collisionFreeGoals(InverseKinematics& ik, CollisionScene& scene, const Eigen::Isometry3d& pose,
+                              const Eigen::VectorXd& seed, std::size_t maxGoals) {
+  GoalSearch out;
+  CollisionReport report;
+  out.goals = ik.solveAll(pose, seed, maxGoals, [&](const Eigen::VectorXd& q) {
+    out.anyIk = true;
+    if (!scene.inCollision(q, &report)) return true;
+    if (out.firstCollision.empty()) out.firstCollision = report.describe();
+    return false;
+  });
+  return out;
+}
+
 MotionPlanner::MotionPlanner(CollisionScene& scene, PlannerParams params)
     : scene_(scene),
       model_(scene.sharedModel()),
@@ -193,18 +206,11 @@ Outcome<GraspMotionPlan> MotionPlanner::planGrasp(const GraspMotionRequest& requ
   bool anyIk = false;
   for (const auto& grasp : grasps) {
     const Eigen::Isometry3d preGrasp = grasp * Eigen::Translation3d(0.0, 0.0, -request.approachDistance);
-    // Only collision-free pre-grasp configurations count: the restarts go on past colliding ones
-    // (the first solutions of a pose often put the elbow into a shelf or a neighbour).
-    bool refused = false;
-    const auto goals = ik_.solveAll(preGrasp, request.start, params_.goalCandidates, [&](const Eigen::VectorXd& q) {
-      anyIk = true;
-      if (!scene_.inCollision(q, &report)) return true;
-      if (!refused) {
-        last = reject(RejectionCode::GoalInCollision, "the pre-grasp configuration collides (" + report.describe() + ")");
-      }
-      refused = true;
-      return false;
-    });
+    const GoalSearch search = collisionFreeGoals(ik_, scene_, preGrasp, request.start, params_.goalCandidates);
+    anyIk = anyIk || search.anyIk;
+    if (!search.firstCollision.empty())
+      last = reject(RejectionCode::GoalInCollision, "the pre-grasp configuration collides (" + search.firstCollision + ")");
+    const std::vector<Eigen::VectorXd>& goals = search.goals;
     for (const auto& goal : goals) {
       ++plan.goalsTried;
       auto approach = planCartesianLine(goal, grasp, "the approach");

@@ -72,6 +72,21 @@ struct GraspMotionPlan {
   }
 };
 
+/// \brief What collisionFreeGoals found for one pose.
+struct GoalSearch {
+  std::vector<Eigen::VectorXd> goals;  ///< collision-free solutions, nearest the seed first
+  bool anyIk = false;                  ///< some solution within the joint limits existed
+  /// The first refused solution's collision ("panda_link5 vs shelf board", CollisionReport::describe),
+  /// empty when none was refused.
+  std::string firstCollision;
+};
+
+/// \brief Up to `maxGoals` distinct IK solutions of `pose` (base frame) that are free in `scene`
+/// as it is set now: the restarts go on past colliding ones (the first solutions of a pose often
+/// put the elbow into a shelf or a neighbour). Uses `ik`'s random sequence; same thread as both.
+[[nodiscard]] GoalSearch collisionFreeGoals(InverseKinematics& ik, CollisionScene& scene, const Eigen::Isometry3d& pose,
+                                            const Eigen::VectorXd& seed, std::size_t maxGoals);
+
 /// \brief Plans for one arm in one CollisionScene. Not thread-safe (owns IK and uses the scene);
 /// the scene must outlive the planner and must not be used elsewhere meanwhile.
 class MotionPlanner {
