@@ -2,10 +2,6 @@
 // must not wait behind the camera stream's receive threads on a shared machine).
 #include "nicer_participant.hpp"
 
-#include <sys/resource.h>
-
-#include <filesystem>
-#include <fstream>
 #include <map>
 #include <string>
 
@@ -20,14 +16,7 @@ namespace {
 /// name → nice of this process's threads (the last one of a name wins).
 std::map<std::string, int> threadNices() {
   std::map<std::string, int> out;
-  for (const auto& task : std::filesystem::directory_iterator("/proc/self/task")) {
-    std::ifstream comm(task.path() / "comm");
-    std::string name;
-    if (!std::getline(comm, name)) continue;
-    errno = 0;
-    const int nice = ::getpriority(PRIO_PROCESS, static_cast<id_t>(std::stol(task.path().filename().string())));
-    if (errno == 0) out[name] = nice;
-  }
+  for (const common::ThreadInfo& t : common::processThreads()) out[t.name] = t.nice;
   return out;
 }
 

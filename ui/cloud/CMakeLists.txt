@@ -37,7 +37,7 @@ target_include_directories(pats_ui_cloud PUBLIC
   $<INSTALL_INTERFACE:include>)
 target_link_libraries(pats_ui_cloud
   PUBLIC pats::session Qt6::Widgets opencv_core
-  PRIVATE Qt6::OpenGL ${VTK_LIBRARIES})
+  PRIVATE pats::common Qt6::OpenGL ${VTK_LIBRARIES})
 target_compile_features(pats_ui_cloud PUBLIC cxx_std_20)
 pats_warnings(pats_ui_cloud)
 # Registers VTK's OpenGL2 / FreeType / interaction factory overrides for this target.

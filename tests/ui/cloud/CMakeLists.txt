@@ -12,7 +12,7 @@ target_compile_definitions(pats_ui_cloud_test_scene PRIVATE
 pats_warnings(pats_ui_cloud_test_scene)
 
 pats_add_ui_test(ui_cloud_view_test LABELS unit TIMEOUT 120 SOURCES cloud_view_test.cpp
-                 LIBS pats::ui_cloud pats_ui_cloud_test_scene)
+                 LIBS pats::ui_cloud pats::common pats_ui_cloud_test_scene)
 
 # Frame-time benchmark (not a test): tests/ui/support/xvfb-run-test.sh build/bin/pats-bench-cloud-view
 add_executable(pats-bench-cloud-view bench_cloud_view.cpp)

@@ -1,14 +1,10 @@
 // The cloud view under Xvfb + Mesa llvmpipe: a real mOSD scene with a selected object, a ghost
 // gripper and a place target against its golden screenshot; the highlight's pixel mapping; bad
 // clouds; mouse and touch camera moves.
-#include <sys/resource.h>
 
-#include <cerrno>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
-#include <fstream>
-#include <sstream>
 #include <string>
 #include <limits>
 #include <memory>
@@ -20,6 +16,7 @@
 #include <QTest>
 
 #include "mosd_preview.hpp"
+#include "pats/common/thread_priority.hpp"
 #include "pats/ui/cloud_view.hpp"
 #include "pats/ui/test/golden.hpp"
 #include "pats/ui/test/widget_capture.hpp"
@@ -282,22 +279,11 @@ TEST_F(CloudViewMosd, RendersOffTheGuiThreadAndDiesCleanly) {
   renderNow(view);
 }
 
-/// Nice value (field 19 of /proc/self/task/<tid>/stat) of every thread of ours whose name
-/// starts with `prefix`.
+/// Nice value of every thread of ours whose name starts with `prefix`.
 std::vector<int> threadNices(const std::string& prefix) {
   std::vector<int> out;
-  for (const auto& task : std::filesystem::directory_iterator("/proc/self/task")) {
-    std::ifstream comm(task.path() / "comm");
-    std::string name;
-    std::getline(comm, name);
-    if (name.rfind(prefix, 0) != 0) continue;
-    std::ifstream stat(task.path() / "stat");
-    std::string line;
-    std::getline(stat, line);
-    std::istringstream rest(line.substr(line.rfind(')') + 2));
-    std::string field;
-    for (int i = 3; i <= 19; ++i) rest >> field;
-    out.push_back(std::stoi(field));
+  for (const common::ThreadInfo& t : common::processThreads()) {
+    if (t.name.rfind(prefix, 0) == 0) out.push_back(t.nice);
   }
   return out;
 }
@@ -309,9 +295,7 @@ TEST_F(CloudViewMosd, RenderThreadIsNicerThanTheGuiThread) {
   view.setCloud(preview_->cloud);
   ASSERT_TRUE(showExposed(view, QSize(300, 250)));
   renderNow(view);
-  errno = 0;
-  const int gui = ::getpriority(PRIO_PROCESS, 0);
-  ASSERT_EQ(errno, 0);
+  const int gui = common::currentThreadNice();
   // comm keeps 15 characters; threads started from the render thread inherit its name (and its
   // nice value) unless they rename themselves.
   const auto render = threadNices("pats-cloud-rend");

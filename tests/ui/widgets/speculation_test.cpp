@@ -8,8 +8,6 @@
 
 #include <QCoreApplication>
 #include <QElapsedTimer>
-#include <filesystem>
-#include <fstream>
 #include <functional>
 #include <string>
 
@@ -40,13 +38,8 @@ bool waitFor(const std::function<bool()>& done) {
 /// Nice values of this process's Qt pool threads ("Thread (pooled)").
 std::vector<int> pooledThreadNices() {
   std::vector<int> out;
-  for (const auto& task : std::filesystem::directory_iterator("/proc/self/task")) {
-    std::ifstream comm(task.path() / "comm");
-    std::string name;
-    if (!std::getline(comm, name) || name != "Thread (pooled)") continue;
-    errno = 0;
-    const int nice = ::getpriority(PRIO_PROCESS, static_cast<id_t>(std::stol(task.path().filename().string())));
-    if (errno == 0) out.push_back(nice);
+  for (const common::ThreadInfo& t : common::processThreads()) {
+    if (t.name == "Thread (pooled)") out.push_back(t.nice);
   }
   return out;
 }

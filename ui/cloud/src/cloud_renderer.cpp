@@ -1,14 +1,7 @@
 #include "cloud_renderer.hpp"
 
-#include <sys/resource.h>
-#include <unistd.h>
-
 #include <algorithm>
-#include <cerrno>
 #include <chrono>
-#include <cstdlib>
-#include <filesystem>
-#include <fstream>
 #include <string>
 #include <utility>
 
@@ -25,6 +18,7 @@
 #include <vtkOpenGLState.h>
 
 #include "cloud_scene.hpp"
+#include "pats/common/thread_priority.hpp"
 #include "pats/ui/cloud_view.hpp"
 
 namespace pats::ui::detail {
@@ -40,16 +34,10 @@ class RenderThread {
   RenderThread() {
     thread_.setObjectName("pats-cloud-render");
     anchor_.moveToThread(&thread_);
-    errno = 0;
-    const int base = ::getpriority(PRIO_PROCESS, static_cast<id_t>(::gettid()));
+    const int base = common::currentThreadNice();
     thread_.start();
     // Before anything else runs there (the first context is made by a later post).
-    if (errno == 0) {
-      post([base] {
-        ::setpriority(PRIO_PROCESS, static_cast<id_t>(::gettid()),
-                      std::min(base + pats::ui::CloudView::kRenderThreadNice, 19));
-      });
-    }
+    post([base] { common::lowerCurrentThreadTo(base + pats::ui::CloudView::kRenderThreadNice); });
   }
   ~RenderThread() {
     thread_.quit();
@@ -110,20 +98,9 @@ void onIsDirect(vtkObject*, unsigned long, void*, void* callData) {
 /// rest of the window is painted without OpenGL), so they get the render thread's nice value.
 /// Render thread only; a thread that is gone or not ours to renice is skipped.
 void lowerRasteriserThreads() {
-  errno = 0;
-  const int nice = ::getpriority(PRIO_PROCESS, static_cast<id_t>(::gettid()));
-  if (errno != 0) return;
-  std::error_code ec;
-  for (const auto& task : std::filesystem::directory_iterator("/proc/self/task", ec)) {
-    std::ifstream comm(task.path() / "comm");
-    std::string name;
-    if (!std::getline(comm, name) || name.rfind("llvmpipe", 0) != 0) continue;
-    char* end = nullptr;
-    const long tid = std::strtol(task.path().filename().c_str(), &end, 10);
-    if (end == nullptr || *end != '\0' || tid <= 0) continue;
-    errno = 0;
-    const int current = ::getpriority(PRIO_PROCESS, static_cast<id_t>(tid));
-    if (errno == 0 && current < nice) ::setpriority(PRIO_PROCESS, static_cast<id_t>(tid), nice);
+  const int nice = common::currentThreadNice();
+  for (const common::ThreadInfo& t : common::processThreads()) {
+    if (t.name.rfind("llvmpipe", 0) == 0) common::lowerThreadTo(t.tid, nice);
   }
 }
 
