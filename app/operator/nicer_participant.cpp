@@ -4,6 +4,7 @@
 #include <thread>
 
 #include "pats/common/thread_priority.hpp"
+#include "pats/comms/dds_environment.hpp"
 
 namespace pats::operator_app {
 
@@ -14,7 +15,9 @@ std::unique_ptr<comms::Participant> makeNicerParticipant(int domain, int increme
   std::thread([&] {
     try {
       common::lowerCurrentThreadTo(nice);
-      participant = std::make_unique<comms::Participant>(domain);
+      const std::optional<std::string> ordinary = comms::ordinaryReceiveVariant();
+      participant = ordinary ? std::make_unique<comms::Participant>(domain, *ordinary)
+                             : std::make_unique<comms::Participant>(domain);
     } catch (...) {
       error = std::current_exception();
     }

@@ -4,6 +4,7 @@
 #include <QFileInfo>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <stdexcept>
 #include <chrono>
 #include <ctime>
@@ -61,6 +62,12 @@ OperatorApp::OperatorApp(AppOptions options, QObject* parent)
     : QObject(parent), options_(std::move(options)) {
   const bool embedded = !options_.joinRobot;
   if (embedded) {
+    // The embedded robot's processes run below the station, so no realtime receive threads
+    // either (unless the user asks for them): a SCHED_FIFO thread is above every nice value, and
+    // the executor's, taking in 9.8 MB clouds, kept the GUI thread off its core for up to 47 ms
+    // (demo, 2 cores, as root; without: at most 10 ms). The station's own participant never
+    // gets one (makeNicerParticipant). On a loaded host the executor may then lose a cloud.
+    setenv("PATS_DDS_REALTIME_RECEIVE", "0", /*overwrite=*/0);
     comms::useLoopbackConfigUnlessUserSet();  // children inherit it
     if (options_.domain) {
       domain_ = comms::resolveDomainId(options_.domain);

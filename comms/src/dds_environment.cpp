@@ -73,6 +73,12 @@ DdsConfigSource useLoopbackConfigUnlessUserSet() {
   return DdsConfigSource::kLoopback;
 }
 
+std::optional<std::string> ordinaryReceiveVariant() {
+  const char* current = std::getenv(kUriVariable);
+  if (current == nullptr || current != loopbackConfig(true)) return std::nullopt;
+  return loopbackConfig(false);
+}
+
 std::string describeDdsConfig() {
   const char* current = std::getenv(kUriVariable);
   if (current == nullptr || *current == '\0') return "Cyclone default (CYCLONEDDS_URI unset)";

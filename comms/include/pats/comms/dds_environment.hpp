@@ -43,6 +43,12 @@ bool realtimeThreadsPermitted();
 /// child processes inherit the choice.
 DdsConfigSource useLoopbackConfigUnlessUserSet();
 
+/// \brief The configuration for a participant whose receive thread must stay an ordinary one
+/// (the operator station: a realtime receive thread taking in clouds would preempt the GUI
+/// thread): loopbackConfig(false) when CYCLONEDDS_URI holds loopbackConfig(true), else nullopt
+/// (the active configuration has no realtime thread of ours, or is the user's).
+std::optional<std::string> ordinaryReceiveVariant();
+
 /// \brief The active configuration in words, for reports: "loopback", "loopback, realtime
 /// receive thread", "user CYCLONEDDS_URI" or "Cyclone default (CYCLONEDDS_URI unset)".
 std::string describeDdsConfig();
