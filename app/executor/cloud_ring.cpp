@@ -20,21 +20,41 @@ bool CloudRing::push(std::shared_ptr<const CameraCloud> cloud) {
   const bool duplicate = newest && newest->frameId == cloud->frameId &&
                          nearlyIdentical(newest->cloud, cloud->cloud, params_.duplicateTolerance,
                                          params_.duplicateFraction);
-  const std::lock_guard<std::mutex> lock(mutex_);
-  latest_ = cloud;
-  if (duplicate && !entries_.empty() && entries_.back().cloud == newest) {
-    auto& stamps = entries_.back().stamps;
-    stamps.push_back(cloud->stampNs);
-    if (stamps.size() > params_.maxStampsPerEntry) stamps.erase(stamps.begin());
-    return false;
+  bool added = true;
+  {
+    const std::lock_guard<std::mutex> lock(mutex_);
+    latest_ = cloud;
+    if (duplicate && !entries_.empty() && entries_.back().cloud == newest) {
+      auto& stamps = entries_.back().stamps;
+      stamps.push_back(cloud->stampNs);
+      if (stamps.size() > params_.maxStampsPerEntry) stamps.erase(stamps.begin());
+      added = false;
+    } else {
+      entries_.push_back(Entry{cloud, {cloud->stampNs}});
+      while (entries_.size() > params_.capacity) entries_.pop_front();
+    }
   }
-  entries_.push_back(Entry{cloud, {cloud->stampNs}});
-  while (entries_.size() > params_.capacity) entries_.pop_front();
-  return true;
+  pushed_.notify_all();
+  return added;
 }
 
 std::shared_ptr<const CameraCloud> CloudRing::find(std::int64_t stamp_ns) const {
   const std::lock_guard<std::mutex> lock(mutex_);
+  return findLocked(stamp_ns);
+}
+
+std::shared_ptr<const CameraCloud> CloudRing::waitFor(std::int64_t stamp_ns,
+                                                      std::chrono::milliseconds timeout) const {
+  std::unique_lock<std::mutex> lock(mutex_);
+  std::shared_ptr<const CameraCloud> found;
+  pushed_.wait_for(lock, timeout, [&] {
+    found = findLocked(stamp_ns);
+    return found != nullptr || (latest_ != nullptr && latest_->stampNs > stamp_ns);
+  });
+  return found;
+}
+
+std::shared_ptr<const CameraCloud> CloudRing::findLocked(std::int64_t stamp_ns) const {
   for (auto it = entries_.rbegin(); it != entries_.rend(); ++it) {
     if (std::find(it->stamps.rbegin(), it->stamps.rend(), stamp_ns) != it->stamps.rend()) {
       return it->cloud;

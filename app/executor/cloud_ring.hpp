@@ -10,6 +10,8 @@
 /// A changed cloud starts a new entry; beyond `capacity` entries the oldest is evicted (with
 /// all its stamps).
 
+#include <chrono>
+#include <condition_variable>
 #include <cstddef>
 #include <cstdint>
 #include <deque>
@@ -34,7 +36,7 @@ struct CloudRingParams {
   double duplicateFraction = 0.995;      ///< share of pixels that must agree
 };
 
-/// \brief Thread-safe: push from a DDS listener, find from a worker.
+/// \brief Thread-safe: push from the cloud intake thread, find from a worker.
 class CloudRing {
  public:
   explicit CloudRing(CloudRingParams params = {});
@@ -46,6 +48,10 @@ class CloudRing {
 
   /// \brief The cloud recorded under `stamp_ns`, or null.
   std::shared_ptr<const CameraCloud> find(std::int64_t stamp_ns) const;
+  /// \brief find(stamp_ns), waiting up to `timeout` while the ring has no cloud that new yet: a
+  /// request about a snapshot can overtake its cloud (9.8 MB on its way, a small request
+  /// fast). Returns as soon as the cloud is there, or a newer one came without it (null).
+  std::shared_ptr<const CameraCloud> waitFor(std::int64_t stamp_ns, std::chrono::milliseconds timeout) const;
   /// \brief The newest cloud (its own stamp), or null when empty.
   std::shared_ptr<const CameraCloud> latest() const;
   /// \brief Oldest and newest stamp held, nullopt when empty.
@@ -60,8 +66,10 @@ class CloudRing {
   };
   CloudRingParams params_;
   mutable std::mutex mutex_;
+  mutable std::condition_variable pushed_;
   std::deque<Entry> entries_;  ///< oldest first
   std::shared_ptr<const CameraCloud> latest_;
+  std::shared_ptr<const CameraCloud> findLocked(std::int64_t stamp_ns) const;
 };
 
 }  // namespace pats::executor

@@ -38,6 +38,10 @@ constexpr std::uint8_t kResultRejected = pats_msgs_msg_dds__ExecutorStatus_Const
 constexpr std::uint8_t kResultCancelled = pats_msgs_msg_dds__ExecutorStatus_Constants_RESULT_CANCELLED_;
 constexpr std::uint8_t kResultStopped = pats_msgs_msg_dds__ExecutorStatus_Constants_RESULT_STOPPED_;
 constexpr auto kProgressTick = std::chrono::milliseconds(200);
+// How long a request about a snapshot newer than every cloud held waits for that cloud.
+constexpr auto kSnapshotCloudWait = std::chrono::milliseconds(500);
+// The cloud intake thread re-checks its stop flag this often.
+constexpr auto kCloudPoll = std::chrono::milliseconds(100);
 
 comms::Rejection rejection(std::uint8_t code, std::string reason) {
   return comms::Rejection{code, std::move(reason)};
@@ -115,6 +119,12 @@ struct Executor::Impl {
 
   std::atomic<bool> running{true};
   std::thread planning_thread, execution_thread, status_thread;
+  // Camera clouds are taken (deserialised) and converted on a thread of ours, not in a
+  // listener on Cyclone's receive thread: that one may run realtime (SCHED_FIFO), and a 9.8 MB
+  // cloud's copies and conversion held a core for up to 118 ms there, off-limits to every
+  // ordinary thread of the host (ftrace of the operator demo, 2 cores).
+  std::atomic<bool> cloud_intake_running{true};
+  std::thread cloud_thread;
 
   // Readers last: destroyed first, their callbacks use everything above.
   std::unique_ptr<comms::Reader<comms::msg::PointCloud2>> cloud_reader;
@@ -140,8 +150,7 @@ struct Executor::Impl {
     board.note("waiting for the camera and the arm");
     using comms::SampleMeta;
     cloud_reader = std::make_unique<comms::Reader<comms::msg::PointCloud2>>(
-        participant, topics.depthPoints(), comms::sensorQos(),
-        [this](const comms::msg::PointCloud2& m, const SampleMeta&) { onCloud(m); });
+        participant, topics.depthPoints(), comms::sensorQos());
     info_reader = std::make_unique<comms::Reader<comms::msg::CameraInfo>>(
         participant, topics.colorCameraInfo(), comms::latchedQos(),
         [](const comms::msg::CameraInfo&, const SampleMeta&) {});
@@ -169,12 +178,15 @@ struct Executor::Impl {
     command_reader = std::make_unique<comms::Reader<comms::msg::Command>>(
         participant, topics.command(), comms::commandQos(),
         [this](const comms::msg::Command& m, const SampleMeta&) { onCommand(m); });
+    cloud_thread = std::thread([this] { cloudIntakeLoop(); });
     planning_thread = std::thread([this] { planningLoop(); });
     execution_thread = std::thread([this] { executionLoop(); });
     status_thread = std::thread([this] { statusLoop(); });
   }
 
   ~Impl() {
+    cloud_intake_running.store(false);
+    cloud_thread.join();
     cloud_reader.reset();
     info_reader.reset();
     joint_reader.reset();
@@ -207,6 +219,13 @@ struct Executor::Impl {
   }
 
   // ---------------------------------------------------------------- inputs
+  void cloudIntakeLoop() {
+    comms::Message<comms::msg::PointCloud2> message;  // buffers reused from cloud to cloud
+    while (cloud_intake_running.load()) {
+      if (cloud_reader->takeInto(message, kCloudPoll)) onCloud(message.get());
+    }
+  }
+
   void onCloud(const comms::msg::PointCloud2& message) {
     try {
       ring.push(toCameraCloud(message));
@@ -421,6 +440,7 @@ struct Executor::Impl {
 
   // Cloud, camera pose, arm state and home for a snapshot, or why not.
   std::variant<Inputs, comms::Rejection> gather(std::int64_t snapshot_ns) {
+    (void)ring.waitFor(snapshot_ns, kSnapshotCloudWait);
     auto paired = pairWithCloud(snapshot_ns, ring);
     if (paired.rejection) return *paired.rejection;
     Inputs in;

@@ -1,5 +1,8 @@
 #include "cloud_ring.hpp"
 
+#include <chrono>
+#include <thread>
+
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -81,6 +84,43 @@ TEST(CloudRing, NaNCloudsAndNullAreHandled) {
   EXPECT_FALSE(ring.push(flatCloud(6, std::nanf(""))));  // all-NaN twice: the same (empty) view
   EXPECT_TRUE(ring.push(flatCloud(7, 1.0F)));             // depth appeared: a new scene
   EXPECT_TRUE(ring.push(flatCloud(8, 1.0F, 4, 4)));       // another size: never a duplicate
+}
+
+// A request can overtake its cloud: waitFor waits for it, and gives up as soon as a newer
+// cloud came without it (it was lost) or the time is up.
+TEST(CloudRing, WaitForWaitsForACloudOnItsWayAndNoLonger) {
+  using std::chrono::milliseconds;
+  CloudRing ring;
+  ring.push(flatCloud(100, 1.0F));
+  EXPECT_NE(ring.waitFor(100, milliseconds(0)), nullptr) << "already there";
+
+  std::thread later([&] {
+    std::this_thread::sleep_for(milliseconds(100));
+    ring.push(flatCloud(200, 1.5F));
+  });
+  const auto t0 = std::chrono::steady_clock::now();
+  const auto found = ring.waitFor(200, milliseconds(5000));
+  const auto waited = std::chrono::steady_clock::now() - t0;
+  later.join();
+  ASSERT_NE(found, nullptr);
+  EXPECT_EQ(found->stampNs, 200);
+  EXPECT_LT(waited, milliseconds(3000)) << "returned when the cloud came, not at the timeout";
+
+  // 250 never comes, 300 does: no point waiting on.
+  std::thread newer([&] {
+    std::this_thread::sleep_for(milliseconds(100));
+    ring.push(flatCloud(300, 2.0F));
+  });
+  const auto t1 = std::chrono::steady_clock::now();
+  EXPECT_EQ(ring.waitFor(250, milliseconds(5000)), nullptr);
+  EXPECT_LT(std::chrono::steady_clock::now() - t1, milliseconds(3000));
+  newer.join();
+
+  // An old stamp that is gone: no wait at all; a future one: the timeout.
+  EXPECT_EQ(ring.waitFor(50, milliseconds(5000)), nullptr);
+  const auto t2 = std::chrono::steady_clock::now();
+  EXPECT_EQ(ring.waitFor(400, milliseconds(150)), nullptr);
+  EXPECT_GE(std::chrono::steady_clock::now() - t2, milliseconds(140));
 }
 
 }  // namespace

@@ -202,6 +202,16 @@ TEST_F(ExecutorDaemon, TakesTheCameraPoseFromTfStaticAndAnswersBadInputWithReaso
     EXPECT_LT((got - expected).norm(), 1e-4) << "preview point " << row << "," << col;
   }
 
+  // The executor says "ready" once it has a cloud, the camera pose and the arm's joint states;
+  // a request before that is (rightly) refused for the missing joint states on a loaded host.
+  bool ready = false;
+  const auto ready_deadline = std::chrono::steady_clock::now() + 20s;
+  while (!ready && std::chrono::steady_clock::now() < ready_deadline) {
+    auto s = status_->take(200ms);
+    ready = s && comms::viewString((*s)->message_) == "ready";
+  }
+  ASSERT_TRUE(ready) << "the executor never said ready";
+
   cv::Mat mask(static_cast<int>(kH), static_cast<int>(kW), CV_8UC1, cv::Scalar(0));
   mask(cv::Rect(20, 15, 20, 15)).setTo(255);
 
