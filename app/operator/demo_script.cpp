@@ -173,14 +173,17 @@ void DemoScript::tick() {
     case Step::kWaitReady: {
       if (!truth_) truth_ = readTruth();
       if (step_ == Step::kFinished) return;  // a malformed truth file
-      const bool ready = truth_ && c.liveFrame() && c.previewCloud() && app_.link().executorAlive();
+      const bool ready = truth_ && c.liveFrame() && c.previewCloud() && app_.link().executorAlive() &&
+                         app_.link().requestsMatched();
       if (!ready) {
         if (timedOut(options_.readyTimeoutS))
           fail(QString("not ready after %1 s (camera %2, cloud %3, executor %4, truth %5)")
                    .arg(options_.readyTimeoutS)
                    .arg(c.liveFrame() ? "yes" : "no")
                    .arg(c.previewCloud() ? "yes" : "no")
-                   .arg(app_.link().executorAlive() ? "alive" : "silent")
+                   .arg(!app_.link().executorAlive()     ? "silent"
+                        : app_.link().requestsMatched() ? "alive"
+                                                        : "alive, its request readers not matched yet")
                    .arg(truth_ ? "read" : "missing"));
         return;
       }

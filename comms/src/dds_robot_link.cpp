@@ -143,6 +143,11 @@ bool DdsRobotLink::executorAlive() const {
   return statusReader_.livelinessStatus().alive_count > 0;
 }
 
+bool DdsRobotLink::requestsMatched() const {
+  return graspWriter_.matchedReaders() > 0 && placeWriter_.matchedReaders() > 0 &&
+         commandWriter_.matchedReaders() > 0;
+}
+
 std::optional<double> DdsRobotLink::lastRoundTripMs() const {
   std::lock_guard lock(mutex_);
   return roundTripMs_;

@@ -352,9 +352,13 @@ TEST_F(ScriptedExecutorTest, PickAndPlaceAcrossProcesses) {
       {PATS_COMMS_TEST_PEER, "scripted-executor", std::to_string(kDomain)});
   ASSERT_TRUE(executor.waitForLine("ready", kDeadline));
   const auto matchDeadline = std::chrono::steady_clock::now() + kDeadline;
-  while (!link.executorAlive() && std::chrono::steady_clock::now() < matchDeadline)
+  // Both directions: the status seen, and the requests' writers matched to the executor's
+  // readers (a request sent before that is lost; the two complete independently).
+  while (!(link.executorAlive() && link.requestsMatched()) &&
+         std::chrono::steady_clock::now() < matchDeadline)
     std::this_thread::sleep_for(10ms);
   ASSERT_TRUE(link.executorAlive());
+  ASSERT_TRUE(link.requestsMatched());
 
   session::SystemClock clock;
   session::WorkflowOptions options;
@@ -429,9 +433,13 @@ TEST_F(ScriptedExecutorTest, ExpiredRequestIsRejectedAndCancelEndsAProposedReque
       {PATS_COMMS_TEST_PEER, "scripted-executor", std::to_string(kDomain)});
   ASSERT_TRUE(executor.waitForLine("ready", kDeadline));
   const auto matchDeadline = std::chrono::steady_clock::now() + kDeadline;
-  while (!link.executorAlive() && std::chrono::steady_clock::now() < matchDeadline)
+  // Both directions: the status seen, and the requests' writers matched to the executor's
+  // readers (a request sent before that is lost; the two complete independently).
+  while (!(link.executorAlive() && link.requestsMatched()) &&
+         std::chrono::steady_clock::now() < matchDeadline)
     std::this_thread::sleep_for(10ms);
   ASSERT_TRUE(link.executorAlive());
+  ASSERT_TRUE(link.requestsMatched());
 
   // Expired a second before it was sent: the executor answers with a rejection and ends it.
   session::GraspRequest late = graspRequest(31);

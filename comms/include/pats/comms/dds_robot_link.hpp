@@ -106,6 +106,10 @@ class DdsRobotLink final : public session::RobotLink {
 
   /// The executor's status writer is alive (liveliness of /pats/status within its lease).
   bool executorAlive() const;
+  /// The request and command writers have matched a reader each (the executor's): a request
+  /// sent before that would not reach it. Discovery of the two directions completes
+  /// independently, so executorAlive() can be true first.
+  bool requestsMatched() const;
   /// Time from sending a request to the arrival of its first Plan, ms, for the last request
   /// answered (nullopt before the first answer). Steady clock, includes the planning time.
   std::optional<double> lastRoundTripMs() const;
