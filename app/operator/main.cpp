@@ -68,6 +68,11 @@ void printFigures(pats::operator_app::OperatorApp& app) {
               st.longCount(), StallMonitor::kReportMs);
   std::printf("figure: GUI-thread CPU time per gap: p50 %.1f ms, p99 %.1f ms, max %.1f ms\n",
               percentile(st.gapsCpuMs(), 50), percentile(st.gapsCpuMs(), 99), st.maxBusyMs());
+  if (!st.gapsWaitMs().empty())
+    std::printf("figure: GUI thread runnable but waiting for a core, per gap: p50 %.2f ms, p99 %.1f ms, "
+                "max %.1f ms\n",
+                percentile(st.gapsWaitMs(), 50), percentile(st.gapsWaitMs(), 99),
+                percentile(st.gapsWaitMs(), 100));
   const auto& paint = app.window().sceneView().paintStats();
   std::printf("figure: scene view paints: %ld, mean %.1f ms, max %.1f ms wall, max %.1f ms CPU "
               "(GUI thread); selection drawn from its cached layer %ld times, painted directly "
@@ -111,8 +116,15 @@ void printFigures(pats::operator_app::OperatorApp& app) {
             [](const auto& a, const auto& b) { return a.wallMs > b.wallMs; });
   for (std::size_t i = 0; i < stalls.size() && i < 10; ++i) {
     const auto& s = stalls[i];
-    std::printf("  stall %.1f ms (%.1f ms CPU) at %.1f s: %s %.1f ms (%.1f ms CPU)", s.wallMs,
-                s.busyMs, s.atMs / 1000.0, s.top.text().c_str(), s.topWallMs, s.topCpuMs);
+    std::printf("  stall %.1f ms (%.1f ms CPU", s.wallMs, s.busyMs);
+    if (s.waitMs >= 0) {
+      // The rest of the gap (stall + the timer's period) beyond the period itself: asleep
+      // (a lock, the X server, the event loop's wait).
+      const double asleep = std::max(0.0, s.wallMs - s.busyMs - s.waitMs);
+      std::printf(", %.1f ms waiting for a core, %.1f ms asleep", s.waitMs, asleep);
+    }
+    std::printf(") at %.1f s (monotonic %.3f s): %s %.1f ms (%.1f ms CPU)", s.atMs / 1000.0,
+                s.monotonicS, s.top.text().c_str(), s.topWallMs, s.topCpuMs);
     if (s.innerWallMs > 0)
       std::printf("; inside: %s %.1f ms", s.inner.text().c_str(), s.innerWallMs);
     std::printf("\n");

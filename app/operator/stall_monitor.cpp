@@ -7,6 +7,10 @@
 #include <atomic>
 #include <cmath>
 #include <ctime>
+#include <cstdlib>
+
+#include <fcntl.h>
+#include <unistd.h>
 
 namespace pats::operator_app {
 
@@ -18,6 +22,22 @@ std::int64_t threadCpuNs() {
   timespec ts{};
   clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
   return static_cast<std::int64_t>(ts.tv_sec) * 1'000'000'000 + ts.tv_nsec;
+}
+
+/// The thread's total time runnable but waiting for a core, ns (field 2 of its schedstat:
+/// run_delay); -1 when unreadable. pread at 0 makes the kernel regenerate the line.
+std::int64_t runQueueWaitNs(int fd) {
+  if (fd < 0) return -1;
+  char buf[96];
+  const ssize_t n = ::pread(fd, buf, sizeof buf - 1, 0);
+  if (n <= 0) return -1;
+  buf[n] = '\0';
+  char* end = nullptr;
+  std::strtoll(buf, &end, 10);  // field 1: time on a CPU
+  if (end == buf) return -1;
+  char* end2 = nullptr;
+  const long long wait = std::strtoll(end, &end2, 10);
+  return end2 == end ? -1 : wait;
 }
 
 }  // namespace
@@ -36,6 +56,11 @@ StallMonitor::StallMonitor(QObject* parent) : QObject(parent) {
   timer_.setTimerType(Qt::PreciseTimer);
   timer_.setInterval(kTickMs);
   connect(&timer_, &QTimer::timeout, this, &StallMonitor::onTick);
+  schedstatFd_ = ::open("/proc/thread-self/schedstat", O_RDONLY | O_CLOEXEC);
+  if (runQueueWaitNs(schedstatFd_) < 0 && schedstatFd_ >= 0) {
+    ::close(schedstatFd_);
+    schedstatFd_ = -1;
+  }
   clock_.start();
   timer_.start();
   g_active = this;
@@ -44,6 +69,7 @@ StallMonitor::StallMonitor(QObject* parent) : QObject(parent) {
 StallMonitor::~StallMonitor() {
   StallMonitor* self = this;
   g_active.compare_exchange_strong(self, nullptr);
+  if (schedstatFd_ >= 0) ::close(schedstatFd_);
 }
 
 void StallMonitor::reset() {
@@ -54,12 +80,14 @@ void StallMonitor::reset() {
   long_.clear();
   gaps_.clear();
   gapsCpu_.clear();
+  gapsWait_.clear();
   resetNs_ = clock_.nsecsElapsed();
 }
 
 void StallMonitor::skipCurrentGap() {
   lastNs_ = -1;
   lastCpuNs_ = -1;
+  lastWaitNs_ = -1;
 }
 
 void StallMonitor::startGap() {
@@ -77,21 +105,28 @@ void StallMonitor::startGap() {
 void StallMonitor::onTick() {
   const qint64 now = clock_.nsecsElapsed();
   const std::int64_t cpu = threadCpuNs();
+  const std::int64_t wait = runQueueWaitNs(schedstatFd_);
   if (lastNs_ >= 0 && lastCpuNs_ >= 0) {
     const double gapMs = static_cast<double>(now - lastNs_) * 1e-6;
     const double stall = std::max(0.0, gapMs - kTickMs);
     const double busy = static_cast<double>(cpu - lastCpuNs_) * 1e-6;
+    const double waited = wait >= 0 && lastWaitNs_ >= 0 ? static_cast<double>(wait - lastWaitNs_) * 1e-6 : -1.0;
     maxStallMs_ = std::max(maxStallMs_, stall);
     maxBusyMs_ = std::max(maxBusyMs_, busy);
     gaps_.push_back(static_cast<float>(stall));
     gapsCpu_.push_back(static_cast<float>(busy));
+    if (waited >= 0) gapsWait_.push_back(static_cast<float>(waited));
     if (stall > kReportMs) {
       ++longCount_;
       if (long_.size() < kMaxReports) {
         Stall s = current_;
         s.atMs = static_cast<double>(now - resetNs_) * 1e-6;
+        timespec mono{};
+        clock_gettime(CLOCK_MONOTONIC, &mono);
+        s.monotonicS = static_cast<double>(mono.tv_sec) + static_cast<double>(mono.tv_nsec) * 1e-9;
         s.wallMs = stall;
         s.busyMs = busy;
+        s.waitMs = waited;
         long_.push_back(s);
       }
     }
@@ -100,6 +135,7 @@ void StallMonitor::onTick() {
   }
   lastNs_ = now;
   lastCpuNs_ = cpu;
+  lastWaitNs_ = wait;
   startGap();
 }
 

@@ -2,8 +2,10 @@
 /// \file
 /// \brief GUI event-loop stall measurement for pats-operator: a 5 ms precise timer whose gaps
 /// (minus the period) are how long the event loop did not get round to it, with the GUI thread's
-/// CPU time in each gap, every gap kept for percentiles, and — when the QApplication is a
-/// ProfilingApplication — which event dispatch was running in a long gap. GUI thread only.
+/// CPU time in each gap and its time runnable but waiting for a core (Linux schedstat), every
+/// gap kept for percentiles, and — when the QApplication is a ProfilingApplication — which event
+/// dispatch was running in a long gap. The rest of a gap's wall time the thread was blocked (a
+/// lock, the X server, the event loop's own wait). GUI thread only.
 
 #include <QApplication>
 #include <QElapsedTimer>
@@ -45,6 +47,10 @@ class StallMonitor : public QObject {
   /// paint inside the window's update request, say).
   struct Stall {
     double atMs = 0, wallMs = 0, busyMs = 0;
+    /// CLOCK_MONOTONIC at the gap's end, s (to find it in a kernel trace, trace_clock mono).
+    double monotonicS = 0;
+    /// ms runnable but not running (waiting for a core); negative when the kernel does not say.
+    double waitMs = -1;
     DispatchLabel top;
     double topWallMs = 0, topCpuMs = 0;
     DispatchLabel inner;
@@ -55,6 +61,8 @@ class StallMonitor : public QObject {
   /// Every gap's stall (wall ms beyond the period) and CPU ms since reset, in order.
   const std::vector<float>& gapsMs() const { return gaps_; }
   const std::vector<float>& gapsCpuMs() const { return gapsCpu_; }
+  /// Every gap's time waiting for a core, ms (empty when the kernel gives no schedstat).
+  const std::vector<float>& gapsWaitMs() const { return gapsWait_; }
   double maxStallMs() const { return maxStallMs_; }
   /// The largest GUI-thread CPU time in any one gap.
   double maxBusyMs() const { return maxBusyMs_; }
@@ -74,12 +82,14 @@ class StallMonitor : public QObject {
   QElapsedTimer clock_;
   qint64 lastNs_ = -1;
   std::int64_t lastCpuNs_ = -1;
+  std::int64_t lastWaitNs_ = -1;
+  int schedstatFd_ = -1;  ///< /proc/thread-self/schedstat of the GUI thread, or -1
   qint64 resetNs_ = 0;
   double maxStallMs_ = 0, maxBusyMs_ = 0, totalMs_ = 0;
   long ticks_ = 0;
   std::size_t longCount_ = 0;
   std::vector<Stall> long_;
-  std::vector<float> gaps_, gapsCpu_;
+  std::vector<float> gaps_, gapsCpu_, gapsWait_;
   /// Dispatches of the gap in progress.
   struct Frame {
     DispatchLabel label;

@@ -1,14 +1,20 @@
 // pats-operator's stall monitor under a real event loop (ProfilingApplication as in the app): a
 // dispatch that keeps the GUI thread busy is found as a long gap with its CPU time and its
 // receiver / event type; a gap the caller skips is not counted; events dispatched on another
-// thread at the same time are not mistaken for the GUI thread's.
+// thread at the same time are not mistaken for the GUI thread's; a gap's time waiting for a core
+// and its blocked time are told apart.
 #include <gtest/gtest.h>
+
+#include <pthread.h>
+#include <sched.h>
 
 #include <QEventLoop>
 #include <QTimer>
 #include <QThread>
 #include <atomic>
+#include <chrono>
 #include <ctime>
+#include <thread>
 
 #include "stall_monitor.hpp"
 
@@ -110,6 +116,66 @@ TEST(StallMonitor, ASkippedGapIsNotAStall) {
   // Judged by CPU time, not wall time: on a loaded machine an unrelated gap can be long too
   // (waiting for a core), but none holds the blocker's 60 ms of CPU.
   for (const auto& s : monitor.longStalls()) EXPECT_LT(s.busyMs, 50.0) << s.top.text();
+}
+
+/// The longest recorded stall.
+StallMonitor::Stall longestStall(const StallMonitor& monitor) {
+  StallMonitor::Stall longest;
+  for (const auto& s : monitor.longStalls())
+    if (s.wallMs > longest.wallMs) longest = s;
+  return longest;
+}
+
+// A dispatch that sleeps: the gap is long, with little CPU and little waiting for a core.
+TEST(StallMonitor, ABlockedGapIsNeitherCpuNorWaitingForACore) {
+  StallMonitor monitor;
+  spin(50);
+  monitor.reset();
+  spin(30);
+  QTimer::singleShot(0, [] { std::this_thread::sleep_for(std::chrono::milliseconds(60)); });
+  spin(100);
+  if (monitor.gapsWaitMs().empty()) GTEST_SKIP() << "this kernel gives no schedstat";
+  EXPECT_EQ(monitor.gapsWaitMs().size(), monitor.gapsMs().size());
+  const StallMonitor::Stall s = longestStall(monitor);
+  ASSERT_GE(s.wallMs, 50.0);
+  EXPECT_LT(s.busyMs, 10.0);
+  EXPECT_GE(s.waitMs, 0.0);
+  EXPECT_LT(s.busyMs + s.waitMs, 0.5 * s.wallMs) << "most of the gap the thread slept";
+}
+
+// The GUI thread and a spinning thread share one core: in a 60 ms dispatch that runs by the
+// wall clock the GUI thread gets about half the core and waits for it the rest.
+TEST(StallMonitor, AGapSpentWaitingForACoreIsMeasured) {
+  cpu_set_t one;
+  CPU_ZERO(&one);
+  CPU_SET(sched_getcpu(), &one);
+  cpu_set_t before;
+  ASSERT_EQ(pthread_getaffinity_np(pthread_self(), sizeof before, &before), 0);
+  ASSERT_EQ(pthread_setaffinity_np(pthread_self(), sizeof one, &one), 0);
+  std::atomic<bool> stop{false};
+  std::thread rival([&] {
+    pthread_setaffinity_np(pthread_self(), sizeof one, &one);
+    volatile double x = 0;
+    while (!stop) x = x + 1;
+  });
+  StallMonitor monitor;
+  spin(50);
+  monitor.reset();
+  spin(30);
+  QTimer::singleShot(0, [] {
+    const auto until = std::chrono::steady_clock::now() + std::chrono::milliseconds(60);
+    volatile double x = 0;
+    while (std::chrono::steady_clock::now() < until) x = x + 1;
+  });
+  spin(100);
+  stop = true;
+  rival.join();
+  pthread_setaffinity_np(pthread_self(), sizeof before, &before);
+  if (monitor.gapsWaitMs().empty()) GTEST_SKIP() << "this kernel gives no schedstat";
+  const StallMonitor::Stall s = longestStall(monitor);
+  ASSERT_GE(s.wallMs, 50.0);
+  EXPECT_GE(s.waitMs, 15.0) << "the rival had the core for part of the gap (CPU " << s.busyMs << " ms)";
+  EXPECT_LE(s.busyMs + s.waitMs, s.wallMs + StallMonitor::kTickMs + 2.0);
 }
 
 TEST(StallMonitor, Percentiles) {
