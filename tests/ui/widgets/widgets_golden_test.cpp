@@ -5,8 +5,13 @@
 // behind the picture, so a golden cannot pass on a wrong workflow.
 #include <gtest/gtest.h>
 
+#include <QLabel>
+#include <algorithm>
+#include "pats/ui/status_strip.hpp"
+
 #include <QAbstractButton>
 #include <QApplication>
+#include <QLabel>
 #include <QWindow>
 #include <QTest>
 #include <QToolButton>
@@ -14,6 +19,7 @@
 #include <opencv2/imgproc.hpp>
 
 #include "harness.hpp"
+#include "pats/ui/status_strip.hpp"
 #include "pats/ui/control_panel.hpp"
 #include "pats/ui/help_overlay.hpp"
 #include "pats/ui/operator_actions.hpp"
@@ -202,6 +208,43 @@ TEST_F(WidgetsGolden, LinkLost) {
   h_->window.update();
   EXPECT_TRUE(h_->window.statusStrip().executorText().contains("reconnecting"));
   EXPECT_TRUE(matchesGolden(h_->grab(), "operator_link_lost"));
+}
+
+// The status strip refreshes four times a second with changing rates and ages, and the
+// executor's message can be long: the window keeps its size (a window that grew by 6 px at
+// "done" made Qt make a new 1280×800 backing store: a 20–28 ms stall in the demo), and a chip
+// whose text stays within its reserved width keeps its place.
+TEST_F(WidgetsGolden, TheStatusStripNeverWidensTheWindowAndKeepsItsChipsInPlace) {
+  const QSize size(MainWindow::kDefaultWidth, MainWindow::kDefaultHeight);
+  ASSERT_EQ(h_->window.size(), size);
+  StatusStrip& strip = h_->window.statusStrip();
+  const auto chipXs = [&] {
+    std::vector<int> xs;
+    for (QLabel* label : strip.findChildren<QLabel*>())
+      if (label->isVisible() && label->text().contains(" Hz · ")) xs.push_back(label->geometry().right());
+    std::sort(xs.begin(), xs.end());
+    return xs;
+  };
+  test::settle(30);
+  const std::vector<int> before = chipXs();
+  ASSERT_EQ(before.size(), 4U);
+  LinkHealth h = Harness::healthy();
+  for (auto& t : h.topics) t.ageSeconds = 0.734;  // "… 734 ms"
+  h.roundTripMs = 2345.0;
+  h_->controller.setLinkHealth(h);
+  test::settle(30);
+  EXPECT_EQ(chipXs(), before) << "a three-digit age fits the reserved width";
+  // Far more than fits: every topic slow and stale for minutes, a crashed child's long report.
+  for (auto& t : h.topics) {
+    t.rateHz = 99.9;
+    t.ageSeconds = 1234;
+    t.stale = true;
+  }
+  h.children = {{"pats-executor", std::string(300, 'x')}};
+  h_->controller.setLinkHealth(h);
+  test::settle(50);
+  EXPECT_EQ(h_->window.size(), size);
+  EXPECT_LE(h_->window.minimumSizeHint().width(), size.width());
 }
 
 // A new selection's overlay is built and painted into a layer off the GUI thread: right after

@@ -11,6 +11,8 @@ namespace pats::ui {
 
 namespace {
 
+constexpr int kProblemMaxWidth = 320;  ///< px, the crashed-child chip (its text elided)
+
 QString chipStyle(const char* bg, const char* fg, const char* border) {
   return QString("QLabel { background: %1; color: %2; border: 1px solid %3; border-radius: 8px; "
                  "padding: 4px 7px; font-size: 12px; }")
@@ -33,12 +35,33 @@ void applyText(QLabel* label, const QString& text) {
   if (label->text() != text) label->setText(text);
 }
 
+/// Gives a chip at least the width `typical` needs in its style: a chip whose text changes four
+/// times a second ("… 12 ms" → "… 134 ms") keeps its place while its text is no wider, so the
+/// strip is not laid out again on every refresh.
+void reserveWidthFor(QLabel* chip, const QString& typical) {
+  const QString text = chip->text();
+  chip->setText(typical);
+  chip->ensurePolished();
+  const int width = chip->sizeHint().width();
+  chip->setText(text);
+  if (chip->minimumWidth() != width) chip->setMinimumWidth(width);
+}
+
+/// A topic chip's text at its usual widest: a three-character rate ("100", "5.0") and a
+/// three-digit age.
+QString typicalTopicText(const std::string& name) {
+  return QString::fromStdString(name) + " 100 Hz · 999 ms";
+}
+
 }  // namespace
 
 StatusStrip::StatusStrip(OperatorController& controller, QWidget* parent)
     : QFrame(parent), controller_(controller) {
   setObjectName("panel");
   setFixedHeight(52);
+  // The strip never widens the window: when its chips do not fit, the message gives way first,
+  // then the strip is cut at its right end.
+  setSizePolicy(QSizePolicy::Ignored, QSizePolicy::Fixed);
   auto* row = new QHBoxLayout(this);
   row->setContentsMargins(10, 6, 10, 6);
   row->setSpacing(6);
@@ -55,6 +78,7 @@ StatusStrip::StatusStrip(OperatorController& controller, QWidget* parent)
   simBadge_->setToolTip("The embedded simulator (pats-sim), not a real robot");
   problem_ = new QLabel;
   problem_->setStyleSheet(chipStyle("#4A1C1C", "#FFB4B4", "#E5484D"));
+  problem_->setMaximumWidth(kProblemMaxWidth);
   restart_ = new QToolButton;
   restart_->setObjectName("restartButton");
   restart_->setText("Restart");
@@ -110,6 +134,11 @@ void StatusStrip::refresh() {
   for (std::size_t i = 0; i < h.topics.size(); ++i) {
     const auto& t = h.topics[i];
     QLabel* chip = chips_[i];
+    if (chip->property("widthFor").toString() != QString::fromStdString(t.name)) {
+      applySheet(chip, chipStyle("#232F3E", "#C9D4E0", "#33414F"));  // the padding it is measured in
+      reserveWidthFor(chip, typicalTopicText(t.name));
+      chip->setProperty("widthFor", QString::fromStdString(t.name));
+    }
     applyText(chip, QString("%1 %2 Hz · %3")
                       .arg(QString::fromStdString(t.name))
                       .arg(t.rateHz, 0, 'f', t.rateHz < 10 ? 1 : 0)
@@ -122,10 +151,15 @@ void StatusStrip::refresh() {
                                     : QString("request→plan –"));
   roundTrip_->setToolTip("Time from sending the last request to the robot's answer (includes planning)");
   applySheet(roundTrip_, chipStyle("#232F3E", "#C9D4E0", "#33414F"));
+  if (roundTrip_->minimumWidth() == 0) reserveWidthFor(roundTrip_, "request→plan 9999 ms");
   simBadge_->setVisible(h.simulatedRobot);
   if (!h.children.empty()) {
     const auto& c = h.children.front();
-    applyText(problem_, QString::fromStdString(c.name + " " + c.message));
+    const QString full = QString::fromStdString(c.name + " " + c.message);
+    // At most kProblemMaxWidth wide (elided; the whole text in the tooltip).
+    const int room = kProblemMaxWidth - 16;
+    applyText(problem_, problem_->fontMetrics().elidedText(full, Qt::ElideRight, room));
+    problem_->setToolTip(full);
     restartName_ = QString::fromStdString(c.name);
     problem_->show();
     restart_->show();
