@@ -128,6 +128,13 @@ void printFigures(pats::operator_app::OperatorApp& app) {
     if (s.innerWallMs > 0)
       std::printf("; inside: %s %.1f ms", s.inner.text().c_str(), s.innerWallMs);
     std::printf("\n");
+    auto parts = s.parts;
+    std::sort(parts.begin(), parts.end(), [](const auto& a, const auto& b) { return a.wallMs > b.wallMs; });
+    for (const auto& p : parts) {
+      if (p.count == 0 || p.wallMs < 0.5) continue;
+      std::printf("      %s: %d × %.1f ms wall, %.1f ms CPU\n", p.label.text().c_str(), p.count, p.wallMs,
+                  p.cpuMs);
+    }
   }
   std::fflush(stdout);
 }

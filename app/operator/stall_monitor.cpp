@@ -161,6 +161,9 @@ void StallMonitor::leave() {
   const Frame f = m->stack_.back();
   m->stack_.pop_back();
   const double wall = static_cast<double>(m->clock_.nsecsElapsed() - f.startNs) * 1e-6;
+  if (m->stack_.size() == 1) {
+    m->addPart(f.label, wall, static_cast<double>(threadCpuNs() - f.startCpuNs) * 1e-6);
+  }
   if (m->stack_.empty()) {
     if (wall > m->current_.topWallMs) {
       m->current_.top = f.label;
@@ -171,6 +174,28 @@ void StallMonitor::leave() {
     m->current_.inner = f.label;
     m->current_.innerWallMs = wall;
   }
+}
+
+void StallMonitor::addPart(const DispatchLabel& label, double wallMs, double cpuMs) {
+  auto& parts = current_.parts;
+  Stall::Part* slot = nullptr;
+  for (Stall::Part& p : parts) {
+    if (p.count > 0 && p.label.receiverClass == label.receiverClass &&
+        p.label.ownerClass == label.ownerClass && p.label.eventType == label.eventType) {
+      slot = &p;
+      break;
+    }
+  }
+  if (slot == nullptr) {
+    // A free slot, else the smallest one if this part is larger (static strings: no allocation).
+    slot = &*std::min_element(parts.begin(), parts.end(),
+                              [](const Stall::Part& a, const Stall::Part& b) { return a.wallMs < b.wallMs; });
+    if (slot->count > 0 && slot->wallMs >= wallMs) return;
+    *slot = Stall::Part{label, 0, 0, 0};
+  }
+  slot->wallMs += wallMs;
+  slot->cpuMs += cpuMs;
+  ++slot->count;
 }
 
 bool ProfilingApplication::notify(QObject* receiver, QEvent* event) {

@@ -11,6 +11,7 @@
 #include <QElapsedTimer>
 #include <QObject>
 #include <QTimer>
+#include <array>
 #include <cstdint>
 #include <string>
 #include <vector>
@@ -55,6 +56,15 @@ class StallMonitor : public QObject {
     double topWallMs = 0, topCpuMs = 0;
     DispatchLabel inner;
     double innerWallMs = 0;
+    /// The dispatches directly inside the top-level ones (e.g. each widget's Paint of a window
+    /// update), summed by receiver class and event type: the largest kParts of them.
+    struct Part {
+      DispatchLabel label;
+      double wallMs = 0, cpuMs = 0;
+      int count = 0;
+    };
+    static constexpr std::size_t kParts = 6;
+    std::array<Part, kParts> parts{};
   };
   /// Gaps longer than kReportMs (the first kMaxReports of them).
   const std::vector<Stall>& longStalls() const { return long_; }
@@ -96,6 +106,7 @@ class StallMonitor : public QObject {
     qint64 startNs = 0;
     std::int64_t startCpuNs = 0;
   };
+  void addPart(const DispatchLabel& label, double wallMs, double cpuMs);
   std::vector<Frame> stack_;
   Stall current_;
 };
