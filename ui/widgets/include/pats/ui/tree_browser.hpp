@@ -2,7 +2,9 @@
 /// \file
 /// \brief The tree browser: the ladder of scales of the active segment, from the finest segment
 /// under its tap up to the whole image, each row with a thumbnail, its area and its PaTS
-/// saliency; tapping a row jumps the active segment to that scale. GUI thread only.
+/// saliency; tapping a row jumps the active segment to that scale. The rows follow a change of
+/// the selection one event-loop pass later, after the window's repaint that shows the change
+/// (the two are split so that neither holds the GUI thread long). GUI thread only.
 
 #include <QScrollArea>
 #include <cstdint>
@@ -33,6 +35,7 @@ class TreeBrowser : public QScrollArea {
   QSize sizeHint() const override { return {300, 400}; }
 
  private:
+  void scheduleRebuild();
   void rebuild();
 
   OperatorController& controller_;
@@ -44,6 +47,7 @@ class TreeBrowser : public QScrollArea {
   const void* snapshot_ = nullptr;
   std::uint64_t selectionRevision_ = 0;
   bool shown_ = false;
+  bool rebuildPending_ = false;
 };
 
 }  // namespace pats::ui
