@@ -96,6 +96,22 @@ class WidgetsSelectionLayer : public ::testing::Test {
   QImage background_;
 };
 
+// The camera image as the scene view draws it: BGR bytes to 0xffRRGGBB, row by row (also from
+// a region of a larger image, whose rows are not contiguous).
+TEST(ToQImage, ConvertsBgrRowsIncludingARegionOfALargerImage) {
+  cv::Mat3b big(40, 50, cv::Vec3b(0, 0, 0));
+  for (int y = 0; y < big.rows; ++y)
+    for (int x = 0; x < big.cols; ++x) big(y, x) = cv::Vec3b(static_cast<uchar>(x), static_cast<uchar>(y), 200);
+  const cv::Mat roi = big(cv::Rect(7, 5, 21, 13));
+  const QImage out = detail::toQImage(roi);
+  ASSERT_EQ(out.size(), QSize(21, 13));
+  EXPECT_EQ(out.format(), QImage::Format_RGB32);
+  for (const auto& [x, y] : {std::pair{0, 0}, std::pair{20, 12}, std::pair{9, 4}})
+    EXPECT_EQ(out.pixel(x, y), qRgb(200, 5 + y, 7 + x)) << x << "," << y;
+  EXPECT_TRUE(detail::toQImage(cv::Mat()).isNull());
+  EXPECT_TRUE(detail::toQImage(cv::Mat1b(4, 4, uchar(0))).isNull()) << "not BGR";
+}
+
 TEST_F(WidgetsSelectionLayer, DrawnLayerEqualsTheDirectPaint) {
   const QTransform fit = QTransform::fromTranslate(10, 20.5).scale(1.3, 1.3);
   const QTransform zoomed = QTransform::fromTranslate(-310.25, -140.75).scale(3.1, 3.1);

@@ -4,6 +4,7 @@
 #include <QPen>
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <vector>
 
 #include <opencv2/imgproc.hpp>
@@ -37,9 +38,17 @@ std::vector<std::uint8_t> leafTable(const vision::PartitionTree& tree, vision::N
 
 QImage toQImage(const cv::Mat& bgr) {
   if (bgr.empty() || bgr.type() != CV_8UC3) return {};
-  const QImage view(bgr.data, bgr.cols, bgr.rows, static_cast<qsizetype>(bgr.step),
-                    QImage::Format_BGR888);
-  return view.convertToFormat(QImage::Format_RGB32);
+  // A plain loop on the calling thread (about 0.5 ms at 640×480): QImage::convertToFormat
+  // splits an image this large over Qt's global thread pool and waits for it, and a paint of
+  // the scene view then slept up to 11 ms while those threads waited for a core (demo, 2 cores).
+  QImage out(bgr.cols, bgr.rows, QImage::Format_RGB32);
+  if (out.isNull()) return {};
+  for (int y = 0; y < bgr.rows; ++y) {
+    const std::uint8_t* s = bgr.ptr<std::uint8_t>(y);
+    auto* d = reinterpret_cast<QRgb*>(out.scanLine(y));
+    for (int x = 0; x < bgr.cols; ++x, s += 3) d[x] = qRgb(s[2], s[1], s[0]);
+  }
+  return out;
 }
 
 cv::Mat1b nodeMask(const vision::PartitionTree& tree, vision::NodeId node, cv::Rect& box) {
