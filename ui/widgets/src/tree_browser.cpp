@@ -17,26 +17,33 @@ namespace pats::ui {
 namespace {
 constexpr int kRowHeight = 76;
 constexpr int kThumb = 64;
+constexpr int kPreparedRows = 24;  ///< rows made up front (a ladder is the tree's depth: ~10-20)
 }  // namespace
 
 /// One rung of the ladder: thumbnail, scale, area, saliency bar.
 class LadderRow : public QAbstractButton {
  public:
-  LadderRow(QImage thumb, QString title, QString detail, double saliency, bool active,
-            bool mostSalient, QWidget* parent)
-      : QAbstractButton(parent),
-        thumb_(std::move(thumb)),
-        title_(std::move(title)),
-        detail_(std::move(detail)),
-        saliency_(saliency),
-        active_(active),
-        mostSalient_(mostSalient) {
+  explicit LadderRow(QWidget* parent) : QAbstractButton(parent) {
     setFixedHeight(kRowHeight);
     setFocusPolicy(Qt::NoFocus);
     setCursor(Qt::PointingHandCursor);
+  }
+
+  /// What the row shows (rows are kept and refilled, so a new selection makes no widgets).
+  void set(vision::NodeId node, QImage thumb, QString title, QString detail, double saliency, bool active,
+           bool mostSalient) {
+    node_ = node;
+    thumb_ = std::move(thumb);
+    title_ = std::move(title);
+    detail_ = std::move(detail);
+    saliency_ = saliency;
+    active_ = active;
+    mostSalient_ = mostSalient;
     setToolTip(title_ + " — " + detail_ + (mostSalient_ ? " (the most salient scale)" : "") +
                ". Tap to jump to this scale.");
+    update();
   }
+  vision::NodeId node() const { return node_; }
 
  protected:
   void paintEvent(QPaintEvent*) override {
@@ -88,10 +95,11 @@ class LadderRow : public QAbstractButton {
   }
 
  private:
+  vision::NodeId node_ = vision::kNoNode;
   QImage thumb_;
   QString title_, detail_;
-  double saliency_;
-  bool active_, mostSalient_;
+  double saliency_ = 0;
+  bool active_ = false, mostSalient_ = false;
 };
 
 TreeBrowser::TreeBrowser(OperatorController& controller, QWidget* parent)
@@ -109,6 +117,12 @@ TreeBrowser::TreeBrowser(OperatorController& controller, QWidget* parent)
   empty_->setObjectName("hint");
   empty_->setWordWrap(true);
   rows_->addWidget(empty_);
+  // Rows made (and polished) now, not on the first tap; more are added when a ladder is longer.
+  for (int i = 0; i < kPreparedRows; ++i) {
+    LadderRow* row = makeRow();
+    row->hide();
+    rows_->insertWidget(i, row);
+  }
   rows_->addStretch(1);
   setWidget(content_);
   connect(&controller_, &OperatorController::changed, this, &TreeBrowser::scheduleRebuild);
@@ -128,7 +142,17 @@ void TreeBrowser::scheduleRebuild() {
 }
 
 QWidget* TreeBrowser::row(std::size_t i) const {
-  return i < rowWidgets_.size() ? rowWidgets_[i] : nullptr;
+  return i < ladder_.size() && i < rowWidgets_.size() ? rowWidgets_[i] : nullptr;
+}
+
+LadderRow* TreeBrowser::makeRow() {
+  auto* row = new LadderRow(content_);
+  row->ensurePolished();
+  connect(row, &QAbstractButton::clicked, this, [this, row] {
+    if (row->node() != vision::kNoNode) controller_.jumpToScale(row->node());
+  });
+  rowWidgets_.push_back(row);
+  return row;
 }
 
 void TreeBrowser::rebuild() {
@@ -143,14 +167,14 @@ void TreeBrowser::rebuild() {
 
   std::vector<vision::NodeId> ladder = show ? selection->scaleLadder() : std::vector<vision::NodeId>{};
   const vision::NodeId active = show ? selection->activeNode() : vision::kNoNode;
-  for (auto* w : rowWidgets_) {
-    w->hide();  // at once: deleteLater waits for the event loop
-    w->deleteLater();
-  }
-  rowWidgets_.clear();
   ladder_ = ladder;
   empty_->setVisible(ladder.empty());
+  for (std::size_t i = ladder.size(); i < rowWidgets_.size(); ++i) rowWidgets_[i]->hide();
   if (ladder.empty()) return;
+  while (rowWidgets_.size() < ladder.size()) {
+    LadderRow* row = makeRow();
+    rows_->insertWidget(static_cast<int>(rowWidgets_.size() - 1), row);
+  }
 
   const auto& snapshot = selection->snapshot();
   const auto& tree = snapshot.tree;
@@ -169,12 +193,10 @@ void TreeBrowser::rebuild() {
             .arg(100.0 * tree.area(n) / imageArea, 0, 'f', tree.area(n) / imageArea < 0.1 ? 1 : 0)
             .arg(static_cast<int>(std::lround(
                 100.0 * std::clamp(sal.hier[static_cast<std::size_t>(n)] / maxSal, 0.0, 1.0))));
-    auto* row = new LadderRow(detail::nodeThumbnail(snapshot, n, kThumb), title, detailText,
-                              std::clamp(sal.hier[static_cast<std::size_t>(n)] / maxSal, 0.0, 1.0),
-                              n == active, n == best, content_);
-    connect(row, &QAbstractButton::clicked, this, [this, n] { controller_.jumpToScale(n); });
-    rows_->insertWidget(static_cast<int>(i), row);
-    rowWidgets_.push_back(row);
+    LadderRow* row = rowWidgets_[i];
+    row->set(n, detail::nodeThumbnail(snapshot, n, kThumb), title, detailText,
+             std::clamp(sal.hier[static_cast<std::size_t>(n)] / maxSal, 0.0, 1.0), n == active, n == best);
+    row->show();
     if (n == active) activeWidget = row;
   }
   // Keep the active rung in view once the rows are laid out.

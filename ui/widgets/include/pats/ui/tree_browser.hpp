@@ -37,12 +37,14 @@ class TreeBrowser : public QScrollArea {
  private:
   void scheduleRebuild();
   void rebuild();
+  /// A new, polished, hidden row in rowWidgets_ (not yet in the layout).
+  LadderRow* makeRow();
 
   OperatorController& controller_;
   QWidget* content_ = nullptr;
   QVBoxLayout* rows_ = nullptr;
   QLabel* empty_ = nullptr;
-  std::vector<LadderRow*> rowWidgets_;
+  std::vector<LadderRow*> rowWidgets_;  ///< kept; the first ladder_.size() are shown
   std::vector<vision::NodeId> ladder_;
   const void* snapshot_ = nullptr;
   std::uint64_t selectionRevision_ = 0;
