@@ -280,6 +280,34 @@ TEST_F(WidgetsGolden, SelectionOverlayIsCachedAndBlitted) {
   EXPECT_TRUE(view.selectionOverlayCurrent());
 }
 
+// The camera image is scaled to the view once per frame and view on a background thread; paints
+// then draw that copy untransformed, and show the same pixels as drawing the image scaled; after
+// a zoom the view scales it directly until the copy for the new view arrives.
+TEST_F(WidgetsGolden, TheCameraImageIsDrawnFromACopyScaledOffTheGuiThread) {
+  SceneView& view = h_->window.sceneView();
+  test::settle(100);
+  const QImage fromCopy = view.grab().toImage();
+  view.resetPaintStats();
+  for (int i = 0; i < 3; ++i) view.repaint();
+  EXPECT_EQ(view.paintStats().imageBlits, 3);
+  view.zoomBy(1.5, QPointF(view.width() / 2.0, view.height() / 2.0));
+  view.resetPaintStats();
+  view.repaint();
+  EXPECT_EQ(view.paintStats().imageBlits, 0) << "no copy for the zoomed view yet";
+  for (int i = 0; i < 200 && view.paintStats().imageBlits == 0; ++i) {
+    test::settle(5);
+    view.repaint();
+  }
+  EXPECT_GE(view.paintStats().imageBlits, 1) << "the copy for the zoomed view arrived";
+  // Back to the fit view: the first paint scales the image itself, the later ones blit; both
+  // the same picture as the copy made before the zoom.
+  view.zoomBy(1.0 / 1.5, QPointF(view.width() / 2.0, view.height() / 2.0));
+  const QImage direct = view.grab().toImage();
+  const test::ImageDiff diff = test::diffImages(direct, fromCopy, 8);
+  EXPECT_LE(diff.differingFraction(), 0.002) << diff.differingPixels << " pixels differ, max channel "
+                                             << diff.maxChannelDelta;
+}
+
 // Hover (mouse) previews what a tap would select — dashed outline and a label — without changing
 // the selection; press-and-hold does the same for touch.
 TEST_F(WidgetsGolden, HoverPreview) {

@@ -21,6 +21,8 @@ using session::WorkflowState;
 
 namespace {
 
+const QColor kViewBackground(0x0B, 0x0F, 0x14);  ///< behind the image and outside it
+
 constexpr double kMaxZoom = 8.0;
 constexpr double kDragThresholdPx = 12.0;  ///< a press that moves further is a drag, not a tap
 constexpr int kHoldMs = 450;               ///< press-and-hold shows the preview
@@ -122,12 +124,43 @@ struct SceneView::OverlayJobs {
   QThreadPool pool;
   bool running = false;
   bool again = false;
+  // The camera image scaled to the view, on a thread of its own (a tap's overlay does not
+  // wait behind a frame).
+  QThreadPool framePool;
+  bool frameRunning = false;
+  bool frameAgain = false;
   int nice = common::currentThreadNice() + OperatorController::kWorkerThreadNice;
   OverlayJobs() {
     pool.setMaxThreadCount(1);
     pool.setObjectName("pats-scene-overlay");
+    framePool.setMaxThreadCount(1);
+    framePool.setObjectName("pats-scene-frame");
   }
 };
+
+namespace {
+
+/// `source` drawn as the view draws it (transform `t`, smooth below 2× zoom, on the view's
+/// background colour), but only its visible part of a `target`-sized widget, into an image
+/// meant to be drawn untransformed at the returned offset.
+std::pair<QImage, QPoint> scaleForView(const QImage& source, const QTransform& t, QSize target,
+                                       qreal dpr, bool smooth, QColor background) {
+  const QRect visible =
+      t.mapRect(QRectF(source.rect())).toAlignedRect().intersected(QRect(QPoint(0, 0), target));
+  if (visible.isEmpty()) return {QImage(), QPoint()};
+  QImage out(visible.size() * dpr, QImage::Format_RGB32);
+  if (out.isNull()) return {QImage(), QPoint()};
+  out.setDevicePixelRatio(dpr);
+  out.fill(background);
+  QPainter q(&out);
+  q.setRenderHint(QPainter::SmoothPixmapTransform, smooth);
+  q.setTransform(t * QTransform::fromTranslate(-visible.x(), -visible.y()));
+  q.drawImage(QPointF(0, 0), source);
+  q.end();
+  return {std::move(out), visible.topLeft()};
+}
+
+}  // namespace
 
 struct SceneView::Preview {
   vision::NodeId leaf = vision::kNoNode;
@@ -166,6 +199,7 @@ SceneView::SceneView(OperatorController& controller, QWidget* parent)
 SceneView::~SceneView() {
   // A job in flight posts its result to this object; Qt drops posted events of a deleted one.
   jobs_->pool.waitForDone();
+  jobs_->framePool.waitForDone();
 }
 
 // --- geometry ---
@@ -445,15 +479,18 @@ void SceneView::paintEvent(QPaintEvent*) {
   refreshOverlay();
   refreshProjection();
   QPainter p(this);
-  p.fillRect(rect(), QColor(0x0B, 0x0F, 0x14));
+  p.fillRect(rect(), kViewBackground);
   p.setRenderHint(QPainter::Antialiasing);
   if (!shown_.isNull()) {
     const QTransform t = imageToWidget();
-    p.save();
-    p.setTransform(t);
-    p.setRenderHint(QPainter::SmoothPixmapTransform, zoom_ < 2.0);
-    p.drawImage(QPointF(0, 0), shown_);
-    p.restore();
+    if (!drawScaledImage(p, t)) {
+      // Until the scaled copy for this view arrives (a new frame, zoom or pan): drawn directly.
+      p.save();
+      p.setTransform(t);
+      p.setRenderHint(QPainter::SmoothPixmapTransform, zoom_ < 2.0);
+      p.drawImage(QPointF(0, 0), shown_);
+      p.restore();
+    }
     paintSelection(p, t);
     paintPreview(p, t);
     paintMarkers(p, t);
@@ -478,6 +515,47 @@ void SceneView::paintEvent(QPaintEvent*) {
   paintStats_.totalMs += ms;
   paintStats_.maxMs = std::max(paintStats_.maxMs, ms);
   paintStats_.maxCpuMs = std::max(paintStats_.maxCpuMs, threadCpuMs() - cpuStart);
+}
+
+bool SceneView::drawScaledImage(QPainter& p, const QTransform& t) {
+  const qreal dpr = devicePixelRatioF();
+  if (scaled_ && scaled_->source.constBits() == shown_.constBits() && scaled_->transform == t &&
+      scaled_->size == size() && scaled_->dpr == dpr) {
+    ++paintStats_.imageBlits;
+    if (!scaled_->image.isNull()) p.drawImage(QPointF(scaled_->offset), scaled_->image);
+    return true;
+  }
+  if (jobs_->frameRunning) {
+    jobs_->frameAgain = true;
+    return false;
+  }
+  jobs_->frameRunning = true;
+  jobs_->frameAgain = false;
+  const QImage source = shown_;  // shares the pixels; shown_ is replaced, never written
+  const QSize target = size();
+  const bool smooth = zoom_ < 2.0;
+  const QColor background = kViewBackground;
+  jobs_->framePool.start([this, source, t, target, dpr, smooth, background, nice = jobs_->nice] {
+    common::lowerCurrentThreadTo(nice);
+    auto [image, offset] = scaleForView(source, t, target, dpr, smooth, background);
+    QMetaObject::invokeMethod(
+        this,
+        [this, source, t, target, dpr, image = std::move(image), offset]() mutable {
+          auto s = std::make_unique<ScaledImage>();
+          s->source = source;
+          s->transform = t;
+          s->size = target;
+          s->dpr = dpr;
+          s->image = std::move(image);
+          s->offset = offset;
+          scaled_ = std::move(s);
+          jobs_->frameRunning = false;
+          if (jobs_->frameAgain || scaled_->source.constBits() == shown_.constBits()) update();
+          jobs_->frameAgain = false;
+        },
+        Qt::QueuedConnection);
+  });
+  return false;
 }
 
 void SceneView::paintSelection(QPainter& p, const QTransform& t) {

@@ -59,6 +59,8 @@ class SceneView : public QWidget {
     double totalMs = 0, maxMs = 0;  ///< wall time
     double maxCpuMs = 0;            ///< GUI-thread CPU time of the costliest paint
     long layerBlits = 0, directPaints = 0;
+    /// Paints that drew the camera image from its pre-scaled copy (the others scaled it).
+    long imageBlits = 0;
   };
   const PaintStats& paintStats() const { return paintStats_; }
   void resetPaintStats() { paintStats_ = {}; }
@@ -80,6 +82,9 @@ class SceneView : public QWidget {
   struct Preview;
   void refreshImage();
   void refreshOverlay();
+  /// Draws the camera image from its pre-scaled copy when that was made for this transform
+  /// and size (a plain blit); false when there is none yet (one is then asked for).
+  bool drawScaledImage(QPainter& p, const QTransform& t);
   void refreshProjection();
   void updatePreview(QPointF widgetPos);
   void clearPreview();
@@ -102,6 +107,18 @@ class SceneView : public QWidget {
   std::unique_ptr<Overlay> overlay_;
   struct OverlayJobs;
   std::unique_ptr<OverlayJobs> jobs_;
+  /// The shown image scaled to the view (made on the frame thread): drawn with no transform,
+  /// so no paint scales a 640×480 image (Qt 6.4 splits such a draw over its global thread pool
+  /// and the GUI thread sleeps until it is done).
+  struct ScaledImage {
+    QImage source;  ///< what it was made from (shares shown_'s pixels)
+    QTransform transform;
+    QSize size;
+    qreal dpr = 1;
+    QImage image;   ///< the visible part of the image in widget pixels
+    QPoint offset;  ///< its top left, widget coordinates
+  };
+  std::unique_ptr<ScaledImage> scaled_;
   const void* projectionCloud_ = nullptr;
   std::optional<ImageProjection> projection_;
   std::unique_ptr<Preview> preview_;
