@@ -131,10 +131,9 @@ TreeBrowser::TreeBrowser(OperatorController& controller, QWidget* parent)
 void TreeBrowser::scheduleRebuild() {
   if (rebuildPending_) return;
   rebuildPending_ = true;
-  // A 0 ms timer fires after the posted events of this pass, so the window's update request
-  // that shows the new selection is painted first; the new rows (their widgets polished and
-  // painted) follow in a pass of their own. Measured on the demo's first tap: one gap of
-  // 12-18 ms of GUI CPU before, all of it in one pass.
+  // One rebuild for the changes of this pass. A 0 ms single shot is a queued call in Qt 6, so
+  // it still runs in the same pass as the window's repaint (the demo's first tap: 10-13 ms of
+  // GUI CPU in one gap); a timer of 1 ms or more would let the event loop run in between.
   QTimer::singleShot(0, this, [this] {
     rebuildPending_ = false;
     rebuild();
