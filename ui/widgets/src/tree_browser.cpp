@@ -17,6 +17,7 @@ namespace pats::ui {
 namespace {
 constexpr int kRowHeight = 76;
 constexpr int kThumb = 64;
+constexpr int kRebuildDelayMs = 1;  ///< the rows follow a selection change after this
 constexpr int kPreparedRows = 24;  ///< rows made up front (a ladder is the tree's depth: ~10-20)
 }  // namespace
 
@@ -131,10 +132,10 @@ TreeBrowser::TreeBrowser(OperatorController& controller, QWidget* parent)
 void TreeBrowser::scheduleRebuild() {
   if (rebuildPending_) return;
   rebuildPending_ = true;
-  // One rebuild for the changes of this pass. A 0 ms single shot is a queued call in Qt 6, so
-  // it still runs in the same pass as the window's repaint (the demo's first tap: 10-13 ms of
-  // GUI CPU in one gap); a timer of 1 ms or more would let the event loop run in between.
-  QTimer::singleShot(0, this, [this] {
+  // One rebuild for the changes of this pass, on a real timer: a 0 ms single shot is a queued
+  // call in Qt 6 and ran in the same pass as the window's repaint (the demo's first tap: 10-13
+  // ms of GUI CPU in one gap); with 1 ms the event loop runs in between (input, timers).
+  QTimer::singleShot(kRebuildDelayMs, Qt::PreciseTimer, this, [this] {
     rebuildPending_ = false;
     rebuild();
   });

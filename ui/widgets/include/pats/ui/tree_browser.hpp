@@ -3,8 +3,8 @@
 /// \brief The tree browser: the ladder of scales of the active segment, from the finest segment
 /// under its tap up to the whole image, each row with a thumbnail, its area and its PaTS
 /// saliency; tapping a row jumps the active segment to that scale. The rows follow a change of
-/// the selection through a queued call (coalescing the changes of one pass), not inside the
-/// change. GUI thread only.
+/// the selection 1 ms later on a timer (the changes of one pass coalesced), after the window's
+/// repaint that shows it, so that the two do not hold the GUI thread in one go. GUI thread only.
 
 #include <QScrollArea>
 #include <cstdint>
