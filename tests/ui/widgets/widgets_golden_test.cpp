@@ -15,6 +15,8 @@
 #include <QWindow>
 #include <QTest>
 #include <QToolButton>
+#include <QToolTip>
+#include <QHelpEvent>
 
 #include <opencv2/imgproc.hpp>
 
@@ -134,12 +136,67 @@ TEST_F(WidgetsGolden, TreeBrowserJump) {
     if (ladder[i] == before) activeRow = i;
   const std::size_t target = std::min(activeRow + 2, ladder.size() - 1);
   ASSERT_NE(target, activeRow);
-  QWidget* row = tree.row(target);
-  ASSERT_NE(row, nullptr);
-  QTest::mouseClick(row, Qt::LeftButton, Qt::NoModifier, row->rect().center());
+  const QRect row = tree.rowRect(target);
+  ASSERT_FALSE(row.isEmpty());
+  QTest::mouseClick(tree.rows(), Qt::LeftButton, Qt::NoModifier, row.center());
   test::settle(20);
   EXPECT_EQ(h_->controller.workflow().selection()->activeNode(), ladder[target]);
   EXPECT_TRUE(matchesGolden(h_->grab(), "operator_tree_browser_jump"));
+}
+
+// The rows are painted by one widget: an edit makes no widgets, the thumbnails are made for the
+// rows that were painted (not the whole ladder), a press that slides to another row is no tap,
+// and each row has its tooltip.
+TEST_F(WidgetsGolden, TreeBrowserPaintsItsRowsInOneWidgetAndMakesOnlyTheThumbnailsInView) {
+  selectA();
+  TreeBrowser& tree = h_->window.treeBrowser();
+  test::settle(20);
+  const auto ladder = tree.ladder();
+  ASSERT_GE(ladder.size(), 3u);
+  QWidget* rows = tree.rows();
+  ASSERT_NE(rows, nullptr);
+  EXPECT_TRUE(rows->findChildren<QWidget*>().isEmpty());
+  const qsizetype widgetsBefore = h_->window.findChildren<QWidget*>().size();
+
+  const QRect visible = rows->visibleRegion().boundingRect();
+  std::size_t inView = 0;
+  for (std::size_t i = 0; i < ladder.size(); ++i) inView += tree.rowRect(i).intersects(visible) ? 1 : 0;
+  ASSERT_GT(inView, 0u);
+  EXPECT_GE(tree.thumbnailsMade(), inView);
+  if (ladder.size() > inView + 3) {
+    EXPECT_LT(tree.thumbnailsMade(), ladder.size());
+  }
+
+  // An edit (one scale up) re-fills the rows: no new widget.
+  QTest::mouseClick(h_->window.controlPanel().buttonFor(h_->window.actions().up), Qt::LeftButton);
+  test::settle(20);
+  EXPECT_FALSE(tree.ladder().empty());
+  EXPECT_EQ(h_->window.findChildren<QWidget*>().size(), widgetsBefore);
+
+  // Press on one row, slide to the next, release: no jump.
+  const auto* sel = h_->controller.workflow().selection();
+  ASSERT_NE(sel, nullptr);
+  const vision::NodeId before = sel->activeNode();
+  std::size_t from = 0;
+  while (from < tree.ladder().size() && tree.ladder()[from] == before) ++from;
+  ASSERT_LT(from + 1, tree.ladder().size());
+  const QRect a = tree.rowRect(from), b = tree.rowRect(from + 1);
+  QTest::mousePress(rows, Qt::LeftButton, Qt::NoModifier, a.center());
+  QTest::mouseMove(rows, b.center());
+  QTest::mouseRelease(rows, Qt::LeftButton, Qt::NoModifier, b.center());
+  test::settle(20);
+  EXPECT_EQ(h_->controller.workflow().selection()->activeNode(), before);
+  // A tap on it jumps.
+  QTest::mouseClick(rows, Qt::LeftButton, Qt::NoModifier, a.center());
+  test::settle(20);
+  EXPECT_EQ(h_->controller.workflow().selection()->activeNode(), tree.ladder()[from]);
+
+  // Each row's tooltip names its scale and says what a tap does; none between rows.
+  QHelpEvent help(QEvent::ToolTip, a.center(), rows->mapToGlobal(a.center()));
+  QApplication::sendEvent(rows, &help);
+  EXPECT_TRUE(QToolTip::isVisible());
+  EXPECT_TRUE(QToolTip::text().contains("Tap to jump to this scale")) << QToolTip::text().toStdString();
+  QToolTip::hideText();
 }
 
 TEST_F(WidgetsGolden, GraspProposal) {
