@@ -41,6 +41,29 @@ using pats::operator_app::DispatchLabel;
 /// Render times of the 3D view's frames during the pick-and-place.
 std::vector<float> cloudFrameMs;
 
+/// One gap of the stall monitor on stdout: its split into CPU / waiting for a core / asleep, the
+/// longest dispatch (and the longest nested one) and the parts summed inside it.
+void printStall(const char* title, const pats::operator_app::StallMonitor::Stall& s) {
+  std::printf("%s %.1f ms (%.1f ms CPU", title, s.wallMs, s.busyMs);
+  if (s.waitMs >= 0) {
+    // The rest of the gap (stall + the timer's period) beyond the period itself: asleep
+    // (a lock, the X server, the event loop's wait).
+    const double asleep = std::max(0.0, s.wallMs - s.busyMs - s.waitMs);
+    std::printf(", %.1f ms waiting for a core, %.1f ms asleep", s.waitMs, asleep);
+  }
+  std::printf(") at %.1f s (monotonic %.3f s): %s %.1f ms (%.1f ms CPU)", s.atMs / 1000.0,
+              s.monotonicS, s.top.text().c_str(), s.topWallMs, s.topCpuMs);
+  if (s.innerWallMs > 0) std::printf("; inside: %s %.1f ms", s.inner.text().c_str(), s.innerWallMs);
+  std::printf("\n");
+  auto parts = s.parts;
+  std::sort(parts.begin(), parts.end(), [](const auto& a, const auto& b) { return a.wallMs > b.wallMs; });
+  for (const auto& p : parts) {
+    if (p.count == 0 || p.wallMs < 0.5) continue;
+    std::printf("      %s: %d × %.1f ms wall, %.1f ms CPU\n", p.label.text().c_str(), p.count, p.wallMs,
+                p.cpuMs);
+  }
+}
+
 void printFigures(pats::operator_app::OperatorApp& app) {
   std::vector<double> segmented, edits;
   for (const auto& t : app.controller().tapLatencies())
@@ -114,28 +137,8 @@ void printFigures(pats::operator_app::OperatorApp& app) {
                 g.wallMs, g.maxMs);
   std::sort(stalls.begin(), stalls.end(),
             [](const auto& a, const auto& b) { return a.wallMs > b.wallMs; });
-  for (std::size_t i = 0; i < stalls.size() && i < 10; ++i) {
-    const auto& s = stalls[i];
-    std::printf("  stall %.1f ms (%.1f ms CPU", s.wallMs, s.busyMs);
-    if (s.waitMs >= 0) {
-      // The rest of the gap (stall + the timer's period) beyond the period itself: asleep
-      // (a lock, the X server, the event loop's wait).
-      const double asleep = std::max(0.0, s.wallMs - s.busyMs - s.waitMs);
-      std::printf(", %.1f ms waiting for a core, %.1f ms asleep", s.waitMs, asleep);
-    }
-    std::printf(") at %.1f s (monotonic %.3f s): %s %.1f ms (%.1f ms CPU)", s.atMs / 1000.0,
-                s.monotonicS, s.top.text().c_str(), s.topWallMs, s.topCpuMs);
-    if (s.innerWallMs > 0)
-      std::printf("; inside: %s %.1f ms", s.inner.text().c_str(), s.innerWallMs);
-    std::printf("\n");
-    auto parts = s.parts;
-    std::sort(parts.begin(), parts.end(), [](const auto& a, const auto& b) { return a.wallMs > b.wallMs; });
-    for (const auto& p : parts) {
-      if (p.count == 0 || p.wallMs < 0.5) continue;
-      std::printf("      %s: %d × %.1f ms wall, %.1f ms CPU\n", p.label.text().c_str(), p.count, p.wallMs,
-                  p.cpuMs);
-    }
-  }
+  for (std::size_t i = 0; i < stalls.size() && i < 10; ++i) printStall("  stall", stalls[i]);
+  if (st.longest().wallMs > 0) printStall("longest gap", st.longest());
   std::fflush(stdout);
 }
 

@@ -78,6 +78,7 @@ void StallMonitor::reset() {
   ticks_ = 0;
   longCount_ = 0;
   long_.clear();
+  longest_ = Stall{};
   gaps_.clear();
   gapsCpu_.clear();
   gapsWait_.clear();
@@ -116,19 +117,19 @@ void StallMonitor::onTick() {
     gaps_.push_back(static_cast<float>(stall));
     gapsCpu_.push_back(static_cast<float>(busy));
     if (waited >= 0) gapsWait_.push_back(static_cast<float>(waited));
-    if (stall > kReportMs) {
-      ++longCount_;
-      if (long_.size() < kMaxReports) {
-        Stall s = current_;
-        s.atMs = static_cast<double>(now - resetNs_) * 1e-6;
-        timespec mono{};
-        clock_gettime(CLOCK_MONOTONIC, &mono);
-        s.monotonicS = static_cast<double>(mono.tv_sec) + static_cast<double>(mono.tv_nsec) * 1e-9;
-        s.wallMs = stall;
-        s.busyMs = busy;
-        s.waitMs = waited;
-        long_.push_back(s);
-      }
+    const bool reported = stall > kReportMs && long_.size() < kMaxReports;
+    if (stall > kReportMs) ++longCount_;
+    if (reported || stall > longest_.wallMs) {
+      Stall s = current_;
+      s.atMs = static_cast<double>(now - resetNs_) * 1e-6;
+      timespec mono{};
+      clock_gettime(CLOCK_MONOTONIC, &mono);
+      s.monotonicS = static_cast<double>(mono.tv_sec) + static_cast<double>(mono.tv_nsec) * 1e-9;
+      s.wallMs = stall;
+      s.busyMs = busy;
+      s.waitMs = waited;
+      if (reported) long_.push_back(s);
+      if (stall > longest_.wallMs) longest_ = s;
     }
     totalMs_ += gapMs;
     ++ticks_;

@@ -68,6 +68,9 @@ class StallMonitor : public QObject {
   };
   /// Gaps longer than kReportMs (the first kMaxReports of them).
   const std::vector<Stall>& longStalls() const { return long_; }
+  /// The longest gap since reset, however short, with what ran in it (wallMs 0 before the
+  /// first tick).
+  const Stall& longest() const { return longest_; }
   /// Every gap's stall (wall ms beyond the period) and CPU ms since reset, in order.
   const std::vector<float>& gapsMs() const { return gaps_; }
   const std::vector<float>& gapsCpuMs() const { return gapsCpu_; }
@@ -99,6 +102,7 @@ class StallMonitor : public QObject {
   long ticks_ = 0;
   std::size_t longCount_ = 0;
   std::vector<Stall> long_;
+  Stall longest_;
   std::vector<float> gaps_, gapsCpu_, gapsWait_;
   /// Dispatches of the gap in progress.
   struct Frame {

@@ -103,6 +103,32 @@ TEST(StallMonitor, FindsTheDispatchThatBlockedTheLoop) {
   EXPECT_LE(longest->topCpuMs, longest->topWallMs + 1.0) << "CPU time of the GUI thread only";
 }
 
+// The longest gap is kept with what ran in it even when it is under the report level (the demo
+// prints it: which dispatch made the maximum).
+TEST(StallMonitor, KeepsTheLongestGapBelowTheReportLevelToo) {
+  StallMonitor monitor;
+  spin(50);
+  monitor.reset();
+  EXPECT_EQ(monitor.longest().wallMs, 0.0);
+  spin(30);
+  Blocker blocker(nullptr, 12);
+  QCoreApplication::postEvent(&blocker, new QEvent(QEvent::User));
+  spin(60);
+  const StallMonitor::Stall& longest = monitor.longest();
+  EXPECT_GE(monitor.maxStallMs(), 6.0);
+  EXPECT_FLOAT_EQ(static_cast<float>(longest.wallMs), static_cast<float>(monitor.maxStallMs()));
+  EXPECT_GT(longest.monotonicS, 0.0);
+  // Unless the host held the loop longer elsewhere, the longest gap is the blocker's.
+  if (longest.top.text() == "QObject / User") {
+    EXPECT_GE(longest.busyMs, 11.0);
+    EXPECT_GE(longest.topCpuMs, 11.0);
+  } else {
+    EXPECT_GE(longest.wallMs, 6.0) << longest.top.text();  // longer than the blocker's ≈ 7 ms
+  }
+  monitor.reset();
+  EXPECT_EQ(monitor.longest().wallMs, 0.0);
+}
+
 TEST(StallMonitor, ASkippedGapIsNotAStall) {
   StallMonitor monitor;
   spin(50);
