@@ -99,9 +99,12 @@ void printFigures(pats::operator_app::OperatorApp& app) {
   const auto& paint = app.window().sceneView().paintStats();
   std::printf("figure: scene view paints: %ld, mean %.1f ms, max %.1f ms wall, max %.1f ms CPU "
               "(GUI thread); selection drawn from its cached layer %ld times, painted directly "
-              "(view moved) %ld times\n",
+              "(view moved) %ld times; camera image blitted from its scaled copy %ld times (the "
+              "previous frame's while the new one was scaled: %ld), scaled in the paint %ld times "
+              "(max %.1f ms)\n",
               paint.paints, paint.paints > 0 ? paint.totalMs / static_cast<double>(paint.paints) : 0.0,
-              paint.maxMs, paint.maxCpuMs, paint.layerBlits, paint.directPaints);
+              paint.maxMs, paint.maxCpuMs, paint.layerBlits, paint.directPaints, paint.imageBlits,
+              paint.previousFrameBlits, paint.imageDirectDraws, paint.imageDirectMaxMs);
   if (!cloudFrameMs.empty())
     std::printf("figure: 3D view frames (render thread: VTK render + read-back): %zu, median "
                 "%.1f ms, p90 %.1f ms, max %.1f ms\n",

@@ -363,6 +363,30 @@ TEST_F(WidgetsGolden, TheCameraImageIsDrawnFromACopyScaledOffTheGuiThread) {
   const test::ImageDiff diff = test::diffImages(direct, fromCopy, 8);
   EXPECT_LE(diff.differingFraction(), 0.002) << diff.differingPixels << " pixels differ, max channel "
                                              << diff.maxChannelDelta;
+
+  // A new camera frame (same size, same view): the paint draws the previous frame's copy, not
+  // the new frame scaled on the GUI thread; the new frame's copy follows.
+  view.resetPaintStats();
+  for (int i = 0; i < 200 && view.paintStats().imageBlits == 0; ++i) {
+    test::settle(5);
+    view.repaint();
+  }
+  const QImage before = view.grab().toImage();
+  cv::Mat flipped;
+  cv::flip(scene_->labelled.image, flipped, 1);
+  h_->controller.setLiveFrame({h_->clock.now(), "camera", flipped});
+  view.resetPaintStats();
+  view.repaint();
+  EXPECT_EQ(view.paintStats().imageDirectDraws, 0);
+  EXPECT_EQ(view.paintStats().previousFrameBlits, 1);
+  EXPECT_LE(test::diffImages(view.grab().toImage(), before, 8).differingFraction(), 0.002);
+  for (int i = 0; i < 200 && view.paintStats().imageBlits == view.paintStats().previousFrameBlits; ++i) {
+    test::settle(5);
+    view.repaint();
+  }
+  EXPECT_GT(view.paintStats().imageBlits, view.paintStats().previousFrameBlits) << "the new frame's copy arrived";
+  EXPECT_EQ(view.paintStats().imageDirectDraws, 0);
+  EXPECT_GE(test::diffImages(view.grab().toImage(), before, 8).differingFraction(), 0.2) << "the new frame is shown";
 }
 
 // Hover (mouse) previews what a tap would select — dashed outline and a label — without changing

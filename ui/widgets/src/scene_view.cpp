@@ -484,12 +484,18 @@ void SceneView::paintEvent(QPaintEvent*) {
   if (!shown_.isNull()) {
     const QTransform t = imageToWidget();
     if (!drawScaledImage(p, t)) {
-      // Until the scaled copy for this view arrives (a new frame, zoom or pan): drawn directly.
+      // Until the scaled copy for this view arrives (the first frame, a zoom or pan): drawn
+      // directly.
+      QElapsedTimer direct;
+      direct.start();
       p.save();
       p.setTransform(t);
       p.setRenderHint(QPainter::SmoothPixmapTransform, zoom_ < 2.0);
       p.drawImage(QPointF(0, 0), shown_);
       p.restore();
+      ++paintStats_.imageDirectDraws;
+      paintStats_.imageDirectMaxMs =
+          std::max(paintStats_.imageDirectMaxMs, static_cast<double>(direct.nsecsElapsed()) * 1e-6);
     }
     paintSelection(p, t);
     paintPreview(p, t);
@@ -525,9 +531,19 @@ bool SceneView::drawScaledImage(QPainter& p, const QTransform& t) {
     if (!scaled_->image.isNull()) p.drawImage(QPointF(scaled_->offset), scaled_->image);
     return true;
   }
+  // A new frame of the same size in the same view: the previous frame's copy is drawn until
+  // the new one is scaled (a few ms later), rather than scaling it in this paint (≈ 10 per s).
+  const bool previousFits = scaled_ && scaled_->source.size() == shown_.size() && scaled_->transform == t &&
+                            scaled_->size == size() && scaled_->dpr == dpr && !scaled_->image.isNull();
+  const auto drawPrevious = [&] {
+    ++paintStats_.imageBlits;
+    ++paintStats_.previousFrameBlits;
+    p.drawImage(QPointF(scaled_->offset), scaled_->image);
+    return true;
+  };
   if (jobs_->frameRunning) {
     jobs_->frameAgain = true;
-    return false;
+    return previousFits ? drawPrevious() : false;
   }
   jobs_->frameRunning = true;
   jobs_->frameAgain = false;
@@ -555,7 +571,7 @@ bool SceneView::drawScaledImage(QPainter& p, const QTransform& t) {
         },
         Qt::QueuedConnection);
   });
-  return false;
+  return previousFits ? drawPrevious() : false;
 }
 
 void SceneView::paintSelection(QPainter& p, const QTransform& t) {

@@ -61,6 +61,13 @@ class SceneView : public QWidget {
     long layerBlits = 0, directPaints = 0;
     /// Paints that drew the camera image from its pre-scaled copy (the others scaled it).
     long imageBlits = 0;
+    /// Of those, the paints of a new frame that drew the previous frame's copy while the new
+    /// one was being scaled (same view, same image size).
+    long previousFrameBlits = 0;
+    /// Paints that scaled the camera image themselves (no copy for this view yet: the first
+    /// frame, a zoom or pan, a resize), and the longest of those draws, ms wall.
+    long imageDirectDraws = 0;
+    double imageDirectMaxMs = 0;
   };
   const PaintStats& paintStats() const { return paintStats_; }
   void resetPaintStats() { paintStats_ = {}; }
