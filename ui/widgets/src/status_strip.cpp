@@ -2,6 +2,7 @@
 
 #include <QHBoxLayout>
 #include <QLabel>
+#include <QPainter>
 #include <QToolButton>
 
 #include "pats/ui/operator_controller.hpp"
@@ -55,6 +56,23 @@ QString typicalTopicText(const std::string& name) {
 
 }  // namespace
 
+/// A one-line label that ends its text with "…" where it does not fit (a QLabel cuts it
+/// mid-word: "approachi").
+class ElidedLabel : public QLabel {
+ public:
+  using QLabel::QLabel;
+  QString shown() const {
+    return fontMetrics().elidedText(text(), Qt::ElideRight, contentsRect().width());
+  }
+
+ protected:
+  void paintEvent(QPaintEvent*) override {
+    QPainter p(this);
+    p.setPen(palette().color(foregroundRole()));
+    p.drawText(contentsRect(), Qt::AlignLeft | Qt::AlignVCenter, shown());
+  }
+};
+
 StatusStrip::StatusStrip(OperatorController& controller, QWidget* parent)
     : QFrame(parent), controller_(controller) {
   setObjectName("panel");
@@ -66,7 +84,7 @@ StatusStrip::StatusStrip(OperatorController& controller, QWidget* parent)
   row->setContentsMargins(10, 6, 10, 6);
   row->setSpacing(6);
   executor_ = new QLabel;
-  message_ = new QLabel;
+  message_ = new ElidedLabel;
   message_->setObjectName("hint");
   message_->setMinimumWidth(40);
   message_->setSizePolicy(QSizePolicy::Ignored, QSizePolicy::Preferred);
@@ -101,6 +119,8 @@ StatusStrip::StatusStrip(OperatorController& controller, QWidget* parent)
 }
 
 QString StatusStrip::executorText() const { return executor_->text(); }
+QString StatusStrip::messageShown() const { return message_->shown(); }
+QString StatusStrip::messageToolTip() const { return message_->toolTip(); }
 
 void StatusStrip::refresh() {
   const LinkHealth& h = controller_.linkHealth();
@@ -119,6 +139,7 @@ void StatusStrip::refresh() {
     applyText(executor_, text);
     applySheet(executor_, chipStyle("#1F3A2B", "#3FD07A", "#2E7D4F"));
     applyText(message_, status ? QString::fromStdString(status->message) : QString());
+    if (message_->toolTip() != message_->text()) message_->setToolTip(message_->text());
   }
   // Topic chips: one per topic, kept; text and style change in place.
   while (chips_.size() > h.topics.size()) {

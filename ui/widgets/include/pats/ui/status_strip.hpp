@@ -16,6 +16,7 @@ class QToolButton;
 namespace pats::ui {
 
 class OperatorController;
+class ElidedLabel;
 
 class StatusStrip : public QFrame {
   Q_OBJECT
@@ -25,6 +26,10 @@ class StatusStrip : public QFrame {
 
   /// The executor's part of the strip as shown (for tests).
   QString executorText() const;
+  /// The executor's message as drawn: ending in "…" where the strip has no room for all of it
+  /// (the whole message is then its tooltip).
+  QString messageShown() const;
+  QString messageToolTip() const;
 
  signals:
   /// The operator asked to restart the child process `name`.
@@ -35,7 +40,7 @@ class StatusStrip : public QFrame {
 
   OperatorController& controller_;
   QLabel* executor_ = nullptr;
-  QLabel* message_ = nullptr;
+  ElidedLabel* message_ = nullptr;
   QHBoxLayout* topics_ = nullptr;
   std::vector<QLabel*> chips_;
   QLabel* roundTrip_ = nullptr;
