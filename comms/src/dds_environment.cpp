@@ -5,6 +5,7 @@
 
 #include <charconv>
 #include <cstdlib>
+#include <fstream>
 #include <stdexcept>
 #include <string>
 
@@ -77,6 +78,25 @@ std::optional<std::string> ordinaryReceiveVariant() {
   const char* current = std::getenv(kUriVariable);
   if (current == nullptr || current != loopbackConfig(true)) return std::nullopt;
   return loopbackConfig(false);
+}
+
+std::optional<std::size_t> socketReceiveBufferLimit(const std::filesystem::path& file) {
+  std::ifstream in(file);
+  std::string text;
+  if (!(in >> text)) return std::nullopt;
+  std::size_t value = 0;
+  const auto [ptr, ec] = std::from_chars(text.data(), text.data() + text.size(), value);
+  if (ec != std::errc{} || ptr != text.data() + text.size()) return std::nullopt;
+  return value;
+}
+
+std::optional<std::string> receiveBufferWarning(std::optional<std::size_t> limit) {
+  if (!limit || *limit >= kLoopbackReceiveBufferBytes) return std::nullopt;
+  const auto mb = [](std::size_t bytes) { return std::to_string((bytes + (1u << 19)) >> 20) + " MB"; };
+  return "net.core.rmem_max is " + mb(*limit) + ", below the " + mb(kLoopbackReceiveBufferBytes) +
+         " socket buffer the loopback configuration asks for: 9.8 MB camera clouds may be lost "
+         "when this process is slow to read them (raise it as root: sysctl -w "
+         "net.core.rmem_max=67108864)";
 }
 
 std::string describeDdsConfig() {

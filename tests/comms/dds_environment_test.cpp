@@ -1,6 +1,11 @@
 #include <gtest/gtest.h>
 
+#include <unistd.h>
+
 #include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <optional>
 #include <stdexcept>
 #include <string>
 
@@ -74,6 +79,36 @@ TEST(DdsEnvironmentTest, CompiledInConfigIsTheResourceFile) {
   while ((n = std::fread(buf, 1, sizeof buf, f)) > 0) text.append(buf, n);
   std::fclose(f);
   EXPECT_EQ(std::string(loopbackConfigXml()), text);
+}
+
+// The configuration asks for the buffer kLoopbackReceiveBufferBytes says (they must not drift
+// apart); the host's cap is read from rmem_max, and below it the start-up warning names the fix.
+TEST(DdsEnvironmentTest, ReceiveBufferLimitAndTheWarningBelowWhatTheConfigAsksFor) {
+  EXPECT_NE(std::string(loopbackConfigXml()).find("<SocketReceiveBufferSize min=\"default\" max=\"" +
+                                                  std::to_string(kLoopbackReceiveBufferBytes >> 20) + "MB\""),
+            std::string::npos);
+  const std::filesystem::path dir = std::filesystem::temp_directory_path() / ("pats-rmem-" + std::to_string(getpid()));
+  std::filesystem::create_directories(dir);
+  const auto write = [&](const std::string& name, const std::string& text) {
+    std::ofstream(dir / name) << text;
+    return dir / name;
+  };
+  EXPECT_EQ(socketReceiveBufferLimit(write("stock", "4194304\n")), std::optional<std::size_t>(4194304));
+  EXPECT_EQ(socketReceiveBufferLimit(write("raised", "67108864")), std::optional<std::size_t>(67108864));
+  EXPECT_EQ(socketReceiveBufferLimit(write("garbage", "lots\n")), std::nullopt);
+  EXPECT_EQ(socketReceiveBufferLimit(write("empty", "")), std::nullopt);
+  EXPECT_EQ(socketReceiveBufferLimit(dir / "absent"), std::nullopt);
+  std::filesystem::remove_all(dir);
+  // This host's own value can be read.
+  EXPECT_TRUE(socketReceiveBufferLimit().has_value());
+
+  const auto warning = receiveBufferWarning(4194304);
+  ASSERT_TRUE(warning.has_value());
+  EXPECT_NE(warning->find("net.core.rmem_max is 4 MB, below the 32 MB"), std::string::npos) << *warning;
+  EXPECT_NE(warning->find("sysctl -w net.core.rmem_max=67108864"), std::string::npos) << *warning;
+  EXPECT_EQ(receiveBufferWarning(kLoopbackReceiveBufferBytes), std::nullopt);
+  EXPECT_EQ(receiveBufferWarning(67108864), std::nullopt);
+  EXPECT_EQ(receiveBufferWarning(std::nullopt), std::nullopt);
 }
 
 }  // namespace

@@ -4,6 +4,8 @@
 
 #include <dds/dds.h>
 
+#include <cstddef>
+#include <filesystem>
 #include <optional>
 #include <string>
 #include <string_view>
@@ -48,6 +50,21 @@ DdsConfigSource useLoopbackConfigUnlessUserSet();
 /// thread): loopbackConfig(false) when CYCLONEDDS_URI holds loopbackConfig(true), else nullopt
 /// (the active configuration has no realtime thread of ours, or is the user's).
 std::optional<std::string> ordinaryReceiveVariant();
+
+/// \brief The socket receive buffer the loopback configuration asks for, bytes
+/// (resources/dds/loopback.xml, SocketReceiveBufferSize max): a camera cloud is 9.8 MB.
+inline constexpr std::size_t kLoopbackReceiveBufferBytes = 32u << 20;
+
+/// \brief The most a socket receive buffer may be given, bytes: Linux's net.core.rmem_max
+/// (Cyclone sets SO_RCVBUF, which the kernel caps there, root or not), read from `file`;
+/// nullopt when it cannot be read or is not a number.
+std::optional<std::size_t> socketReceiveBufferLimit(
+    const std::filesystem::path& file = "/proc/sys/net/core/rmem_max");
+
+/// \brief One line saying that camera clouds may be lost on loopback, and the fix, when `limit`
+/// (socketReceiveBufferLimit()) is below kLoopbackReceiveBufferBytes; nullopt when it is not or
+/// is unknown. For the programs' start-up message when they use the loopback configuration.
+std::optional<std::string> receiveBufferWarning(std::optional<std::size_t> limit);
 
 /// \brief The active configuration in words, for reports: "loopback", "loopback, realtime
 /// receive thread", "user CYCLONEDDS_URI" or "Cyclone default (CYCLONEDDS_URI unset)".
