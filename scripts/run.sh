@@ -9,6 +9,7 @@ set -euo pipefail
 top=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
 "$top/scripts/install-deps.sh"
 "$top/scripts/build.sh"
+"$top/scripts/raise-socket-buffers.sh"
 build=${PATS_BUILD_DIR:-$top/build}
 out=${PATS_OUT:-$top/out}
 operator="$build/bin/pats-operator"

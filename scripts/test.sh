@@ -11,15 +11,7 @@ top=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
 "$top/scripts/install-deps.sh"
 "$top/scripts/build.sh"
 cd "${PATS_BUILD_DIR:-$top/build}"
-# A 9.8 MB camera cloud on loopback needs a socket buffer larger than the stock 4 MB
-# net.core.rmem_max (comms/README.md, "Large samples on loopback"): with it, the trial's
-# executor lost the clouds of its snapshots in 4 of 5 runs (UdpRcvbufErrors), with 64 MB in none
-# of 2. Raised where we may (root); nothing else depends on it.
-if [ "$(id -u)" = 0 ] && [ "$(sysctl -n net.core.rmem_max 2>/dev/null || echo 0)" -lt 67108864 ]; then
-  sysctl -w net.core.rmem_max=67108864 >/dev/null 2>&1 &&
-    echo "== net.core.rmem_max raised to 64 MB for the loopback camera clouds" ||
-    echo "== could not raise net.core.rmem_max (clouds may be lost on loopback)"
-fi
+"$top/scripts/raise-socket-buffers.sh"
 status=0
 echo "== tests (all but label physics)"
 ctest --output-on-failure --timeout 900 -j "${PATS_TEST_JOBS:-2}" -LE physics "$@" || status=$?
