@@ -27,6 +27,12 @@ dds_domainid_t checkRange(long long value, std::string_view text) {
   }
   return static_cast<dds_domainid_t>(value);
 }
+
+/// Whether CYCLONEDDS_URI holds loopbackConfig(realtime_receive) (ours, not the user's).
+bool uriIsLoopback(bool realtime_receive) {
+  const char* current = std::getenv(kUriVariable);
+  return current != nullptr && current == loopbackConfig(realtime_receive);
+}
 }  // namespace
 
 std::string loopbackConfig(bool realtime_receive) {
@@ -75,8 +81,7 @@ DdsConfigSource useLoopbackConfigUnlessUserSet() {
 }
 
 std::optional<std::string> ordinaryReceiveVariant() {
-  const char* current = std::getenv(kUriVariable);
-  if (current == nullptr || current != loopbackConfig(true)) return std::nullopt;
+  if (!uriIsLoopback(true)) return std::nullopt;
   return loopbackConfig(false);
 }
 
@@ -102,8 +107,8 @@ std::optional<std::string> receiveBufferWarning(std::optional<std::size_t> limit
 std::string describeDdsConfig() {
   const char* current = std::getenv(kUriVariable);
   if (current == nullptr || *current == '\0') return "Cyclone default (CYCLONEDDS_URI unset)";
-  if (current == loopbackConfig(false)) return "loopback";
-  if (current == loopbackConfig(true)) return "loopback, realtime receive thread";
+  if (uriIsLoopback(false)) return "loopback";
+  if (uriIsLoopback(true)) return "loopback, realtime receive thread";
   return "user CYCLONEDDS_URI";
 }
 

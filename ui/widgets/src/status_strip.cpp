@@ -20,6 +20,9 @@ QString chipStyle(const char* bg, const char* fg, const char* border) {
       .arg(bg, fg, border);
 }
 
+/// The chip of a topic or the round trip in its normal state (live data).
+QString normalChipStyle() { return chipStyle("#232F3E", "#C9D4E0", "#33414F"); }
+
 QString ageText(double s) {
   if (s < 0) return "never";
   if (s < 1) return QString("%1 ms").arg(static_cast<int>(s * 1000));
@@ -156,7 +159,7 @@ void StatusStrip::refresh() {
     const auto& t = h.topics[i];
     QLabel* chip = chips_[i];
     if (chip->property("widthFor").toString() != QString::fromStdString(t.name)) {
-      applySheet(chip, chipStyle("#232F3E", "#C9D4E0", "#33414F"));  // the padding it is measured in
+      applySheet(chip, normalChipStyle());  // the padding it is measured in
       reserveWidthFor(chip, typicalTopicText(t.name));
       chip->setProperty("widthFor", QString::fromStdString(t.name));
     }
@@ -165,13 +168,13 @@ void StatusStrip::refresh() {
                       .arg(t.rateHz, 0, 'f', t.rateHz < 10 ? 1 : 0)
                       .arg(ageText(t.ageSeconds)));
     applySheet(chip, t.stale ? chipStyle("#161C24", "#4E5A68", "#232C37")
-                           : chipStyle("#232F3E", "#C9D4E0", "#33414F"));
+                           : normalChipStyle());
     chip->setToolTip(t.stale ? "stale: no recent data on this topic" : "receiving");
   }
   applyText(roundTrip_, h.roundTripMs ? QString("request→plan %1 ms").arg(*h.roundTripMs, 0, 'f', 0)
                                     : QString("request→plan –"));
   roundTrip_->setToolTip("Time from sending the last request to the robot's answer (includes planning)");
-  applySheet(roundTrip_, chipStyle("#232F3E", "#C9D4E0", "#33414F"));
+  applySheet(roundTrip_, normalChipStyle());
   if (roundTrip_->minimumWidth() == 0) reserveWidthFor(roundTrip_, "request→plan 9999 ms");
   simBadge_->setVisible(h.simulatedRobot);
   if (!h.children.empty()) {
