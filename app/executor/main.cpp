@@ -108,13 +108,12 @@ int main(int argc, char** argv) {
         std::fprintf(stderr, "pats-executor: %s\n", line.c_str());
       };
     }
-    if (loopback && pats::comms::useLoopbackConfigUnlessUserSet() == pats::comms::DdsConfigSource::kLoopback) {
-      // The executor takes in the camera clouds: say so at once when the host caps the socket
-      // buffer below what they need, rather than rejecting grasps later for "no camera cloud".
-      if (const auto warning = pats::comms::receiveBufferWarning(pats::comms::socketReceiveBufferLimit())) {
-        std::fprintf(stderr, "pats-executor: warning: %s\n", warning->c_str());
-      }
-    }
+    const bool ownLoopbackConfig =
+        loopback && pats::comms::useLoopbackConfigUnlessUserSet() == pats::comms::DdsConfigSource::kLoopback;
+    // The executor takes in the camera clouds: say so at once when the host caps the socket
+    // buffer below what they need, rather than rejecting grasps later for "no camera cloud".
+    const auto warning = pats::comms::receiveBufferWarning(pats::comms::socketReceiveBufferLimit());
+    if (ownLoopbackConfig && warning) std::fprintf(stderr, "pats-executor: warning: %s\n", warning->c_str());
     const pats::comms::Participant participant(pats::comms::resolveDomainId(domain));
     const pats::comms::TopicCatalog topics(robot_namespace);
     std::signal(SIGINT, onSignal);

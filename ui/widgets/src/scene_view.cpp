@@ -525,25 +525,26 @@ void SceneView::paintEvent(QPaintEvent*) {
 
 bool SceneView::drawScaledImage(QPainter& p, const QTransform& t) {
   const qreal dpr = devicePixelRatioF();
-  if (scaled_ && scaled_->source.constBits() == shown_.constBits() && scaled_->transform == t &&
-      scaled_->size == size() && scaled_->dpr == dpr) {
+  const bool sameView = scaled_ && scaled_->transform == t && scaled_->size == size() && scaled_->dpr == dpr;
+  if (sameView && scaled_->source.constBits() == shown_.constBits()) {
     ++paintStats_.imageBlits;
     if (!scaled_->image.isNull()) p.drawImage(QPointF(scaled_->offset), scaled_->image);
     return true;
   }
+  requestScaledImage(t, dpr);
   // A new frame of the same size in the same view: the previous frame's copy is drawn until
   // the new one is scaled (a few ms later), rather than scaling it in this paint (≈ 10 per s).
-  const bool previousFits = scaled_ && scaled_->source.size() == shown_.size() && scaled_->transform == t &&
-                            scaled_->size == size() && scaled_->dpr == dpr && !scaled_->image.isNull();
-  const auto drawPrevious = [&] {
-    ++paintStats_.imageBlits;
-    ++paintStats_.previousFrameBlits;
-    p.drawImage(QPointF(scaled_->offset), scaled_->image);
-    return true;
-  };
+  if (!sameView || scaled_->source.size() != shown_.size() || scaled_->image.isNull()) return false;
+  ++paintStats_.imageBlits;
+  ++paintStats_.previousFrameBlits;
+  p.drawImage(QPointF(scaled_->offset), scaled_->image);
+  return true;
+}
+
+void SceneView::requestScaledImage(const QTransform& t, qreal dpr) {
   if (jobs_->frameRunning) {
-    jobs_->frameAgain = true;
-    return previousFits ? drawPrevious() : false;
+    jobs_->frameAgain = true;  // asked again when the running one is done
+    return;
   }
   jobs_->frameRunning = true;
   jobs_->frameAgain = false;
@@ -557,21 +558,13 @@ bool SceneView::drawScaledImage(QPainter& p, const QTransform& t) {
     QMetaObject::invokeMethod(
         this,
         [this, source, t, target, dpr, image = std::move(image), offset]() mutable {
-          auto s = std::make_unique<ScaledImage>();
-          s->source = source;
-          s->transform = t;
-          s->size = target;
-          s->dpr = dpr;
-          s->image = std::move(image);
-          s->offset = offset;
-          scaled_ = std::move(s);
+          scaled_ = std::make_unique<ScaledImage>(ScaledImage{source, t, target, dpr, std::move(image), offset});
           jobs_->frameRunning = false;
           if (jobs_->frameAgain || scaled_->source.constBits() == shown_.constBits()) update();
           jobs_->frameAgain = false;
         },
         Qt::QueuedConnection);
   });
-  return previousFits ? drawPrevious() : false;
 }
 
 void SceneView::paintSelection(QPainter& p, const QTransform& t) {

@@ -22,9 +22,9 @@ constexpr int kRowSpacing = 6;
 constexpr int kThumb = 64;
 constexpr int kRebuildDelayMs = 1;  ///< the rows follow a selection change after this
 
-/// What one rung of the ladder says (the thumbnail is made when the row is first painted).
+/// What one rung of the ladder says (its node is the browser's ladder()[i]; the thumbnail is
+/// made when the row is first painted).
 struct Rung {
-  vision::NodeId node = vision::kNoNode;
   QString title, detail;
   double saliency = 0;  ///< 0..1 of the snapshot's largest
   bool active = false, mostSalient = false;
@@ -39,7 +39,6 @@ class LadderList : public QWidget {
     setObjectName("treeRows");
     setFocusPolicy(Qt::NoFocus);
     setCursor(Qt::PointingHandCursor);
-    setAttribute(Qt::WA_OpaquePaintEvent, false);
   }
 
   void setRungs(std::vector<Rung> rungs) {
@@ -86,8 +85,7 @@ class LadderList : public QWidget {
     const int row = pressed_;
     setPressed(-1);
     if (event->button() != Qt::LeftButton || row < 0 || rowAt(event->position().toPoint().y()) != row) return;
-    const vision::NodeId node = rungs_[static_cast<std::size_t>(row)].node;
-    if (node != vision::kNoNode) browser_.controller_.jumpToScale(node);
+    browser_.controller_.jumpToScale(browser_.ladder_[static_cast<std::size_t>(row)]);
   }
 
   bool event(QEvent* event) override {
@@ -245,7 +243,6 @@ void TreeBrowser::rebuild() {
       const double areaShare = tree.area(n) / imageArea;
       const double saliency = std::clamp(sal.hier[static_cast<std::size_t>(n)] / maxSal, 0.0, 1.0);
       Rung r;
-      r.node = n;
       r.title = n == tree.root() ? QString("Whole image") : QString("Scale %1/%2").arg(i + 1).arg(ladder_.size());
       r.detail = QString("%1% of image · sal. %2%")
                      .arg(100.0 * areaShare, 0, 'f', areaShare < 0.1 ? 1 : 0)

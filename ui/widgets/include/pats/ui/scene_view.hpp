@@ -92,6 +92,9 @@ class SceneView : public QWidget {
   /// Draws the camera image from its pre-scaled copy when that was made for this transform
   /// and size (a plain blit); false when there is none yet (one is then asked for).
   bool drawScaledImage(QPainter& p, const QTransform& t);
+  /// Starts scaling shown_ for this view on the frame thread (once the running job is done,
+  /// if one is); the result replaces scaled_ and repaints.
+  void requestScaledImage(const QTransform& t, qreal dpr);
   void refreshProjection();
   void updatePreview(QPointF widgetPos);
   void clearPreview();
