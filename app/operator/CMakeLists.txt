@@ -1,4 +1,4 @@
-# pats-operator: the operator station (issue 7) — pats::ui over pats::comms_link, the embedded
+# pats-operator: the operator station — pats::ui over pats::comms_link, the embedded
 # default's child processes, the scripted demo. The wiring is a small library so the end-to-end
 # test (tests/operator) drives the real app in-process.
 if(NOT TARGET pats::ui OR NOT TARGET pats::comms_link OR NOT TARGET pats::sim_truth)

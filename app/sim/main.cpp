@@ -5,7 +5,9 @@
 #include <cstdio>
 #include <exception>
 #include <filesystem>
+#include <chrono>
 #include <fstream>
+#include <memory>
 #include <mutex>
 #include <optional>
 #include <thread>
@@ -13,6 +15,7 @@
 #include "pats/comms/dds_environment.hpp"
 #include "pats/comms/participant.hpp"
 #include "pats/comms/topic_names.hpp"
+#include "pats/sim/joint_log.hpp"
 #include "pats/sim/resource_locator.hpp"
 #include "pats/sim/scene_truth.hpp"
 #include "pats/sim/sim_error.hpp"
@@ -49,7 +52,8 @@ constexpr const char* kTruthHelp =
     "front_face_pixel (the same on the side facing the camera at the centre height, or null), "
     "position_base and half_extents (m), upright, mask_rle; table_height, held_object; "
     "free_table_spots (pixel u, v; point_base on the place table; clearance_m), each visible in "
-    "the camera and clear of objects, best first (core/sim/README.md)";
+    "the camera and clear of objects, best first; arm (joints: name -> rad, tcp: base m, "
+    "gripper_opening: m) (core/sim/README.md)";
 
 // Captures and writes truth number `sequence`; reports a failure on stderr and goes on.
 void writeTruth(pats::sim::Simulator& simulator, const std::filesystem::path& path,
@@ -109,6 +113,16 @@ int main(int argc, char** argv) {
       "--no-cloud", [&](std::int64_t) { options.publish_cloud = false; },
       "do not publish the point cloud");
   app.add_option("--truth-json", truth_json, kTruthHelp);
+  std::string joint_log;
+  app.add_option("--joint-log", joint_log,
+                 "write every physics step to FILE as CSV: sim_time_s, wall_time_s (Unix epoch), "
+                 "cmd_<joint> (servo setpoint, rad) and pos_<joint> (measured, rad) per arm joint; "
+                 "flushed every 50 ms (core/sim/README.md)");
+  app.add_option("--max-trajectory-age", options.max_trajectory_age_s,
+                 "refuse a trajectory whose header stamp is older than this (s); a zero stamp "
+                 "means 'now'")
+      ->capture_default_str()
+      ->check(CLI::PositiveNumber);
   bool shadows = false;
   app.add_flag("--shadows", shadows,
                "render the colour image with the lights' shadows (off by default: the shadow pass "
@@ -137,6 +151,15 @@ int main(int argc, char** argv) {
       writeTruth(*simulator, truth_path, truth_sequence++);
     };
     if (!truth_json.empty()) options.on_first_frame = nextTruth;
+    std::unique_ptr<pats::sim::JointLogWriter> joint_log_writer;
+    if (!joint_log.empty()) {
+      joint_log_writer =
+          std::make_unique<pats::sim::JointLogWriter>(joint_log, simulator->armJointNames());
+      simulator->setStepObserver([writer = joint_log_writer.get()](const pats::sim::StepSample& s) {
+        const std::chrono::duration<double> wall = std::chrono::system_clock::now().time_since_epoch();
+        writer->record(s, wall.count());
+      });
+    }
     pats::sim::SimDriver driver(*simulator, participant, topics, options);
     const auto camera = simulator->cameraInfo();
     const auto& t = camera.base_from_camera.translation();
@@ -166,6 +189,11 @@ int main(int argc, char** argv) {
     const auto frames = driver.run();
     g_interrupted = 1;
     watcher.join();
+    simulator->setStepObserver(nullptr);
+    if (joint_log_writer && joint_log_writer->failed()) {
+      std::fprintf(stderr, "pats-sim: the joint log %s is incomplete (a write failed)\n",
+                   joint_log.c_str());
+    }
     const auto stats = driver.cameraStats();
     std::printf("pats-sim: stopped at %.2f s simulated, %llu camera frames\n", simulator->time(),
                 static_cast<unsigned long long>(frames));

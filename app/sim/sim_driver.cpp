@@ -66,8 +66,10 @@ JointTrajectory fromMessage(const comms::msg::JointTrajectory& message) {
     JointTrajectoryPoint out;
     const auto positions = comms::viewSequence(point.positions_);
     const auto velocities = comms::viewSequence(point.velocities_);
+    const auto accelerations = comms::viewSequence(point.accelerations_);
     out.positions.assign(positions.begin(), positions.end());
     out.velocities.assign(velocities.begin(), velocities.end());
+    out.accelerations.assign(accelerations.begin(), accelerations.end());
     out.time_from_start =
         std::chrono::duration<double>(comms::toDuration(point.time_from_start_)).count();
     trajectory.points.push_back(std::move(out));
@@ -125,6 +127,18 @@ struct SimDriver::Impl {
       return;
     }
     try {
+      if (!comms::isZero(message.header_.stamp_)) {
+        const double age = std::chrono::duration<double>(
+                               Clock::now() - comms::toTimePoint(message.header_.stamp_))
+                               .count();
+        if (age > options.max_trajectory_age_s || age < -kMaxTrajectoryLeadS) {
+          char reason[128];
+          std::snprintf(reason, sizeof reason, "stamp %.3f s %s (limits: %.3f s old, %.3f s ahead)",
+                        std::abs(age), age > 0 ? "old" : "ahead", options.max_trajectory_age_s,
+                        kMaxTrajectoryLeadS);
+          throw SimError(reason);
+        }
+      }
       sim.followTrajectory(fromMessage(message));
     } catch (const SimError& error) {
       std::fprintf(stderr, "pats-sim: trajectory rejected: %s\n", error.what());

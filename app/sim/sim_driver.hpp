@@ -12,6 +12,10 @@
 
 namespace pats::sim {
 
+/// \brief How far ahead of this host's clock a trajectory stamp may be (s): clock skew between
+/// the executor's and the driver's computer beyond this is a fault.
+inline constexpr double kMaxTrajectoryLeadS = 0.1;
+
 /// \brief Rates and pacing of the simulated driver.
 struct SimDriverOptions {
   double speed = 1.0;  ///< simulated seconds per wall second; ≤ 0 = as fast as possible
@@ -20,6 +24,9 @@ struct SimDriverOptions {
   double camera_rate_hz = 10.0;  ///< colour + cloud, in simulation time (best effort)
   bool publish_cloud = true;
   double duration_s = 0.0;  ///< stop after this much simulation time; 0 = until stopped
+  /// A trajectory whose header stamp is older than this (wall clock, s), or more than
+  /// kMaxTrajectoryLeadS ahead of it, is refused; a zero stamp means "now".
+  double max_trajectory_age_s = 0.5;
   /// Called once, on the camera publishing thread, right after the first frame was published (e.g.
   /// to write the scene truth of that instant). An exception it throws is reported on stderr.
   std::function<void()> on_first_frame;
@@ -42,8 +49,10 @@ struct CameraStats {
 /// base → camera_color_optical_frame, the frame_id of the image, camera info and cloud);
 /// follows /arm/joint_trajectory (an empty trajectory stops the arm) and /gripper/command (move,
 /// grasp with a force limit, stop; expired or malformed commands are rejected in /gripper/state). A
-/// trajectory starts when it arrives (its header stamp is not used) and replaces the running one;
-/// stamps are wall-clock time.
+/// trajectory starts when it arrives and replaces the running one; one that is too old (its
+/// header stamp, wall clock) or breaks the arm's limits (normalizeTrajectory: positions,
+/// velocities, accelerations) is refused with its reason on stderr, and the arm goes on with
+/// what it did.
 ///
 /// Threads: run() steps the physics and publishes joint and gripper states on the calling
 /// thread; a second thread renders camera frames and a third publishes them (so a frame is

@@ -22,6 +22,7 @@ pkg_check_modules(OSMESA REQUIRED IMPORTED_TARGET osmesa)
 add_library(pats_sim
     src/camera_info.cpp
     src/image_io.cpp
+    src/joint_log.cpp
     src/joint_trajectory.cpp
     src/offscreen_renderer.cpp
     src/real_time_pacer.cpp

@@ -9,7 +9,7 @@ pats_add_gtest(pats_cli_tests LABELS integration
   LIBS opencv_core opencv_imgcodecs nlohmann_json::nlohmann_json)
 add_dependencies(pats_cli_tests pats)
 
-# pats trial (issue 6): the harness's parts, and one short trial when the robot programs exist.
+# pats trial: the harness's parts, and one short trial when the robot programs exist.
 if(TARGET pats_cli_trial)
   include(${CMAKE_CURRENT_SOURCE_DIR}/trial_tests.cmake)
 endif()

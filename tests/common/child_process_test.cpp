@@ -1,13 +1,14 @@
 // pats::common::ChildProcess with real programs: stdout lines (a last one without '\n' too),
 // exit codes and signals, SIGTERM then SIGKILL, the log file, the nice increment, no descriptor
 // of ours in the child, a program that cannot start, and a destructor that a grandchild holding
-// the output pipe does not hold up.
+// the output pipe does not hold up, and a child that dies with a parent killed by SIGKILL.
 #include "pats/common/child_process.hpp"
 
 #include <fcntl.h>
 #include <gtest/gtest.h>
 #include <signal.h>
 #include <sys/resource.h>
+#include <sys/wait.h>
 #include <unistd.h>
 
 #include <algorithm>
@@ -154,6 +155,71 @@ TEST(ChildProcess, AGrandchildHoldingTheOutputDoesNotHoldUpTheDestructor) {
   }  // SIGKILL to the shell; `sleep 600` keeps the pipe open: the reader must stop anyway
   ASSERT_GT(grandchild, 0);
   EXPECT_EQ(::kill(grandchild, SIGKILL), 0);  // still there: it was holding the pipe
+}
+
+// A process that starts `sleep 300` as its ChildProcess, reports the sleeper's pid through a pipe
+// and waits to be killed: the station or trial of the real programs, killed from outside.
+struct KilledParent {
+  pid_t parent = -1;
+  pid_t child = -1;
+};
+
+KilledParent startParentOfASleeper(bool die_with_parent) {
+  int report[2];
+  if (::pipe(report) != 0) return {};
+  const pid_t parent = ::fork();
+  if (parent == 0) {
+    ::close(report[0]);
+    ChildOptions options;
+    options.argv = {"/bin/sleep", "300"};
+    options.output = ChildOutput::kInherit;
+    options.die_with_parent = die_with_parent;
+    ChildProcess sleeper(options);
+    const pid_t pid = sleeper.pid();
+    [[maybe_unused]] const ssize_t n = ::write(report[1], &pid, sizeof pid);
+    while (true) ::pause();
+  }
+  ::close(report[1]);
+  pid_t child = -1;
+  if (::read(report[0], &child, sizeof child) != static_cast<ssize_t>(sizeof child)) child = -1;
+  ::close(report[0]);
+  return {parent, child};
+}
+
+// Alive and not a zombie (an orphan may be re-parented to a subreaper that has not reaped it).
+bool alive(pid_t pid) {
+  std::ifstream stat("/proc/" + std::to_string(pid) + "/stat");
+  std::string line;
+  if (!std::getline(stat, line)) return false;
+  const auto close = line.rfind(')');
+  return close != std::string::npos && close + 2 < line.size() && line[close + 2] != 'Z';
+}
+
+bool endsWithin(pid_t pid, std::chrono::milliseconds deadline) {
+  const auto until = std::chrono::steady_clock::now() + deadline;
+  while (alive(pid)) {
+    if (std::chrono::steady_clock::now() > until) return false;
+    ::usleep(10000);
+  }
+  return true;
+}
+
+TEST(ChildProcess, DiesWithAParentKilledBySigkill) {
+  const KilledParent dying = startParentOfASleeper(true);
+  const KilledParent keeping = startParentOfASleeper(false);
+  ASSERT_GT(dying.child, 0);
+  ASSERT_GT(keeping.child, 0);
+  ASSERT_TRUE(alive(dying.child));
+  ASSERT_TRUE(alive(keeping.child));
+  for (const pid_t parent : {dying.parent, keeping.parent}) {
+    ASSERT_EQ(::kill(parent, SIGKILL), 0);
+    ASSERT_EQ(::waitpid(parent, nullptr, 0), parent);
+  }
+  EXPECT_TRUE(endsWithin(dying.child, 10s)) << "the child outlived its killed parent";
+  // Without the setting the orphan goes on: the check above is what makes the difference.
+  EXPECT_TRUE(alive(keeping.child));
+  ::kill(keeping.child, SIGKILL);
+  EXPECT_TRUE(endsWithin(keeping.child, 10s));
 }
 
 }  // namespace

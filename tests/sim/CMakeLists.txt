@@ -11,7 +11,8 @@ if(NOT TARGET pats::sim)
 endif()
 
 pats_add_gtest(pats_sim_unit_tests LABELS unit
-    SOURCES camera_info_test.cpp joint_trajectory_test.cpp resource_locator_test.cpp
+    SOURCES camera_info_test.cpp joint_log_test.cpp joint_trajectory_test.cpp
+            resource_locator_test.cpp
             segmentation_image_test.cpp trajectory_follower_test.cpp interior_pixel_test.cpp
     LIBS pats::sim)
 
@@ -34,7 +35,7 @@ endif()
 if(TARGET pats_sim_app)
   pats_add_gtest(pats_sim_cli_tests LABELS integration
       SOURCES sim_cli_test.cpp
-      LIBS nlohmann_json::nlohmann_json pats::process)
+      LIBS nlohmann_json::nlohmann_json pats::process pats::sim)
   add_dependencies(pats_sim_cli_tests pats_sim_app)
 endif()
 

@@ -24,7 +24,7 @@ constexpr double kForce = 40.0;         // N
 JointTrajectory moveTo(const Simulator& sim, const std::vector<double>& goal) {
   JointTrajectory t;
   t.joint_names = sim.armJointNames();
-  t.points.push_back({goal, {}, kMoveTime});
+  t.points.push_back({goal, {}, kMoveTime, {}});
   return t;
 }
 

@@ -9,13 +9,13 @@
 namespace pats::sim {
 namespace {
 
-JointLimits twoJoints() { return {{"a", "b"}, {-1.0, -2.0}, {1.0, 2.0}, {1.0, 1.0}}; }
+JointLimits twoJoints() { return {{"a", "b"}, {-1.0, -2.0}, {1.0, 2.0}, {1.0, 1.0}, {}, false}; }
 
 JointTrajectory simple() {
   JointTrajectory t;
   t.joint_names = {"b", "a"};
-  t.points.push_back({{0.5, 0.2}, {}, 1.0});
-  t.points.push_back({{1.0, 0.4}, {}, 2.0});
+  t.points.push_back({{0.5, 0.2}, {}, 1.0, {}});
+  t.points.push_back({{1.0, 0.4}, {}, 2.0, {}});
   return t;
 }
 
@@ -68,6 +68,81 @@ TEST(JointTrajectory, RejectsBadInput) {
   t = simple();
   t.points[0].time_from_start = 0.0;
   expectBad(t);  // first point at t = 0 away from the current position
+}
+
+// Two joints limited to 1 rad/s and 2 rad/s².
+JointLimits withAcceleration() {
+  JointLimits limits = twoJoints();
+  limits.max_acceleration = {2.0, 2.0};
+  limits.check_interpolated_acceleration = true;
+  return limits;
+}
+
+std::string rejection(const JointTrajectory& t, const JointLimits& limits) {
+  try {
+    normalizeTrajectory(t, limits, {0.0, 0.0});
+  } catch (const SimError& e) {
+    return e.what();
+  }
+  return "";
+}
+
+TEST(JointTrajectory, HermiteEndAccelerationsOfKnownSegments) {
+  // From rest to rest over 1 s by 1 rad: a(t) = 6 − 12 t.
+  const auto [start, end] = hermiteEndAccelerations(0.0, 0.0, 1.0, 0.0, 1.0);
+  EXPECT_DOUBLE_EQ(start, 6.0);
+  EXPECT_DOUBLE_EQ(end, -6.0);
+  // Constant velocity 1 rad/s: no acceleration anywhere.
+  const auto [s2, e2] = hermiteEndAccelerations(0.0, 1.0, 2.0, 1.0, 2.0);
+  EXPECT_DOUBLE_EQ(s2, 0.0);
+  EXPECT_DOUBLE_EQ(e2, 0.0);
+  // Constant acceleration 2 rad/s² from rest: q = t², v = 2t, over 1 s.
+  const auto [s3, e3] = hermiteEndAccelerations(0.0, 0.0, 1.0, 2.0, 1.0);
+  EXPECT_DOUBLE_EQ(s3, 2.0);
+  EXPECT_DOUBLE_EQ(e3, 2.0);
+}
+
+TEST(JointTrajectory, RefusesPointVelocitiesAndAccelerationsAboveTheLimits) {
+  const auto limits = withAcceleration();
+  // q = 0.25 t² up to 1 s (a = 0.5 rad/s², v = 0.5 t), within every limit.
+  JointTrajectory t;
+  t.joint_names = {"a", "b"};
+  t.points.push_back({{0.0625, 0.0}, {0.25, 0.0}, 0.5, {0.5, 0.0}});
+  t.points.push_back({{0.25, 0.0}, {0.5, 0.0}, 1.0, {0.5, 0.0}});
+  EXPECT_EQ(rejection(t, limits), "");
+
+  auto fast = t;
+  fast.points[1].velocities[1] = 1.2;  // b at 1.2 rad/s, above 1 rad/s (+5 %)
+  EXPECT_NE(rejection(fast, limits).find("point 1: b velocity 1.2 rad/s, above its limit 1"),
+            std::string::npos)
+      << rejection(fast, limits);
+
+  auto hard = t;
+  hard.points[0].accelerations[0] = -2.5;  // given acceleration above 2 rad/s²
+  EXPECT_NE(rejection(hard, limits).find("point 0: a acceleration -2.5"), std::string::npos)
+      << rejection(hard, limits);
+
+  // A velocity jump the follower would have to make within one segment: from rest to 1 rad/s
+  // in 0.1 s while moving 0.05 rad — the Hermite segment starts at 10 rad/s².
+  JointTrajectory jump;
+  jump.joint_names = {"a", "b"};
+  jump.points.push_back({{0.05, 0.0}, {1.0, 0.0}, 0.1, {}});
+  EXPECT_NE(rejection(jump, limits).find("point 0: a would accelerate at"), std::string::npos)
+      << rejection(jump, limits);
+  // Without acceleration limits only the velocities are checked; without the interpolation
+  // check only the points' own values.
+  EXPECT_EQ(rejection(jump, twoJoints()), "");
+  JointLimits points_only = limits;
+  points_only.check_interpolated_acceleration = false;
+  EXPECT_EQ(rejection(jump, points_only), "");
+  EXPECT_NE(rejection(hard, points_only).find("acceleration -2.5"), std::string::npos);
+
+  auto wrong = t;
+  wrong.points[1].accelerations = {0.1};
+  EXPECT_NE(rejection(wrong, limits).find("1 accelerations for 2 joints"), std::string::npos);
+  auto nan = t;
+  nan.points[1].accelerations[1] = std::numeric_limits<double>::infinity();
+  EXPECT_NE(rejection(nan, limits).find("non-finite"), std::string::npos);
 }
 
 }  // namespace

@@ -46,6 +46,11 @@ SceneTruth handBuilt() {
   t.free_spots = {FreeSpot{1, 2, Eigen::Vector3d(0.48, 0.58, -0.06), 0.1}};
   t.table_height = -0.06;
   t.held_object = "cup";
+  ArmTruth arm;
+  arm.joints = {{"panda_joint1", 0.1}, {"panda_joint2", -1.0 / 3.0}, {"panda_joint3", 2.5e-7}};
+  arm.tcp_base = Eigen::Vector3d(0.4, -0.1, 0.30000000000000004);
+  arm.gripper_opening_m = 0.0412;
+  t.arm = arm;
   return t;
 }
 
@@ -81,6 +86,12 @@ void expectSame(const SceneTruth& a, const SceneTruth& b) {
     EXPECT_EQ(x.upright, y.upright) << x.name;
     EXPECT_EQ(x.mask_runs, y.mask_runs) << x.name;
   }
+  ASSERT_EQ(a.arm.has_value(), b.arm.has_value());
+  if (a.arm) {
+    EXPECT_EQ(a.arm->joints, b.arm->joints);
+    EXPECT_EQ(a.arm->tcp_base, b.arm->tcp_base);
+    EXPECT_EQ(a.arm->gripper_opening_m, b.arm->gripper_opening_m);
+  }
   ASSERT_EQ(a.free_spots.size(), b.free_spots.size());
   for (std::size_t i = 0; i < a.free_spots.size(); ++i) {
     EXPECT_EQ(a.free_spots[i].u, b.free_spots[i].u);
@@ -101,6 +112,11 @@ TEST(SceneTruthFile, WriterToReaderGivesEveryFieldBackExactly) {
   SceneTruth empty_hand = written;
   empty_hand.held_object.reset();
   EXPECT_FALSE(parseSceneTruth(toJson(empty_hand)).held_object.has_value());
+  // The arm block is optional for a reader (a hand-written file); written, it comes back whole.
+  SceneTruth no_arm = written;
+  no_arm.arm.reset();
+  EXPECT_EQ(toJson(no_arm).find("\"arm\""), std::string::npos);
+  EXPECT_FALSE(parseSceneTruth(toJson(no_arm)).arm.has_value());
 }
 
 // The problem's message, or "" when `edit`ed JSON of the hand-built truth parses.
@@ -167,6 +183,15 @@ TEST(SceneTruthFile, WrongTypesAreNamed) {
               Says("free_table_spots[0].pixel is not an object"));
   EXPECT_THAT(errorOf([](json& j) { j["frame"] = "camera_color_optical_frame"; }),
               Says("frame is \"camera_color_optical_frame\", not \"base\""));
+}
+
+TEST(SceneTruthFile, AMalformedArmBlockIsNamed) {
+  EXPECT_THAT(errorOf([](json& j) { j["arm"].erase("tcp"); }), Says("arm.tcp is missing"));
+  EXPECT_THAT(errorOf([](json& j) { j["arm"]["joints"] = json::array(); }), Says("arm.joints"));
+  EXPECT_THAT(errorOf([](json& j) { j["arm"]["joints"]["panda_joint2"] = "x"; }),
+              Says("arm.joints.panda_joint2 is not a number"));
+  EXPECT_THAT(errorOf([](json& j) { j["arm"]["gripper_opening"] = nullptr; }),
+              Says("arm.gripper_opening"));
 }
 
 TEST(SceneTruthFile, NonFiniteNumbersAreRefused) {

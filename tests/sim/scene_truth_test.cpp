@@ -152,6 +152,17 @@ TEST(SceneTruth, JsonCarriesEveryField) {
   ASSERT_EQ(read.free_spots.size(), truth.free_spots.size());
   EXPECT_EQ(read.free_spots[0].point_base, truth.free_spots[0].point_base);
   EXPECT_EQ(read.held_object, truth.held_object);
+  // The arm as the simulator measures it: its seven joints, the TCP, the finger opening.
+  ASSERT_TRUE(read.arm.has_value());
+  const auto state = sim->jointState();
+  ASSERT_EQ(read.arm->joints.size(), sim->armJointNames().size());
+  for (std::size_t j = 0; j < read.arm->joints.size(); ++j) {
+    EXPECT_EQ(read.arm->joints[j].first, sim->armJointNames()[j]);
+    EXPECT_EQ(read.arm->joints[j].second, state.positions[j]);
+  }
+  EXPECT_TRUE(read.arm->tcp_base.isApprox(sim->tcpPose().translation(), 1e-12));
+  EXPECT_EQ(read.arm->gripper_opening_m, sim->gripperState().width_m);
+  EXPECT_GT(read.arm->gripper_opening_m, 0.0);
 }
 
 TEST(SceneTruth, NoFreeSpotWhenTheClearanceCannotBeMetAndBadOptionsThrow) {

@@ -9,6 +9,7 @@
 #include <stdexcept>
 
 #include "pats/common/child_process.hpp"
+#include "pats/sim/joint_log.hpp"
 
 namespace pats::sim {
 namespace {
@@ -28,14 +29,21 @@ TEST(PatsSimCli, WritesTheSceneTruthAfterTheFirstFrameAndOnEverySigusr1) {
   fs::remove_all(dir);
   fs::create_directories(dir);
   const fs::path truth = dir / "truth.json";
+  const fs::path joints = dir / "joints.csv";
   common::ChildProcess sim({std::string(PATS_BINARY_DIR) + "/bin/pats-sim", "--scene",
                                     "tabletop", "--loopback", "--domain", kDomain, "--no-cloud",
-                                    "--truth-json", truth.string()});
+                                    "--truth-json", truth.string(), "--joint-log",
+                                    joints.string()});
   ASSERT_TRUE(sim.waitForLine("pats-sim: truth 0 written to " + truth.string(), 120s));
   const auto first = readJson(truth);
   EXPECT_EQ(first["sequence"], 0);
   EXPECT_EQ(first["scene"], "tabletop");
   EXPECT_TRUE(first["held_object"].is_null());
+  // The arm block: seven measured joints, the TCP and an open hand.
+  ASSERT_EQ(first["arm"]["joints"].size(), 7U);
+  EXPECT_TRUE(first["arm"]["joints"].contains("panda_joint4"));
+  EXPECT_EQ(first["arm"]["tcp"].size(), 3U);
+  EXPECT_GT(first["arm"]["gripper_opening"].get<double>(), 0.07);
   ASSERT_EQ(first["objects"].size(), 10U);
   const int width = first["image"]["width"];
   for (const auto& object : first["objects"]) {
@@ -74,6 +82,18 @@ TEST(PatsSimCli, WritesTheSceneTruthAfterTheFirstFrameAndOnEverySigusr1) {
   EXPECT_FALSE(fs::exists(dir / "truth.json.partial"));
   ASSERT_EQ(kill(sim.pid(), SIGTERM), 0);
   EXPECT_EQ(sim.wait(30s), 0);
+  // Every physics step in the joint log: simulated time in steps of the 2 ms timestep, wall
+  // time never going back, the arm holding still where it was loaded.
+  const sim::JointLog log = sim::readJointLog(joints);
+  ASSERT_EQ(log.joint_names.size(), 7U);
+  EXPECT_EQ(log.joint_names[0], "panda_joint1");
+  ASSERT_GT(log.rows.size(), 100U);
+  for (std::size_t i = 1; i < log.rows.size(); ++i) {
+    ASSERT_NEAR(log.rows[i].sim_time_s - log.rows[i - 1].sim_time_s, 0.002, 2e-6) << "row " << i;
+    ASSERT_GE(log.rows[i].wall_time_s, log.rows[i - 1].wall_time_s) << "row " << i;
+  }
+  EXPECT_NEAR(log.rows.back().measured[3], first["arm"]["joints"]["panda_joint4"].get<double>(),
+              1e-3);
 }
 
 TEST(PatsSimCli, HelpDocumentsTheTruthFile) {

@@ -151,8 +151,8 @@ JointTrajectory twoPointMove(const std::vector<std::string>& names, const std::v
   const std::vector<double> zero(from.size(), 0.0);
   std::vector<double> mid_velocity(from.size());
   for (std::size_t j = 0; j < from.size(); ++j) mid_velocity[j] = 1.5 * (to[j] - from[j]) / duration;
-  t.points.push_back({mid, mid_velocity, 0.5 * duration});
-  t.points.push_back({to, zero, duration});
+  t.points.push_back({mid, mid_velocity, 0.5 * duration, {}});
+  t.points.push_back({to, zero, duration, {}});
   return t;
 }
 
@@ -193,7 +193,7 @@ TEST(Simulator, StopHaltsTheArm) {
   goal[0] = 1.6;  // swing joint 1 through the free space behind the robot
   JointTrajectory t;
   t.joint_names = sim->armJointNames();
-  t.points.push_back({goal, {}, 2.0});
+  t.points.push_back({goal, {}, 2.0, {}});
   sim->followTrajectory(t);
   sim->advance(1.0);
   const auto before = sim->jointState();
@@ -218,12 +218,12 @@ TEST(Simulator, BadInputIsAClearError) {
   const auto names = sim->armJointNames();
   JointTrajectory t;
   t.joint_names = {names.begin(), names.end() - 1};
-  t.points.push_back({std::vector<double>(6, 0.0), {}, 1.0});
+  t.points.push_back({std::vector<double>(6, 0.0), {}, 1.0, {}});
   EXPECT_THROW(sim->followTrajectory(t), SimError);  // six joints
   t.joint_names = names;
   auto q = home();
   q[2] = std::numeric_limits<double>::quiet_NaN();
-  t.points = {{q, {}, 1.0}};
+  t.points = {{q, {}, 1.0, {}}};
   EXPECT_THROW(sim->followTrajectory(t), SimError);
   EXPECT_EQ(sim->trajectoryResult().status, TrajectoryStatus::kIdle);
   EXPECT_THROW(sim->gripperMove(0.2), SimError);

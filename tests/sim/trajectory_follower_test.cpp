@@ -10,7 +10,7 @@ constexpr double kStart = 10.0;
 JointTrajectory oneJoint(bool with_velocities) {
   JointTrajectory t;
   t.joint_names = {"a"};
-  t.points.push_back({{1.0}, with_velocities ? std::vector<double>{0.0} : std::vector<double>{}, 2.0});
+  t.points.push_back({{1.0}, with_velocities ? std::vector<double>{0.0} : std::vector<double>{}, 2.0, {}});
   return t;
 }
 

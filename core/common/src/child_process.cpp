@@ -3,6 +3,7 @@
 #include <fcntl.h>
 #include <poll.h>
 #include <signal.h>
+#include <sys/prctl.h>
 #include <sys/resource.h>
 #include <sys/wait.h>
 #include <unistd.h>
@@ -25,6 +26,7 @@ constexpr auto kSupervisedStopGrace = std::chrono::milliseconds(5000);
 constexpr std::size_t kChunk = 4096;
 constexpr int kLowestPriority = 19;  // the largest nice value
 constexpr int kExecFailed = 127;     // the shell's "command not found"
+constexpr int kParentGone = 128 + SIGTERM;  // as if the death signal had come
 // Where close_range is missing: descriptors up to this are marked close-on-exec one by one.
 constexpr long kMaxDescriptorSweep = 65536;
 
@@ -38,6 +40,7 @@ struct ExecPlan {
   int report_fd = -1;  // close-on-exec: gets errno when the exec fails
   int nice_increment = 0;
   long descriptor_limit = 0;
+  pid_t parent = 0;  // > 0: die with this parent (PR_SET_PDEATHSIG)
 };
 
 [[noreturn]] void failInChild(int report_fd) {
@@ -47,6 +50,11 @@ struct ExecPlan {
 }
 
 [[noreturn]] void execChild(const ExecPlan& plan) {
+  if (plan.parent > 0) {
+    if (::prctl(PR_SET_PDEATHSIG, SIGTERM) != 0) failInChild(plan.report_fd);
+    // The parent may have died before the setting took effect: then we were already re-parented.
+    if (::getppid() != plan.parent) ::_exit(kParentGone);
+  }
   if (plan.stdout_fd >= 0 && ::dup2(plan.stdout_fd, STDOUT_FILENO) < 0) failInChild(plan.report_fd);
   if (plan.stderr_fd >= 0 && ::dup2(plan.stderr_fd, STDERR_FILENO) < 0) failInChild(plan.report_fd);
   // Every descriptor above stderr closes at the exec (the report pipe stays open until then).
@@ -143,6 +151,7 @@ void ChildProcess::start() {
   plan.nice_increment = std::clamp(options_.nice_increment, 0, kLowestPriority);
   const long limit = ::sysconf(_SC_OPEN_MAX);
   plan.descriptor_limit = limit > 0 && limit < kMaxDescriptorSweep ? limit : kMaxDescriptorSweep;
+  plan.parent = options_.die_with_parent ? ::getpid() : 0;
 
   pid_ = ::fork();
   if (pid_ == 0) execChild(plan);

@@ -10,8 +10,6 @@ namespace {
 
 // Round-off allowance on limits, so a trajectory planned exactly at a limit is accepted.
 constexpr double kLimitSlackRad = 1e-6;
-// Relative allowance on the velocity limit for the mean speed of a segment.
-constexpr double kVelocitySlack = 0.05;
 
 [[noreturn]] void reject(const std::string& what) { throw SimError("bad trajectory: " + what); }
 
@@ -22,7 +20,23 @@ bool allFinite(const std::vector<double>& values) {
   return true;
 }
 
+void rejectAbove(const std::string& where, const std::string& joint, const char* what, double value,
+                 const char* unit, double limit) {
+  std::ostringstream msg;
+  msg << where << joint << " " << what << " " << value << " " << unit << ", above its limit "
+      << limit << " " << unit;
+  reject(msg.str());
+}
+
 }  // namespace
+
+std::pair<double, double> hermiteEndAccelerations(double q0, double v0, double q1, double v1,
+                                                  double duration) {
+  const double h = duration;
+  const double dq = q1 - q0;
+  return {(6.0 * dq - 2.0 * h * (2.0 * v0 + v1)) / (h * h),
+          (-6.0 * dq + 2.0 * h * (v0 + 2.0 * v1)) / (h * h)};
+}
 
 JointTrajectory normalizeTrajectory(const JointTrajectory& trajectory, const JointLimits& limits,
                                     const std::vector<double>& current) {
@@ -45,8 +59,10 @@ JointTrajectory normalizeTrajectory(const JointTrajectory& trajectory, const Joi
 
   JointTrajectory out;
   out.joint_names = limits.names;
+  const bool check_acceleration = limits.max_acceleration.size() == n;
   double previous_time = 0.0;
   std::vector<double> previous = current;
+  std::vector<double> previous_velocity(n, 0.0);  // the follower starts at rest
   for (std::size_t p = 0; p < trajectory.points.size(); ++p) {
     const auto& point = trajectory.points[p];
     const std::string where = "point " + std::to_string(p) + ": ";
@@ -56,7 +72,11 @@ JointTrajectory normalizeTrajectory(const JointTrajectory& trajectory, const Joi
     if (!point.velocities.empty() && point.velocities.size() != n) {
       reject(where + std::to_string(point.velocities.size()) + " velocities for " + std::to_string(n) + " joints");
     }
-    if (!allFinite(point.positions) || !allFinite(point.velocities) || !std::isfinite(point.time_from_start)) {
+    if (!point.accelerations.empty() && point.accelerations.size() != n) {
+      reject(where + std::to_string(point.accelerations.size()) + " accelerations for " + std::to_string(n) + " joints");
+    }
+    if (!allFinite(point.positions) || !allFinite(point.velocities) ||
+        !allFinite(point.accelerations) || !std::isfinite(point.time_from_start)) {
       reject(where + "non-finite value");
     }
     if (point.time_from_start < 0.0) reject(where + "negative time_from_start");
@@ -79,12 +99,33 @@ JointTrajectory normalizeTrajectory(const JointTrajectory& trajectory, const Joi
       reordered.positions[j] = q;
       if (!point.velocities.empty()) reordered.velocities[j] = point.velocities[column[j]];
       const double dt = point.time_from_start - previous_time;
-      const double speed_limit = limits.max_velocity[j] * (1.0 + kVelocitySlack);
+      const double speed_limit = limits.max_velocity[j] * (1.0 + kLimitSlack);
       if (dt > 0.0 && std::abs(q - previous[j]) / dt > speed_limit) {
         std::ostringstream msg;
         msg << where << limits.names[j] << " would move at " << std::abs(q - previous[j]) / dt
             << " rad/s, above its limit " << limits.max_velocity[j] << " rad/s";
         reject(msg.str());
+      }
+      if (!point.velocities.empty() && std::abs(reordered.velocities[j]) > speed_limit) {
+        rejectAbove(where, limits.names[j], "velocity", reordered.velocities[j], "rad/s",
+                    limits.max_velocity[j]);
+      }
+      if (check_acceleration) {
+        const double acceleration_limit = limits.max_acceleration[j] * (1.0 + kLimitSlack);
+        if (!point.accelerations.empty() &&
+            std::abs(point.accelerations[column[j]]) > acceleration_limit) {
+          rejectAbove(where, limits.names[j], "acceleration", point.accelerations[column[j]],
+                      "rad/s²", limits.max_acceleration[j]);
+        }
+        if (limits.check_interpolated_acceleration && !point.velocities.empty() && dt > 0.0) {
+          const auto [start, end] = hermiteEndAccelerations(previous[j], previous_velocity[j], q,
+                                                            reordered.velocities[j], dt);
+          const double worst = std::abs(start) > std::abs(end) ? start : end;
+          if (std::abs(worst) > acceleration_limit) {
+            rejectAbove(where, limits.names[j], "would accelerate at", worst, "rad/s²",
+                        limits.max_acceleration[j]);
+          }
+        }
       }
       if (dt == 0.0 && std::abs(q - previous[j]) > kLimitSlackRad && p == 0) {
         // A first point at t = 0 that is not where the arm is would be a jump.
@@ -94,6 +135,7 @@ JointTrajectory normalizeTrajectory(const JointTrajectory& trajectory, const Joi
       }
     }
     previous = reordered.positions;
+    if (!reordered.velocities.empty()) previous_velocity = reordered.velocities;
     previous_time = point.time_from_start;
     out.points.push_back(std::move(reordered));
   }

@@ -129,6 +129,21 @@ void validate(const FreeSpotOptions& options) {
   }
 }
 
+// The arm as measured now: its joints (not the fingers), the TCP and the finger opening.
+ArmTruth armTruth(const Simulator& simulator) {
+  ArmTruth arm;
+  const JointState state = simulator.jointState();
+  const std::vector<std::string>& names = simulator.armJointNames();
+  for (std::size_t i = 0; i < state.names.size(); ++i) {
+    if (std::find(names.begin(), names.end(), state.names[i]) != names.end()) {
+      arm.joints.emplace_back(state.names[i], state.positions[i]);
+    }
+  }
+  arm.tcp_base = simulator.tcpPose().translation();
+  arm.gripper_opening_m = simulator.gripperState().width_m;
+  return arm;
+}
+
 }  // namespace
 
 std::optional<InteriorPixel> farthestInteriorPixel(const std::vector<std::uint8_t>& mask, int width,
@@ -252,6 +267,7 @@ SceneTruth captureSceneTruth(Simulator& simulator, const FreeSpotOptions& option
   truth.free_spots = candidateSpots(simulator, frame, labels, objects, options);
   truth.table_height = simulator.surfaceHeight(kPlaceTableGeom);
   truth.held_object = simulator.heldObject();
+  truth.arm = armTruth(simulator);
   return truth;
 }
 

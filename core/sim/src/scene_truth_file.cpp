@@ -54,6 +54,10 @@ constexpr const char* kSpots = "free_table_spots";
 constexpr const char* kPixel = "pixel";
 constexpr const char* kPoint = "point_base";
 constexpr const char* kClearance = "clearance_m";
+constexpr const char* kArm = "arm";
+constexpr const char* kJoints = "joints";
+constexpr const char* kTcp = "tcp";
+constexpr const char* kGripperOpening = "gripper_opening";
 }  // namespace key
 
 nlohmann::ordered_json vec3Json(const Eigen::Vector3d& v) { return {v.x(), v.y(), v.z()}; }
@@ -274,7 +278,28 @@ std::string toJson(const SceneTruth& truth) {
                      {key::kPoint, vec3Json(spot.point_base)},
                      {key::kClearance, spot.clearance_m}});
   }
+  if (truth.arm) {
+    nlohmann::ordered_json joints = nlohmann::ordered_json::object();
+    for (const auto& [name, position] : truth.arm->joints) joints[name] = position;
+    out[key::kArm] = {{key::kJoints, std::move(joints)},
+                      {key::kTcp, vec3Json(truth.arm->tcp_base)},
+                      {key::kGripperOpening, truth.arm->gripper_opening_m}};
+  }
   return out.dump(2) + "\n";
+}
+
+ArmTruth armTruth(const Json& j) {
+  ArmTruth arm;
+  const Json& joints = field(j, key::kJoints, key::kArm);
+  const std::string where = child(key::kArm, key::kJoints);
+  if (!joints.is_object()) fail(where, "is not an object of joint name: rad");
+  for (const auto& [name, position] : joints.items()) {
+    arm.joints.emplace_back(name, number(position, where + "." + name));
+  }
+  arm.tcp_base = vec3(field(j, key::kTcp, key::kArm), child(key::kArm, key::kTcp));
+  arm.gripper_opening_m =
+      number(field(j, key::kGripperOpening, key::kArm), child(key::kArm, key::kGripperOpening));
+  return arm;
 }
 
 SceneTruth parseSceneTruth(const std::string& json) {
@@ -309,6 +334,7 @@ SceneTruth parseSceneTruth(const std::string& json) {
     truth.free_spots.push_back(
         freeSpot(spots[i], element(key::kSpots, i), truth.width, truth.height));
   }
+  if (const auto arm = j.find(key::kArm); arm != j.end()) truth.arm = armTruth(*arm);
   return truth;
 }
 

@@ -28,6 +28,11 @@ constexpr std::array<const char*, 2> kFingerJoints = {"panda_finger_joint1", "pa
 // Official Franka velocity limits (rad/s), SOURCES.md of the shared robot data.
 constexpr std::array<double, kArmJointCount> kArmMaxVelocity = {2.1750, 2.1750, 2.1750, 2.1750,
                                                                 2.6100, 2.6100, 2.6100};
+// Acceleration limits (rad/s²) of the Panda's limits file that planners use
+// (robots/franka_panda/config/moveit_joint_limits.yaml, a quarter of Franka's hardware limits):
+// the driver refuses what a planner bound by that file would never send.
+constexpr std::array<double, kArmJointCount> kArmMaxAcceleration = {3.75, 1.875, 2.5, 3.125,
+                                                                    3.75, 5.0,   5.0};
 constexpr std::size_t kErrorBufferSize = 1000;
 // An empty close brings the pads together; anything wider means something is between them.
 constexpr double kEmptyCloseWidth = 0.004;
@@ -91,6 +96,7 @@ struct Simulator::Impl {
   std::vector<int> geom_object;  // model geom → index into objects, or -1
 
   TrajectoryFollower follower;
+  std::function<void(const StepSample&)> step_observer;
   std::vector<double> hold_positions;
   double gripper_target = kGripperMaxWidth;
   double gripper_setpoint = kGripperMaxWidth;
@@ -146,6 +152,7 @@ struct Simulator::Impl {
       limits.lower.push_back(model->actuator_ctrlrange[2 * arm_actuator[j]]);
       limits.upper.push_back(model->actuator_ctrlrange[2 * arm_actuator[j] + 1]);
       limits.max_velocity.push_back(kArmMaxVelocity[j]);
+      limits.max_acceleration.push_back(kArmMaxAcceleration[j]);
     }
     for (std::size_t f = 0; f < kFingerJoints.size(); ++f) {
       const int joint = requireId(mjOBJ_JOINT, kFingerJoints[f], "joint");
@@ -238,6 +245,15 @@ struct Simulator::Impl {
     }
     for (int dof : finger_dof) data->qfrc_applied[dof] = data->qfrc_bias[dof];
     mj_step2(model, data);
+    if (step_observer) {
+      StepSample sample;
+      sample.sim_time_s = data->time;
+      for (std::size_t j = 0; j < kArmJointCount; ++j) {
+        sample.commanded[j] = setpoint.positions[j];
+        sample.measured[j] = data->qpos[arm_qpos[j]];
+      }
+      step_observer(sample);
+    }
 
     if (follower.active()) {
       const auto measured = armPositions();
@@ -387,6 +403,11 @@ void Simulator::advance(double seconds) {
   const auto steps = std::lround(seconds / impl_->model->opt.timestep);
   std::lock_guard<std::mutex> lock(impl_->mutex);
   for (long i = 0; i < steps; ++i) impl_->controlledStep();
+}
+
+void Simulator::setStepObserver(std::function<void(const StepSample&)> observer) {
+  std::lock_guard<std::mutex> lock(impl_->mutex);
+  impl_->step_observer = std::move(observer);
 }
 
 const std::vector<std::string>& Simulator::armJointNames() const { return impl_->arm_names; }

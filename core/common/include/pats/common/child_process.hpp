@@ -15,6 +15,11 @@
 /// - Its nice value: the starting thread's plus `nice_increment` (at most 19), set in the forked
 ///   child before exec, so every thread it makes inherits it (Linux nice values are per thread).
 /// - An empty signal mask and SIGPIPE at its default (handlers are reset by exec anyway).
+/// - With `die_with_parent` (the default): SIGTERM when the thread that started it ends — a
+///   killed station or trial takes its simulator and executor with it (Linux PR_SET_PDEATHSIG;
+///   it fires when the starting *thread* exits, so start a child from a thread that outlives it,
+///   as the one-owner-thread rule below already asks). A parent that died between the fork and
+///   that setting is noticed in the child, which then exits before exec.
 ///
 /// Ownership: the object owns the child (one run: a restart is a new object). Its destructor
 /// ends the child as terminate(stop_grace) does, reaps it and joins the reader thread; nothing
@@ -70,6 +75,8 @@ struct ChildOptions {
   int nice_increment = 0;  ///< 0..19 (clamped) added to our nice value in the child
   /// What the destructor gives SIGTERM before SIGKILL; zero: SIGKILL at once.
   std::chrono::milliseconds stop_grace{5000};
+  /// SIGTERM to the child when the starting thread ends (see the file comment).
+  bool die_with_parent = true;
 };
 
 /// \brief How the child ended.

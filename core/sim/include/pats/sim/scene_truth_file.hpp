@@ -70,6 +70,14 @@ struct FreeSpot {
   double clearance_m = 0.0;  ///< horizontal distance to the nearest object's bounding circle
 };
 
+/// \brief The arm at the instant of the truth: what a fault test reads to see where it stopped.
+struct ArmTruth {
+  /// Measured arm joint positions (rad), panda_joint1..7 in model order.
+  std::vector<std::pair<std::string, double>> joints;
+  Eigen::Vector3d tcp_base = Eigen::Vector3d::Zero();  ///< tool-centre point in base (m)
+  double gripper_opening_m = 0.0;                      ///< between the finger pads (m)
+};
+
 /// \brief Truth of one instant.
 struct SceneTruth {
   std::string scene;
@@ -80,6 +88,8 @@ struct SceneTruth {
   std::vector<FreeSpot> free_spots;        ///< best first; may be empty when the table is full
   double table_height = 0.0;               ///< top of the place table, base z (m)
   std::optional<std::string> held_object;  ///< touched by both finger pads (Simulator::heldObject)
+  /// The arm's state; always written by pats-sim, optional for a reader (hand-written files).
+  std::optional<ArmTruth> arm;
   std::uint64_t sequence = 0;  ///< set by the caller: which capture this is (0 = the first)
 
   /// \brief The object called `name`, or nullptr. The pointer lives as long as `objects`.

@@ -3,6 +3,7 @@
 #include <array>
 #include <cstdint>
 #include <filesystem>
+#include <functional>
 #include <memory>
 #include <optional>
 #include <string>
@@ -37,6 +38,13 @@ inline constexpr double kGripperMaxSpeed = 0.2;
 /// peak).
 inline constexpr double kGripperDefaultForce = 40.0;
 inline constexpr double kGripperMaxForce = 140.0;
+
+/// \brief One physics step of the arm: what its servos were told and where it ended up.
+struct StepSample {
+  double sim_time_s = 0.0;                           ///< simulation time after the step
+  std::array<double, kArmJointCount> commanded{};    ///< servo setpoint of the step (rad)
+  std::array<double, kArmJointCount> measured{};     ///< joint positions after the step (rad)
+};
 
 /// \brief Name of the place table's top geom, present in every scene.
 inline constexpr const char* kPlaceTableGeom = "table_top";
@@ -119,6 +127,10 @@ class Simulator {
   void step(int steps = 1);
   /// \brief Advances the physics by `seconds` (rounded to whole steps; ≥ 0, finite).
   void advance(double seconds);
+  /// \brief Calls `observer` after every physics step with the arm's setpoint and position
+  /// (empty: none). It runs on the stepping thread under the physics lock: it must be quick and
+  /// must not call this Simulator. Set it before stepping starts.
+  void setStepObserver(std::function<void(const StepSample&)> observer);
 
   // ---- robot ----
   /// \brief panda_joint1 … panda_joint7.
