@@ -34,6 +34,7 @@ set(PATS_LAYERS
     core/grasp
     core/motion
     core/sim
+    core/executor
     comms
     ui
     app/cli

@@ -13,7 +13,7 @@
 #include <thread>
 #include <vector>
 
-#include "executor.hpp"
+#include "pats/executor/executor.hpp"
 #include "pats/comms/dds_environment.hpp"
 #include "pats/comms/participant.hpp"
 #include "pats/comms/topic_names.hpp"

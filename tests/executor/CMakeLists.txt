@@ -1,4 +1,4 @@
-if(NOT TARGET pats_executor_core)
+if(NOT TARGET pats::executor)
   return()
 endif()
 
@@ -6,13 +6,13 @@ pats_add_gtest(pats_executor_unit_tests LABELS unit
     SOURCES camera_cloud_test.cpp cloud_ring_test.cpp request_intake_test.cpp
             status_board_test.cpp trajectory_building_test.cpp execution_steps_test.cpp
             driver_link_test.cpp object_box_test.cpp
-    LIBS pats_executor_core)
+    LIBS pats::executor)
 
 # The daemon alone, the test as its driver and operator: /tf_static, preview, bad input.
 if(TARGET pats_executor_app)
   pats_add_gtest(pats_executor_daemon_tests LABELS integration TIMEOUT 120
       SOURCES executor_daemon_test.cpp
-      LIBS pats_executor_core pats::process)
+      LIBS pats::executor pats::process)
   add_dependencies(pats_executor_daemon_tests pats_executor_app)
   target_compile_definitions(pats_executor_daemon_tests PRIVATE
       PATS_EXECUTOR_EXE="$<TARGET_FILE:pats_executor_app>")
@@ -24,14 +24,14 @@ if(TARGET pats_sim_app AND TARGET pats::sim)
   # The planning on the simulator's rendered cloud, in-process.
   pats_add_gtest(pats_executor_sim_planning_tests LABELS integration TIMEOUT 200
       SOURCES task_planner_sim_test.cpp
-      LIBS pats_executor_core pats::sim)
+      LIBS pats::executor pats::sim)
   pats_add_gtest(pats_executor_integration_tests LABELS integration physics TIMEOUT 180
       SOURCES executor_sim_test.cpp
-      LIBS pats_executor_core pats::sim pats::process)
+      LIBS pats::executor pats::sim pats::process)
   add_dependencies(pats_executor_integration_tests pats_sim_app pats_executor_app)
   # Planning figures on the simulator's three scenes: prints, asserts nothing.
   add_executable(executor_sim_planning_bench executor_sim_planning_bench.cpp)
-  target_link_libraries(executor_sim_planning_bench PRIVATE pats_executor_core pats::sim)
+  target_link_libraries(executor_sim_planning_bench PRIVATE pats::executor pats::sim)
   target_compile_definitions(executor_sim_planning_bench PRIVATE PATS_SHARED_DATA_DIR="${PATS_SHARED_DATA_DIR}")
   pats_warnings(executor_sim_planning_bench)
   set_target_properties(executor_sim_planning_bench PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/tests)
@@ -41,7 +41,7 @@ if(TARGET pats_sim_app AND TARGET pats::sim)
   # steps and judge; no DDS): prints per object and per scene, asserts nothing.
   if(TARGET pats_cli_trial)
     add_executable(executor_sim_pick_bench executor_sim_pick_bench.cpp)
-    target_link_libraries(executor_sim_pick_bench PRIVATE pats_executor_core pats::sim pats_cli_trial)
+    target_link_libraries(executor_sim_pick_bench PRIVATE pats::executor pats::sim pats_cli_trial)
     target_compile_definitions(executor_sim_pick_bench PRIVATE PATS_SHARED_DATA_DIR="${PATS_SHARED_DATA_DIR}")
     pats_warnings(executor_sim_pick_bench)
     set_target_properties(executor_sim_pick_bench PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/tests)
@@ -55,7 +55,7 @@ endif()
 
 # Planning figures on the mOSD clouds (closing note of issue 5): prints, asserts nothing.
 add_executable(executor_planning_bench executor_planning_bench.cpp)
-target_link_libraries(executor_planning_bench PRIVATE pats_executor_core)
+target_link_libraries(executor_planning_bench PRIVATE pats::executor)
 target_compile_definitions(executor_planning_bench PRIVATE PATS_SHARED_DATA_DIR="${PATS_SHARED_DATA_DIR}")
 pats_warnings(executor_planning_bench)
 set_target_properties(executor_planning_bench PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/tests)

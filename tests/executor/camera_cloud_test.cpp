@@ -1,4 +1,4 @@
-#include "camera_cloud.hpp"
+#include "pats/executor/camera_cloud.hpp"
 
 #include <gtest/gtest.h>
 

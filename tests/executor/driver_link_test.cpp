@@ -4,7 +4,7 @@
 // slipped out of the hand". The states here are fed directly, as the listener would with the
 // writer's publication handle; the link's writers live on a private loopback domain and only
 // gripper STOPs are sent.
-#include "driver_link.hpp"
+#include "pats/executor/driver_link.hpp"
 
 #include <gtest/gtest.h>
 

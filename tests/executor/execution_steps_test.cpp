@@ -1,4 +1,4 @@
-#include "execution_steps.hpp"
+#include "pats/executor/execution_steps.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -7,7 +7,7 @@
 
 #include "pats/comms/executor_protocol.hpp"
 #include "pats/comms/messages.hpp"
-#include "task_planner.hpp"
+#include "pats/executor/task_planner.hpp"
 
 namespace pats::executor {
 namespace {

@@ -25,9 +25,9 @@
 #include "pats/grasp/grasp_planner.hpp"
 #include "pats/grasp/support_plane.hpp"
 #include "pats/motion/robot_configs.hpp"
-#include "arm_self_filter.hpp"
+#include "pats/executor/arm_self_filter.hpp"
 #include "pats/motion/inverse_kinematics.hpp"
-#include "task_planner.hpp"
+#include "pats/executor/task_planner.hpp"
 
 namespace {
 

@@ -26,7 +26,7 @@
 #include <vector>
 
 #include "attempt_judge.hpp"
-#include "execution_steps.hpp"
+#include "pats/executor/execution_steps.hpp"
 #include "operator_taps.hpp"
 #include "pats/comms/messages.hpp"
 #include "pats/motion/robot_configs.hpp"
@@ -34,8 +34,8 @@
 #include "pats/sim/sim_error.hpp"
 #include "pats/sim/simulator.hpp"
 #include "scene_truth_file.hpp"
-#include "task_planner.hpp"
-#include "trajectory_building.hpp"
+#include "pats/executor/task_planner.hpp"
+#include "pats/executor/trajectory_building.hpp"
 
 namespace {
 

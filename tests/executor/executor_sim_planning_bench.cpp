@@ -14,7 +14,7 @@
 #include "pats/motion/robot_configs.hpp"
 #include "pats/sim/simulator.hpp"
 #include "sim_targets.hpp"
-#include "task_planner.hpp"
+#include "pats/executor/task_planner.hpp"
 
 namespace {
 

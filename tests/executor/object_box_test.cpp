@@ -2,7 +2,7 @@
 // board in front of it hides it.
 #include <gtest/gtest.h>
 
-#include "task_planner.hpp"
+#include "pats/executor/task_planner.hpp"
 
 namespace pats::executor {
 namespace {

@@ -1,4 +1,4 @@
-#include "request_intake.hpp"
+#include "pats/executor/request_intake.hpp"
 
 #include <gtest/gtest.h>
 

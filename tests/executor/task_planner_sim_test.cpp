@@ -8,11 +8,11 @@
 #include <string>
 #include <vector>
 
-#include "arm_self_filter.hpp"
+#include "pats/executor/arm_self_filter.hpp"
 #include "pats/motion/robot_configs.hpp"
 #include "pats/sim/simulator.hpp"
 #include "sim_targets.hpp"
-#include "task_planner.hpp"
+#include "pats/executor/task_planner.hpp"
 
 namespace pats::executor {
 namespace {

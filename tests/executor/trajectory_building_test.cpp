@@ -1,4 +1,4 @@
-#include "trajectory_building.hpp"
+#include "pats/executor/trajectory_building.hpp"
 
 #include <gtest/gtest.h>
 

@@ -1,4 +1,4 @@
-#include "cloud_ring.hpp"
+#include "pats/executor/cloud_ring.hpp"
 
 #include <algorithm>
 

@@ -15,8 +15,8 @@
 
 #include <Eigen/Geometry>
 
-#include "camera_cloud.hpp"
-#include "cloud_ring.hpp"
+#include "pats/executor/camera_cloud.hpp"
+#include "pats/executor/cloud_ring.hpp"
 #include "pats/comms/message.hpp"
 #include "pats/comms/request_validation.hpp"
 #include "pats/comms/time_conversion.hpp"

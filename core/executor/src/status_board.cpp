@@ -1,4 +1,4 @@
-#include "status_board.hpp"
+#include "pats/executor/status_board.hpp"
 
 #include <algorithm>
 #include <utility>

@@ -1,4 +1,4 @@
-#include "request_intake.hpp"
+#include "pats/executor/request_intake.hpp"
 
 #include <chrono>
 #include <cstdio>
@@ -7,7 +7,7 @@
 
 #include "pats/comms/executor_protocol.hpp"
 #include "pats/comms/pose_conversion.hpp"
-#include "trajectory_building.hpp"
+#include "pats/executor/trajectory_building.hpp"
 
 namespace pats::executor {
 

@@ -29,7 +29,7 @@
 #include "pats/comms/topic_names.hpp"
 #include "pats/comms/writer.hpp"
 #include "pats/motion/time_parameterization.hpp"
-#include "trajectory_building.hpp"
+#include "pats/executor/trajectory_building.hpp"
 
 namespace pats::executor {
 

@@ -1,4 +1,4 @@
-#include "task_planner.hpp"
+#include "pats/executor/task_planner.hpp"
 
 #include <algorithm>
 #include <array>

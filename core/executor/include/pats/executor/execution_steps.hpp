@@ -17,7 +17,7 @@
 #include <vector>
 
 #include "pats/motion/time_parameterization.hpp"
-#include "task_planner.hpp"
+#include "pats/executor/task_planner.hpp"
 
 namespace pats::executor {
 

@@ -25,12 +25,12 @@
 
 #include <Eigen/Geometry>
 
-#include "cloud_ring.hpp"
-#include "execution_steps.hpp"
+#include "pats/executor/cloud_ring.hpp"
+#include "pats/executor/execution_steps.hpp"
 #include "pats/comms/participant.hpp"
 #include "pats/comms/topic_names.hpp"
-#include "task_planner.hpp"
-#include "trajectory_building.hpp"
+#include "pats/executor/task_planner.hpp"
+#include "pats/executor/trajectory_building.hpp"
 
 #ifndef PATS_DEFAULT_ROBOTS_DIR
 #define PATS_DEFAULT_ROBOTS_DIR "/usr/share/pats/robots"

@@ -21,7 +21,7 @@
 #include <utility>
 #include <vector>
 
-#include "camera_cloud.hpp"
+#include "pats/executor/camera_cloud.hpp"
 
 namespace pats::executor {
 

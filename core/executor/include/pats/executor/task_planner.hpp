@@ -19,8 +19,8 @@
 #include <Eigen/Core>
 #include <Eigen/Geometry>
 
-#include "arm_self_filter.hpp"
-#include "camera_cloud.hpp"
+#include "pats/executor/arm_self_filter.hpp"
+#include "pats/executor/camera_cloud.hpp"
 #include "pats/common/outcome.hpp"
 #include "pats/comms/request_validation.hpp"
 #include "pats/grasp/grasp_planner.hpp"

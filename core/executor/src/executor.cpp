@@ -1,4 +1,4 @@
-#include "executor.hpp"
+#include "pats/executor/executor.hpp"
 
 #include <atomic>
 #include <condition_variable>
@@ -10,7 +10,7 @@
 #include <utility>
 #include <variant>
 
-#include "driver_link.hpp"
+#include "pats/executor/driver_link.hpp"
 #include "pats/comms/executor_protocol.hpp"
 #include "pats/comms/point_cloud_conversion.hpp"
 #include "pats/comms/pose_conversion.hpp"
@@ -19,8 +19,8 @@
 #include "pats/comms/request_validation.hpp"
 #include "pats/comms/writer.hpp"
 #include "pats/motion/robot_configs.hpp"
-#include "request_intake.hpp"
-#include "status_board.hpp"
+#include "pats/executor/request_intake.hpp"
+#include "pats/executor/status_board.hpp"
 
 namespace pats::executor {
 

@@ -1,4 +1,4 @@
-#include "arm_self_filter.hpp"
+#include "pats/executor/arm_self_filter.hpp"
 
 #include <algorithm>
 #include <cmath>

@@ -1,4 +1,4 @@
-#include "driver_link.hpp"
+#include "pats/executor/driver_link.hpp"
 
 #include <unistd.h>
 

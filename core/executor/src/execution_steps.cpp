@@ -1,4 +1,4 @@
-#include "execution_steps.hpp"
+#include "pats/executor/execution_steps.hpp"
 
 #include <algorithm>
 

@@ -1,0 +1,24 @@
+# pats::executor — the robot side of pats: cloud ring, request intake, status board, trajectory
+# building, task planning (pats::grasp + pats::motion), execution steps, driver link and the
+# executor that runs them.
+find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+find_package(Threads REQUIRED)
+
+add_library(pats_executor STATIC
+    src/arm_self_filter.cpp
+    src/camera_cloud.cpp
+    src/cloud_ring.cpp
+    src/driver_link.cpp
+    src/execution_steps.cpp
+    src/executor.cpp
+    src/request_intake.cpp
+    src/status_board.cpp
+    src/task_planner.cpp
+    src/trajectory_building.cpp)
+add_library(pats::executor ALIAS pats_executor)
+target_include_directories(pats_executor PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_link_libraries(pats_executor PUBLIC pats::comms pats::grasp pats::motion Eigen3::Eigen
+                      PRIVATE Threads::Threads)
+target_compile_definitions(pats_executor PUBLIC
+                           PATS_DEFAULT_ROBOTS_DIR="${PATS_SHARED_DATA_DIR}/robots")
+pats_warnings(pats_executor)
