@@ -36,6 +36,7 @@ set(PATS_LAYERS
     core/sim
     core/executor
     comms
+    comms/executor
     ui
     app/cli
     app/executor

@@ -1,4 +1,5 @@
-// pats-executor: the onboard grasp executor (issue 5) on the pats DDS topics.
+// pats-executor: the onboard grasp executor on the pats DDS topics: a participant, the DDS
+// port of pats::comms_executor and the executor of pats::executor.
 #include <CLI/CLI.hpp>
 
 #include <algorithm>
@@ -13,10 +14,11 @@
 #include <thread>
 #include <vector>
 
-#include "pats/executor/executor.hpp"
 #include "pats/comms/dds_environment.hpp"
+#include "pats/comms/dds_executor_port.hpp"
 #include "pats/comms/participant.hpp"
 #include "pats/comms/topic_names.hpp"
+#include "pats/executor/executor.hpp"
 
 namespace {
 
@@ -119,7 +121,8 @@ int main(int argc, char** argv) {
     std::signal(SIGINT, onSignal);
     std::signal(SIGTERM, onSignal);
     {
-      pats::executor::Executor executor(participant, topics, options);
+      pats::comms::DdsExecutorPort port(participant, topics, options.log);
+      pats::executor::Executor executor(port, options);
       std::printf("pats-executor: robot %s, domain %d, namespace %s, speed limit scale %g: ready\n",
                   options.robot.c_str(), participant.domainId(), robot_namespace.c_str(),
                   options.planner.speedLimitScale);

@@ -1,6 +1,7 @@
-# pats::executor — the robot side of pats: cloud ring, request intake, status board, trajectory
-# building, task planning (pats::grasp + pats::motion), execution steps, driver link and the
-# executor that runs them.
+# pats::executor — the robot side as plain C++ (ARCHITECTURE.md): the request lifecycle, task
+# planning (pats::grasp + pats::motion), execution steps, trajectory and cloud handling, and the
+# executor that runs them behind the ExecutorPort interface. No DDS: its adapter is
+# pats::comms_executor.
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(Threads REQUIRED)
 
@@ -12,12 +13,14 @@ add_library(pats_executor STATIC
     src/execution_steps.cpp
     src/executor.cpp
     src/request_intake.cpp
+    src/request_lifecycle.cpp
     src/status_board.cpp
     src/task_planner.cpp
-    src/trajectory_building.cpp)
+    src/trajectory_building.cpp
+    src/vocabulary.cpp)
 add_library(pats::executor ALIAS pats_executor)
 target_include_directories(pats_executor PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
-target_link_libraries(pats_executor PUBLIC pats::comms pats::grasp pats::motion Eigen3::Eigen
+target_link_libraries(pats_executor PUBLIC pats::grasp pats::motion Eigen3::Eigen
                       PRIVATE Threads::Threads)
 target_compile_definitions(pats_executor PUBLIC
                            PATS_DEFAULT_ROBOTS_DIR="${PATS_SHARED_DATA_DIR}/robots")

@@ -57,3 +57,10 @@ if(TARGET pats::comms_link AND TARGET pats::session_test_support)
   target_compile_definitions(pats_comms_link_integration_tests PRIVATE
       PATS_COMMS_TEST_PEER="$<TARGET_FILE:pats_comms_test_peer>")
 endif()
+
+# pats::comms_executor (DdsExecutorPort and the executor ↔ wire conversions).
+if(TARGET pats::comms_executor)
+  pats_add_gtest(pats_comms_executor_unit_tests LABELS unit
+      SOURCES executor_conversion_test.cpp
+      LIBS pats::comms_executor)
+endif()

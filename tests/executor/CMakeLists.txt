@@ -12,7 +12,7 @@ pats_add_gtest(pats_executor_unit_tests LABELS unit
 if(TARGET pats_executor_app)
   pats_add_gtest(pats_executor_daemon_tests LABELS integration TIMEOUT 120
       SOURCES executor_daemon_test.cpp
-      LIBS pats::executor pats::process)
+      LIBS pats::comms pats::process)
   add_dependencies(pats_executor_daemon_tests pats_executor_app)
   target_compile_definitions(pats_executor_daemon_tests PRIVATE
       PATS_EXECUTOR_EXE="$<TARGET_FILE:pats_executor_app>")
@@ -27,7 +27,7 @@ if(TARGET pats_sim_app AND TARGET pats::sim)
       LIBS pats::executor pats::sim)
   pats_add_gtest(pats_executor_integration_tests LABELS integration physics TIMEOUT 180
       SOURCES executor_sim_test.cpp
-      LIBS pats::executor pats::sim pats::process)
+      LIBS pats::comms pats::sim pats::process)
   add_dependencies(pats_executor_integration_tests pats_sim_app pats_executor_app)
   # Planning figures on the simulator's three scenes: prints, asserts nothing.
   add_executable(executor_sim_planning_bench executor_sim_planning_bench.cpp)

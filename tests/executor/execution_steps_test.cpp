@@ -5,14 +5,10 @@
 
 #include <gtest/gtest.h>
 
-#include "pats/comms/executor_protocol.hpp"
-#include "pats/comms/messages.hpp"
 #include "pats/executor/task_planner.hpp"
 
 namespace pats::executor {
 namespace {
-
-namespace protocol = comms::protocol;
 
 motion::Trajectory seconds(double d) {
   motion::Trajectory t;
@@ -23,7 +19,7 @@ motion::Trajectory seconds(double d) {
 
 std::vector<std::string> phasesOf(const std::vector<ExecutionStep>& steps) {
   std::vector<std::string> out;
-  for (const auto& s : steps) out.emplace_back(s.phase);
+  for (const auto& s : steps) out.emplace_back(toString(s.phase));
   return out;
 }
 
@@ -39,9 +35,9 @@ TEST(ExecutionSteps, GraspOpensApproachesClosesLiftsAndCarries) {
   const auto steps = graspSteps(plan, gripper);
   EXPECT_EQ(phasesOf(steps), (std::vector<std::string>{"approaching", "approaching", "approaching",
                                                        "grasping", "lifting", "lifting", "lifting"}));
-  EXPECT_EQ(steps[0].gripperMode, pats_msgs_msg_dds__GripperCommand_Constants_MODE_MOVE_);
+  EXPECT_EQ(steps[0].gripperMode, GripperMode::kMove);
   EXPECT_DOUBLE_EQ(steps[0].gripperWidth, 0.08);
-  EXPECT_EQ(steps[3].gripperMode, pats_msgs_msg_dds__GripperCommand_Constants_MODE_GRASP_);
+  EXPECT_EQ(steps[3].gripperMode, GripperMode::kGrasp);
   EXPECT_DOUBLE_EQ(steps[3].gripperForce, 30.0);
   EXPECT_TRUE(steps[3].mustGrasp);
   EXPECT_TRUE(steps[4].mustStillHold);

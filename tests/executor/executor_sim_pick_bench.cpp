@@ -28,7 +28,6 @@
 #include "attempt_judge.hpp"
 #include "pats/executor/execution_steps.hpp"
 #include "operator_taps.hpp"
-#include "pats/comms/messages.hpp"
 #include "pats/motion/robot_configs.hpp"
 #include "pats/sim/scene_truth.hpp"
 #include "pats/sim/sim_error.hpp"
@@ -319,12 +318,12 @@ class StepRunner {
   std::string gripper(const ex::ExecutionStep& step) {
     double target = 0.0;
     try {
-      if (step.gripperMode == pats_msgs_msg_dds__GripperCommand_Constants_MODE_MOVE_) {
+      if (step.gripperMode == ex::GripperMode::kMove) {
         if (tracked_) released_ = tracked_;
         tracked_.reset();  // an opening hand lets go: the slip is measured while it holds
         sim_.gripperMove(step.gripperWidth, step.gripperSpeed);
         target = step.gripperWidth;
-      } else if (step.gripperMode == pats_msgs_msg_dds__GripperCommand_Constants_MODE_GRASP_) {
+      } else if (step.gripperMode == ex::GripperMode::kGrasp) {
         sim_.gripperGrasp(step.gripperForce, step.gripperSpeed);
       } else {
         sim_.gripperStop();
@@ -333,7 +332,7 @@ class StepRunner {
     } catch (const sim::SimError&) {
       return "the hand refused the command while " + step.what;
     }
-    const bool grasp = step.gripperMode == pats_msgs_msg_dds__GripperCommand_Constants_MODE_GRASP_;
+    const bool grasp = step.gripperMode == ex::GripperMode::kGrasp;
     for (double elapsed = 0.0; elapsed <= kGripperTimeoutS; elapsed += kTick) {
       sim_.advance(kTick);
       const auto state = sim_.gripperState();

@@ -2,17 +2,12 @@
 
 #include <unistd.h>
 
-#include "pats/comms/executor_protocol.hpp"
-#include "pats/comms/qos.hpp"
-#include "pats/comms/time_conversion.hpp"
 
 namespace pats::executor {
 
-DriverLink::DriverLink(const comms::Participant& participant, const comms::TopicCatalog& topics,
-                       std::vector<std::string> joint_names)
+DriverLink::DriverLink(ExecutorPort& port, std::vector<std::string> joint_names)
     : joint_names_(std::move(joint_names)),
-      trajectories_(participant, topics.armTrajectory(), comms::reliableQos()),
-      gripper_commands_(participant, topics.gripperCommand(), comms::commandQos()),
+      port_(port),
       gripper_id_prefix_("executor-" + std::to_string(getpid()) + "-") {}
 
 bool DriverLink::admit(Source& bound, PublisherId from, const char* topic) {
@@ -29,8 +24,8 @@ bool DriverLink::admit(Source& bound, PublisherId from, const char* topic) {
   return false;
 }
 
-void DriverLink::onJointState(const comms::msg::JointState& message, PublisherId from) {
-  auto state = armStateFromJointState(message, joint_names_);
+void DriverLink::onJointState(const JointStateReading& reading, PublisherId from) {
+  auto state = armStateFromJointState(reading, joint_names_);
   if (!state) return;  // another arm's joints, or a malformed sample
   {
     const std::lock_guard<std::mutex> lock(mutex_);
@@ -41,48 +36,39 @@ void DriverLink::onJointState(const comms::msg::JointState& message, PublisherId
   changed_.notify_all();
 }
 
-void DriverLink::onGripperState(const comms::msg::GripperState& message, PublisherId from) {
-  GripperReading reading;
-  reading.width = message.width_;
-  reading.moving = message.moving_;
-  reading.grasped = message.grasped_;
-  reading.lastRequestId = std::string(comms::viewString(message.last_request_id_));
-  reading.lastResult = message.last_result_;
+void DriverLink::onGripperState(const GripperReading& reading, PublisherId from) {
   {
     const std::lock_guard<std::mutex> lock(mutex_);
     if (!admit(gripper_source_, from, "/gripper/state")) return;
-    gripper_ = std::move(reading);
+    gripper_ = reading;
   }
   changed_.notify_all();
 }
 
 void DriverLink::sendTrajectory(const motion::Trajectory& trajectory) {
-  trajectories_.write(
-      *toJointTrajectory(trajectory, joint_names_, comms::Clock::now(), comms::protocol::kBaseFrame));
+  port_.sendTrajectory(trajectory, joint_names_);
 }
 
 void DriverLink::stopAll() {
-  trajectories_.write(*stopTrajectory(comms::Clock::now(), comms::protocol::kBaseFrame));
-  sendGripper(pats_msgs_msg_dds__GripperCommand_Constants_MODE_STOP_, 0.0, 0.0, 0.0);
+  port_.sendTrajectory(motion::Trajectory{}, joint_names_);
+  sendGripper(GripperMode::kStop, 0.0, 0.0, 0.0);
 }
 
-std::string DriverLink::sendGripper(std::uint8_t mode, double width, double speed, double force,
+std::string DriverLink::sendGripper(GripperMode mode, double width, double speed, double force,
                                     std::chrono::milliseconds expiry_after) {
   std::string id;
   {
     const std::lock_guard<std::mutex> lock(mutex_);
     id = gripper_id_prefix_ + std::to_string(next_gripper_id_++);
   }
-  comms::Message<comms::msg::GripperCommand> command;
-  const auto now = comms::Clock::now();
-  comms::setHeader(command->header_, now, "");
-  comms::assignString(command->request_id_, id);
-  command->expiry_ = comms::toTimeMsg(now + expiry_after);
-  command->mode_ = mode;
-  command->width_ = width;
-  command->speed_ = speed;
-  command->force_ = force;
-  gripper_commands_.write(*command);
+  GripperCommand command;
+  command.requestId = id;
+  command.expiry = Clock::now() + expiry_after;
+  command.mode = mode;
+  command.width = width;
+  command.speed = speed;
+  command.force = force;
+  port_.sendGripperCommand(command);
   return id;
 }
 
@@ -138,7 +124,7 @@ WaitResult DriverLink::waitForGripper(const std::string& id, std::chrono::millis
   for (;;) {
     if (abort && abort()) return WaitResult::kAborted;
     if (gripper_ && gripper_->lastRequestId == id &&
-        gripper_->lastResult != pats_msgs_msg_dds__GripperState_Constants_RESULT_NONE_) {
+        gripper_->lastResult != GripperResult::kNone) {
       if (reading != nullptr) *reading = *gripper_;
       return WaitResult::kDone;
     }

@@ -2,19 +2,14 @@
 
 #include <algorithm>
 
-#include "pats/comms/executor_protocol.hpp"
-#include "pats/comms/messages.hpp"
-
 namespace pats::executor {
-
-namespace protocol = comms::protocol;
 
 namespace {
 
 constexpr double kGripperWeight = 1.0;  // s-equivalent of a hand motion in the progress bar
 constexpr double kMinimumWeight = 0.1;
 
-ExecutionStep motionStep(std::string_view phase, std::string what, const motion::Trajectory& t,
+ExecutionStep motionStep(Phase phase, std::string what, const motion::Trajectory& t,
                          bool must_still_hold = false) {
   ExecutionStep step;
   step.kind = ExecutionStep::Kind::kTrajectory;
@@ -26,7 +21,7 @@ ExecutionStep motionStep(std::string_view phase, std::string what, const motion:
   return step;
 }
 
-ExecutionStep handStep(std::string_view phase, std::string what, std::uint8_t mode, double width,
+ExecutionStep handStep(Phase phase, std::string what, GripperMode mode, double width,
                        double speed, double force, bool must_grasp) {
   ExecutionStep step;
   step.kind = ExecutionStep::Kind::kGripper;
@@ -46,22 +41,22 @@ ExecutionStep handStep(std::string_view phase, std::string what, std::uint8_t mo
 std::vector<ExecutionStep> graspSteps(const PlannedGrasp& plan, const GripperSettings& gripper) {
   std::vector<ExecutionStep> steps;
   const double preshape = plan.preshape > 0.0 ? std::min(plan.preshape, gripper.aperture) : gripper.aperture;
-  steps.push_back(handStep(protocol::kApproachingPhase, "opening the hand",
-                           pats_msgs_msg_dds__GripperCommand_Constants_MODE_MOVE_, preshape,
+  steps.push_back(handStep(Phase::kApproaching, "opening the hand",
+                           GripperMode::kMove, preshape,
                            gripper.speed, 0.0, false));
-  steps.push_back(motionStep(protocol::kApproachingPhase, "the move to the pre-grasp pose",
+  steps.push_back(motionStep(Phase::kApproaching, "the move to the pre-grasp pose",
                              plan.motion.transitTrajectory));
-  steps.push_back(motionStep(protocol::kApproachingPhase, "the straight approach",
+  steps.push_back(motionStep(Phase::kApproaching, "the straight approach",
                              plan.motion.approachTrajectory));
-  steps.push_back(handStep(protocol::kGraspingPhase, "closing the hand",
-                           pats_msgs_msg_dds__GripperCommand_Constants_MODE_GRASP_, 0.0,
+  steps.push_back(handStep(Phase::kGrasping, "closing the hand",
+                           GripperMode::kGrasp, 0.0,
                            gripper.speed, gripper.graspForce, true));
-  steps.push_back(motionStep(protocol::kLiftingPhase, "the lift", plan.motion.liftTrajectory, true));
+  steps.push_back(motionStep(Phase::kLifting, "the lift", plan.motion.liftTrajectory, true));
   if (!plan.withdraw.positions.empty()) {
-    steps.push_back(motionStep(protocol::kLiftingPhase, "the withdrawal", plan.withdraw, true));
+    steps.push_back(motionStep(Phase::kLifting, "the withdrawal", plan.withdraw, true));
   }
   if (!plan.carry.positions.empty()) {
-    steps.push_back(motionStep(protocol::kLiftingPhase, "the carry to the home pose", plan.carry, true));
+    steps.push_back(motionStep(Phase::kLifting, "the carry to the home pose", plan.carry, true));
   }
   return steps;
 }
@@ -70,16 +65,16 @@ std::vector<ExecutionStep> placeSteps(const PlannedPlace& plan, const GripperSet
   std::vector<ExecutionStep> steps;
   // The hand carries the object until it opens: one that slipped out on the way is reported as
   // such, not as placed.
-  steps.push_back(motionStep(protocol::kPlacingPhase, "the move to the pre-place pose", plan.transit, true));
-  steps.push_back(motionStep(protocol::kPlacingPhase, "the lowering", plan.lower, true));
+  steps.push_back(motionStep(Phase::kPlacing, "the move to the pre-place pose", plan.transit, true));
+  steps.push_back(motionStep(Phase::kPlacing, "the lowering", plan.lower, true));
   const double release =
       plan.releaseOpening > 0.0 ? std::min(plan.releaseOpening, gripper.aperture) : gripper.aperture;
-  steps.push_back(handStep(protocol::kReleasingPhase, "opening the hand",
-                           pats_msgs_msg_dds__GripperCommand_Constants_MODE_MOVE_, release,
+  steps.push_back(handStep(Phase::kReleasing, "opening the hand",
+                           GripperMode::kMove, release,
                            gripper.speed, 0.0, false));
-  steps.push_back(motionStep(protocol::kRetreatingPhase, "the retreat", plan.retreat));
+  steps.push_back(motionStep(Phase::kRetreating, "the retreat", plan.retreat));
   if (!plan.home.positions.empty()) {
-    steps.push_back(motionStep(protocol::kRetreatingPhase, "the return to the home pose", plan.home));
+    steps.push_back(motionStep(Phase::kRetreating, "the return to the home pose", plan.home));
   }
   return steps;
 }

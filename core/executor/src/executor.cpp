@@ -11,41 +11,24 @@
 #include <variant>
 
 #include "pats/executor/driver_link.hpp"
-#include "pats/comms/executor_protocol.hpp"
-#include "pats/comms/point_cloud_conversion.hpp"
-#include "pats/comms/pose_conversion.hpp"
-#include "pats/comms/qos.hpp"
-#include "pats/comms/reader.hpp"
-#include "pats/comms/request_validation.hpp"
-#include "pats/comms/writer.hpp"
-#include "pats/motion/robot_configs.hpp"
 #include "pats/executor/request_intake.hpp"
+#include "pats/executor/request_lifecycle.hpp"
 #include "pats/executor/status_board.hpp"
+#include "pats/motion/robot_configs.hpp"
 
 namespace pats::executor {
 
-namespace protocol = comms::protocol;
-using comms::Clock;
-using Job = std::variant<GraspJob, PlaceJob>;
+using Job = std::variant<GraspRequest, PlaceRequest>;
 
 namespace {
 
-constexpr std::uint8_t kKindGrasp = pats_msgs_msg_dds__Plan_Constants_KIND_GRASP_;
-constexpr std::uint8_t kKindPlace = pats_msgs_msg_dds__Plan_Constants_KIND_PLACE_;
-constexpr std::uint8_t kResultSucceeded = pats_msgs_msg_dds__ExecutorStatus_Constants_RESULT_SUCCEEDED_;
-constexpr std::uint8_t kResultFailed = pats_msgs_msg_dds__ExecutorStatus_Constants_RESULT_FAILED_;
-constexpr std::uint8_t kResultRejected = pats_msgs_msg_dds__ExecutorStatus_Constants_RESULT_REJECTED_;
-constexpr std::uint8_t kResultCancelled = pats_msgs_msg_dds__ExecutorStatus_Constants_RESULT_CANCELLED_;
-constexpr std::uint8_t kResultStopped = pats_msgs_msg_dds__ExecutorStatus_Constants_RESULT_STOPPED_;
 constexpr auto kProgressTick = std::chrono::milliseconds(200);
 // How long a request about a snapshot newer than every cloud held waits for that cloud.
 constexpr auto kSnapshotCloudWait = std::chrono::milliseconds(500);
 // The cloud intake thread re-checks its stop flag this often.
 constexpr auto kCloudPoll = std::chrono::milliseconds(100);
 
-comms::Rejection rejection(std::uint8_t code, std::string reason) {
-  return comms::Rejection{code, std::move(reason)};
-}
+Rejection rejection(RejectCode code, std::string reason) { return Rejection{code, std::move(reason)}; }
 
 std::string formatSeconds(double s) {
   char text[32];
@@ -72,27 +55,17 @@ TaskPlannerOptions plannerOptions(const ExecutorOptions& options) {
 }  // namespace
 
 struct Executor::Impl {
-  // A plan waiting for (or under) confirmation.
-  struct Pending {
-    std::string id;
-    std::uint8_t kind = kKindGrasp;
-    Clock::time_point expiry;
-    std::variant<PlannedGrasp, PlannedPlace> plan;
-  };
   enum class Abort { kNone, kStop, kCancel };
 
+  ExecutorPort& port;
   ExecutorOptions options;
-  comms::TopicCatalog topics;
   std::shared_ptr<const motion::ArmModel> model;
   TaskPlanner planner;
   DriverLink driver;
   CloudRing ring;
-  comms::Writer<comms::msg::Plan> plan_writer;
-  comms::Writer<comms::msg::ExecutorStatus> status_writer;
-  comms::Writer<comms::msg::PointCloud2> preview_writer;
   StatusBoard board;
 
-  // Camera pose from /tf_static: child frame → base_from_child.
+  // Camera poses from the port: camera frame → base_from_frame.
   std::mutex tf_mutex;
   std::map<std::string, Eigen::Isometry3d> camera_poses;
 
@@ -106,78 +79,42 @@ struct Executor::Impl {
   // it only when not aborted — so no command of the execution can follow a STOP.
   std::mutex motion_gate;
 
-  // Request state.
+  // Request state, under state_mutex.
   std::mutex state_mutex;
   std::condition_variable execution_ready;
-  std::optional<Pending> pending;
-  std::optional<Pending> confirmed;
-  std::string planning_id;
-  bool planning_aborted = false;
-  std::string executing_id;
-  std::optional<PlannedGrasp> held;  // what the hand holds (from its grasp plan)
+  RequestLifecycle lifecycle;
   std::atomic<Abort> abort{Abort::kNone};
 
   std::atomic<bool> running{true};
   std::thread planning_thread, execution_thread, status_thread;
-  // Camera clouds are taken (deserialised) and converted on a thread of ours, not in a
-  // listener on Cyclone's receive thread: that one may run realtime (SCHED_FIFO), and a 9.8 MB
-  // cloud's copies and conversion held a core for up to 118 ms there, off-limits to every
-  // ordinary thread of the host (ftrace of the operator demo, 2 cores).
+  // Camera clouds are taken from the port and converted on a thread of ours, not on one of the
+  // port's: a DDS receive thread may run realtime (SCHED_FIFO), and a 9.8 MB cloud's copies and
+  // conversion held a core for up to 118 ms there, off-limits to every ordinary thread of the
+  // host (ftrace of the operator demo, 2 cores).
   std::atomic<bool> cloud_intake_running{true};
   std::thread cloud_thread;
 
-  // Readers last: destroyed first, their callbacks use everything above.
-  std::unique_ptr<comms::Reader<comms::msg::PointCloud2>> cloud_reader;
-  std::unique_ptr<comms::Reader<comms::msg::CameraInfo>> info_reader;
-  std::unique_ptr<comms::Reader<comms::msg::JointState>> joint_reader;
-  std::unique_ptr<comms::Reader<comms::msg::GripperState>> gripper_reader;
-  std::unique_ptr<comms::Reader<comms::msg::TFMessage>> tf_reader;
-  std::unique_ptr<comms::Reader<comms::msg::GraspRequest>> grasp_reader;
-  std::unique_ptr<comms::Reader<comms::msg::PlaceRequest>> place_reader;
-  std::unique_ptr<comms::Reader<comms::msg::Command>> command_reader;
-
-  Impl(const comms::Participant& participant, const comms::TopicCatalog& catalog, ExecutorOptions opts)
-      : options(std::move(opts)),
-        topics(catalog),
+  Impl(ExecutorPort& executor_port, ExecutorOptions opts)
+      : port(executor_port),
+        options(std::move(opts)),
         model(motion::ArmModel::load(robotConfig(options.robot, options.robotsDir))),
         planner(model, plannerOptions(options)),
-        driver(participant, topics, planner.jointNames()),
+        driver(port, planner.jointNames()),
         ring(options.ring),
-        plan_writer(participant, topics.plan(), comms::reliableQos()),
-        status_writer(participant, topics.status(), comms::statusQos()),
-        preview_writer(participant, topics.cloudPreview(), comms::sensorQos()),
-        board([this](const StatusValue& v) { publishStatus(v); }) {
+        board([this](const StatusValue& v) { publishStatus(v); }),
+        lifecycle(board, options.planStartTolerance) {
     board.note("waiting for the camera and the arm");
-    using comms::SampleMeta;
-    cloud_reader = std::make_unique<comms::Reader<comms::msg::PointCloud2>>(
-        participant, topics.depthPoints(), comms::sensorQos());
-    info_reader = std::make_unique<comms::Reader<comms::msg::CameraInfo>>(
-        participant, topics.colorCameraInfo(), comms::latchedQos(),
-        [](const comms::msg::CameraInfo&, const SampleMeta&) {});
-    joint_reader = std::make_unique<comms::Reader<comms::msg::JointState>>(
-        participant, topics.jointStates(), comms::sensorQos(),
-        [this](const comms::msg::JointState& m, const SampleMeta& meta) { driver.onJointState(m, meta.publication); });
-    gripper_reader = std::make_unique<comms::Reader<comms::msg::GripperState>>(
-        participant, topics.gripperState(), comms::reliableQos(),
-        [this](const comms::msg::GripperState& m, const SampleMeta& meta) {
-          driver.onGripperState(m, meta.publication);
-        });
-    tf_reader = std::make_unique<comms::Reader<comms::msg::TFMessage>>(
-        participant, topics.tfStatic(), comms::latchedQos(),
-        [this](const comms::msg::TFMessage& m, const SampleMeta&) { onTf(m); });
-    grasp_reader = std::make_unique<comms::Reader<comms::msg::GraspRequest>>(
-        participant, topics.graspRequest(), comms::commandQos(),
-        [this](const comms::msg::GraspRequest& m, const SampleMeta&) {
-          enqueue(takeGraspRequest(m, Clock::now()));
-        });
-    place_reader = std::make_unique<comms::Reader<comms::msg::PlaceRequest>>(
-        participant, topics.placeRequest(), comms::commandQos(),
-        [this](const comms::msg::PlaceRequest& m, const SampleMeta&) {
-          enqueue(takePlaceRequest(m, Clock::now()));
-        });
-    command_reader = std::make_unique<comms::Reader<comms::msg::Command>>(
-        participant, topics.command(), comms::commandQos(),
-        [this](const comms::msg::Command& m, const SampleMeta&) { onCommand(m); });
+    ExecutorPort::Handlers handlers;
+    handlers.graspRequest = [this](GraspRequest r) { enqueue(std::move(r)); };
+    handlers.placeRequest = [this](PlaceRequest r) { enqueue(std::move(r)); };
+    handlers.command = [this](Command c) { onCommand(c); };
+    handlers.cameraPose = [this](const std::string& frame, const Eigen::Isometry3d& pose) {
+      const std::lock_guard<std::mutex> lock(tf_mutex);
+      camera_poses[frame] = pose;
+    };
+    handlers.jointState = [this](const JointStateReading& r, PublisherId from) { driver.onJointState(r, from); };
+    handlers.gripperState = [this](const GripperReading& r, PublisherId from) { driver.onGripperState(r, from); };
+    port.start(std::move(handlers));
     cloud_thread = std::thread([this] { cloudIntakeLoop(); });
     planning_thread = std::thread([this] { planningLoop(); });
     execution_thread = std::thread([this] { executionLoop(); });
@@ -187,18 +124,11 @@ struct Executor::Impl {
   ~Impl() {
     cloud_intake_running.store(false);
     cloud_thread.join();
-    cloud_reader.reset();
-    info_reader.reset();
-    joint_reader.reset();
-    gripper_reader.reset();
-    tf_reader.reset();
-    grasp_reader.reset();
-    place_reader.reset();
-    command_reader.reset();
+    port.stop();
     bool was_executing = false;
     {
       const std::lock_guard<std::mutex> lock(state_mutex);
-      was_executing = !executing_id.empty();
+      was_executing = lifecycle.executing();
     }
     running.store(false);
     if (was_executing) {
@@ -220,30 +150,11 @@ struct Executor::Impl {
 
   // ---------------------------------------------------------------- inputs
   void cloudIntakeLoop() {
-    comms::Message<comms::msg::PointCloud2> message;  // buffers reused from cloud to cloud
     while (cloud_intake_running.load()) {
-      if (cloud_reader->takeInto(message, kCloudPoll)) onCloud(message.get());
-    }
-  }
-
-  void onCloud(const comms::msg::PointCloud2& message) {
-    try {
-      ring.push(toCameraCloud(message));
-    } catch (const std::exception& error) {
-      log(std::string("cloud dropped: ") + error.what());
-    }
-  }
-
-  void onTf(const comms::msg::TFMessage& message) {
-    for (const auto& t : comms::viewSequence(message.transforms_)) {
-      const std::string child(comms::viewString(t.child_frame_id_));
       try {
-        const auto pose = cameraPoseFromTf(message, child);
-        if (!pose) continue;
-        const std::lock_guard<std::mutex> lock(tf_mutex);
-        camera_poses[child] = *pose;
+        if (auto cloud = port.takeCloud(kCloudPoll)) ring.push(std::move(cloud));
       } catch (const std::exception& error) {
-        log("tf_static transform to " + child + " ignored: " + error.what());
+        log(std::string("cloud dropped: ") + error.what());
       }
     }
   }
@@ -252,7 +163,7 @@ struct Executor::Impl {
     if (options.cameraPose) return options.cameraPose;
     const std::lock_guard<std::mutex> lock(tf_mutex);
     auto it = camera_poses.find(frame);
-    if (it == camera_poses.end()) it = camera_poses.find(std::string(protocol::kCameraOpticalFrame));
+    if (it == camera_poses.end()) it = camera_poses.find(std::string(kCameraOpticalFrame));
     if (it == camera_poses.end()) return std::nullopt;
     return it->second;
   }
@@ -265,23 +176,20 @@ struct Executor::Impl {
     job_ready.notify_one();
   }
 
-  void onCommand(const comms::msg::Command& command) {
-    const std::string id(comms::viewString(command.request_id_));
-    if (command.action_ == pats_msgs_msg_dds__Command_Constants_ACTION_STOP_) {
-      onStop(id);
+  void onCommand(const Command& command) {
+    if (command.action == CommandAction::kStop) {
+      onStop(command.requestId);
       return;
     }
-    if (auto bad = comms::checkCommand(command, Clock::now())) {
-      board.rejected(id, (command.action_ == pats_msgs_msg_dds__Command_Constants_ACTION_CONFIRM_
-                              ? "confirm refused: "
-                              : "command refused: ") +
-                             bad->reason);
+    if (command.invalid) {
+      const std::lock_guard<std::mutex> lock(state_mutex);
+      lifecycle.refused(command);
       return;
     }
-    if (command.action_ == pats_msgs_msg_dds__Command_Constants_ACTION_CONFIRM_) {
-      onConfirm(id);
+    if (command.action == CommandAction::kConfirm) {
+      onConfirm(command.requestId);
     } else {
-      onCancel(id);
+      onCancel(command.requestId);
     }
   }
 
@@ -290,71 +198,23 @@ struct Executor::Impl {
     driver.interrupt();
     log("STOP");
     const std::lock_guard<std::mutex> lock(state_mutex);
-    if (!planning_id.empty()) planning_aborted = true;
-    const bool holding = driver.gripper() ? driver.gripper()->grasped : board.value().holding;
-    if (pending) {
-      board.finished(pending->id, kResultStopped, "stopped by the operator; the plan was dropped", holding);
-      pending.reset();
-    } else if (executing_id.empty() && !confirmed) {
-      board.finished(id, kResultStopped, "stopped by the operator", holding);
-    }
-    // An execution in progress reports STOPPED itself.
+    const auto hand = driver.gripper();
+    lifecycle.stop(id, hand ? std::optional<bool>(hand->grasped) : std::nullopt);
   }
 
   void onConfirm(const std::string& id) {
     const std::lock_guard<std::mutex> lock(state_mutex);
-    if (!executing_id.empty() || confirmed) {
-      const std::string& busy = executing_id.empty() ? confirmed->id : executing_id;
-      if (busy == id) {
-        board.note("request " + id + " is already being executed");
-      } else {
-        board.rejected(id, "confirm refused: the arm is executing request " + busy);
-      }
-      return;
-    }
-    if (!pending || pending->id != id) {
-      board.rejected(id, "confirm refused: there is no plan for request " + id +
-                             " (unknown, superseded, cancelled or already executed)");
-      return;
-    }
-    if (Clock::now() > pending->expiry) {
-      board.finished(id, kResultRejected, "confirm refused: the plan for request " + id +
-                                              " has expired; nothing was done",
-                     board.value().holding);
-      pending.reset();
-      return;
-    }
-    const Eigen::VectorXd& start = std::visit([](const auto& p) -> const Eigen::VectorXd& { return p.start; },
-                                              pending->plan);
-    const auto arm = driver.arm();
-    if (!arm || maxJointDistance(arm->positions, start) > options.planStartTolerance) {
-      board.finished(id, kResultRejected,
-                     "confirm refused: the arm has moved since the plan was made; ask for a new plan",
-                     board.value().holding);
-      pending.reset();
-      return;
-    }
+    const auto now = Clock::now();
+    if (!lifecycle.confirm(id, now, driver.arm())) return;
     abort.store(Abort::kNone);
-    confirmed = std::move(pending);
-    pending.reset();
-    executing_id = id;
-    board.executing(id, confirmed->kind == kKindGrasp ? protocol::kApproachingPhase : protocol::kPlacingPhase,
-                    0.0F);
     execution_ready.notify_one();
   }
 
   void onCancel(const std::string& id) {
     const std::lock_guard<std::mutex> lock(state_mutex);
-    if (pending && pending->id == id) {
-      pending.reset();
-      board.finished(id, kResultCancelled, "cancelled by the operator", board.value().holding);
-    } else if (executing_id == id) {
+    if (lifecycle.cancel(id) == CancelEffect::kAbortExecution) {
       if (const auto error = abortMotion(Abort::kCancel)) log("cancel: " + *error);
       driver.interrupt();
-    } else if (planning_id == id) {
-      planning_aborted = true;
-    } else {
-      board.rejected(id, "cancel refused: there is no request " + id + " to cancel");
     }
   }
 
@@ -370,65 +230,35 @@ struct Executor::Impl {
         jobs.pop_front();
       }
       try {
-        if (std::holds_alternative<GraspJob>(job)) {
-          handle(std::get<GraspJob>(job));
+        if (std::holds_alternative<GraspRequest>(job)) {
+          handle(std::get<GraspRequest>(job));
         } else {
-          handle(std::get<PlaceJob>(job));
+          handle(std::get<PlaceRequest>(job));
         }
       } catch (const std::exception& error) {
         // Anything unexpected: the request is answered, the daemon keeps running.
         const std::string id = std::visit([](const auto& j) { return j.id; }, job);
-        const std::uint8_t kind = std::holds_alternative<GraspJob>(job) ? kKindGrasp : kKindPlace;
-        finishPlanning(id, kind,
-                       rejection(pats_msgs_msg_dds__Plan_Constants_REJECT_NO_PATH_,
-                                 std::string("planning failed: ") + error.what()));
+        const PlanKind kind = std::holds_alternative<GraspRequest>(job) ? PlanKind::kGrasp : PlanKind::kPlace;
+        finishPlanning(id, kind, rejection(RejectCode::kNoPath, std::string("planning failed: ") + error.what()));
       }
     }
   }
 
-  // Publishes a rejection Plan and ends the request (status REJECTED).
-  void finishPlanning(const std::string& id, std::uint8_t kind, const comms::Rejection& why) {
+  // Sends the rejection and ends the request (status REJECTED).
+  void finishPlanning(const std::string& id, PlanKind kind, const Rejection& why) {
     log("request " + id + " rejected: " + why.reason);
     try {
-      plan_writer.write(*comms::makeRejection(id, kind, why, Clock::now(), protocol::kBaseFrame));
+      port.sendRejection(id, kind, why);
     } catch (const std::exception& error) {
       log(std::string("plan not sent: ") + error.what());
     }
     const std::lock_guard<std::mutex> lock(state_mutex);
-    if (planning_id == id) {
-      planning_id.clear();
-      planning_aborted = false;
-      board.finished(id, kResultRejected, why.reason, board.value().holding);
-    } else {
-      board.rejected(id, why.reason);  // never started planning: leave the status as it is
-    }
+    lifecycle.planningRejected(id, why);
   }
 
-  // Checks common to both kinds before planning; starts the planning status on success.
-  std::optional<comms::Rejection> admit(const std::string& id, std::uint8_t kind) {
+  std::optional<Rejection> admit(const std::string& id, PlanKind kind) {
     const std::lock_guard<std::mutex> lock(state_mutex);
-    if (!executing_id.empty() || confirmed) {
-      return rejection(pats_msgs_msg_dds__Plan_Constants_REJECT_BUSY_,
-                       "the arm is executing request " +
-                           (executing_id.empty() ? confirmed->id : executing_id) +
-                           "; wait until it is done (or stop it)");
-    }
-    if (kind == kKindGrasp && held) {
-      return rejection(pats_msgs_msg_dds__Plan_Constants_REJECT_BUSY_,
-                       "the hand already holds an object: place it first");
-    }
-    if (kind == kKindPlace && !held) {
-      return rejection(pats_msgs_msg_dds__Plan_Constants_REJECT_INVALID_,
-                       "the hand holds nothing to place: grasp an object first");
-    }
-    if (pending) {
-      board.finished(pending->id, kResultCancelled, "superseded by request " + id, board.value().holding);
-      pending.reset();
-    }
-    planning_id = id;
-    planning_aborted = false;
-    board.planning(id);
-    return std::nullopt;
+    return lifecycle.admit(id, kind);
   }
 
   struct Inputs {
@@ -439,7 +269,7 @@ struct Executor::Impl {
   };
 
   // Cloud, camera pose, arm state and home for a snapshot, or why not.
-  std::variant<Inputs, comms::Rejection> gather(std::int64_t snapshot_ns) {
+  std::variant<Inputs, Rejection> gather(std::int64_t snapshot_ns) {
     (void)ring.waitFor(snapshot_ns, kSnapshotCloudWait);
     auto paired = pairWithCloud(snapshot_ns, ring);
     if (paired.rejection) return *paired.rejection;
@@ -447,14 +277,14 @@ struct Executor::Impl {
     in.cloud = paired.cloud;
     const auto pose = cameraPose(in.cloud->frameId);
     if (!pose) {
-      return rejection(pats_msgs_msg_dds__Plan_Constants_REJECT_NO_SNAPSHOT_,
+      return rejection(RejectCode::kNoSnapshot,
                        "the camera pose is unknown: /tf_static has no transform base → " +
                            in.cloud->frameId + " (is the driver running? or give --camera-pose)");
     }
     in.baseFromCamera = *pose;
     const auto arm = driver.arm();
     if (!arm) {
-      return rejection(pats_msgs_msg_dds__Plan_Constants_REJECT_NO_PATH_,
+      return rejection(RejectCode::kNoPath,
                        "no joint states from the arm: the executor does not know where it is");
     }
     in.start = arm->positions;
@@ -467,72 +297,66 @@ struct Executor::Impl {
   }
 
   // After planning: expired or aborted meanwhile?
-  std::optional<comms::Rejection> lateCheck(const std::string& id, Clock::time_point expiry) {
-    if (auto expired = checkNotExpired(expiry, Clock::now())) return expired;
+  std::optional<Rejection> lateCheck(const std::string& id, Clock::time_point expiry) {
+    const auto now = Clock::now();
     const std::lock_guard<std::mutex> lock(state_mutex);
-    if (planning_id == id && planning_aborted) {
-      return rejection(pats_msgs_msg_dds__Plan_Constants_REJECT_INVALID_,
-                       "cancelled or stopped by the operator while planning");
-    }
-    return std::nullopt;
+    return lifecycle.checkAfterPlanning(id, expiry, now);
   }
 
-  void propose(Pending next, const ProposalContent& content, const motion::Trajectory& transit,
-               const std::string& summary) {
+  void propose(PendingPlan next, Proposal proposal, const std::string& summary) {
     const std::string id = next.id;
-    const auto expiry = next.expiry;
+    proposal.requestId = id;
+    proposal.expiry = next.expiry;
+    proposal.jointNames = planner.jointNames();
     {
       const std::lock_guard<std::mutex> lock(state_mutex);
-      planning_id.clear();
-      pending = std::move(next);
-      board.proposed(id, summary);
+      lifecycle.proposed(std::move(next), summary);
     }
     log("request " + id + ": " + summary);
-    plan_writer.write(*makeProposal(id, content, expiry, transit, planner.jointNames(), Clock::now()));
+    port.sendProposal(proposal);
   }
 
-  void handle(const GraspJob& job) {
-    if (job.invalid) return finishPlanning(job.id, kKindGrasp, *job.invalid);
-    if (auto busy = admit(job.id, kKindGrasp)) return finishPlanning(job.id, kKindGrasp, *busy);
+  void handle(const GraspRequest& job) {
+    if (job.invalid) return finishPlanning(job.id, PlanKind::kGrasp, *job.invalid);
+    if (auto busy = admit(job.id, PlanKind::kGrasp)) return finishPlanning(job.id, PlanKind::kGrasp, *busy);
     auto gathered = gather(job.snapshotNs);
-    if (auto* why = std::get_if<comms::Rejection>(&gathered)) return finishPlanning(job.id, kKindGrasp, *why);
+    if (auto* why = std::get_if<Rejection>(&gathered)) return finishPlanning(job.id, PlanKind::kGrasp, *why);
     const Inputs& in = std::get<Inputs>(gathered);
-    if (auto bad = checkAgainstCloud(job, *in.cloud)) return finishPlanning(job.id, kKindGrasp, *bad);
+    if (auto bad = checkAgainstCloud(job, *in.cloud)) return finishPlanning(job.id, PlanKind::kGrasp, *bad);
     const auto t0 = std::chrono::steady_clock::now();
     auto planned = planner.planGrasp(*in.cloud, job.mask, job.pixel, in.baseFromCamera, in.start, in.home);
     const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-    if (!planned) return finishPlanning(job.id, kKindGrasp, planned.rejection());
-    if (auto late = lateCheck(job.id, job.expiry)) return finishPlanning(job.id, kKindGrasp, *late);
+    if (!planned) return finishPlanning(job.id, PlanKind::kGrasp, planned.rejection());
+    if (auto late = lateCheck(job.id, job.expiry)) return finishPlanning(job.id, PlanKind::kGrasp, *late);
     const PlannedGrasp& g = planned.value();
-    ProposalContent content;
-    content.kind = kKindGrasp;
+    Proposal content;
+    content.kind = PlanKind::kGrasp;
     content.pose = g.graspPose;
-    content.approachType = g.geometry.type == grasp::GraspType::Top
-                               ? pats_msgs_msg_dds__Plan_Constants_APPROACH_TOP_
-                               : pats_msgs_msg_dds__Plan_Constants_APPROACH_SIDE_;
+    content.approachType = g.geometry.type == grasp::GraspType::Top ? ApproachType::kTop : ApproachType::kSide;
     content.width = g.geometry.width;
     content.approach = g.graspPose.linear().col(2);
     content.approachDistance = planner.approachDistance();
+    content.transit = g.motion.transitTrajectory;
     const std::string summary = std::string(grasp::toString(g.geometry.type)) + " grasp, " +
                                 grasp::formatCentimetres(g.geometry.width) + " wide; motion " +
                                 formatSeconds(g.motion.duration()) + ", planned in " +
                                 formatSeconds(seconds) + "; confirm to execute";
-    propose(Pending{job.id, kKindGrasp, job.expiry, g}, content, g.motion.transitTrajectory, summary);
+    propose(PendingPlan{job.id, PlanKind::kGrasp, job.expiry, g}, std::move(content), summary);
   }
 
-  void handle(const PlaceJob& job) {
-    if (job.invalid) return finishPlanning(job.id, kKindPlace, *job.invalid);
-    if (auto busy = admit(job.id, kKindPlace)) return finishPlanning(job.id, kKindPlace, *busy);
+  void handle(const PlaceRequest& job) {
+    if (job.invalid) return finishPlanning(job.id, PlanKind::kPlace, *job.invalid);
+    if (auto busy = admit(job.id, PlanKind::kPlace)) return finishPlanning(job.id, PlanKind::kPlace, *busy);
     auto gathered = gather(job.snapshotNs);
-    if (auto* why = std::get_if<comms::Rejection>(&gathered)) return finishPlanning(job.id, kKindPlace, *why);
+    if (auto* why = std::get_if<Rejection>(&gathered)) return finishPlanning(job.id, PlanKind::kPlace, *why);
     const Inputs& in = std::get<Inputs>(gathered);
-    if (auto bad = checkAgainstCloud(job, *in.cloud)) return finishPlanning(job.id, kKindPlace, *bad);
+    if (auto bad = checkAgainstCloud(job, *in.cloud)) return finishPlanning(job.id, PlanKind::kPlace, *bad);
     grasp::HeldObject held_object;
     double held_width = 0.0;
     double release_opening = options.gripper.aperture;
     {
       const std::lock_guard<std::mutex> lock(state_mutex);
-      if (held) {
+      if (const PlannedGrasp* held = lifecycle.held()) {
         held_object = held->held;
         held_width = held->geometry.width;
         release_opening = held->preshape;
@@ -540,28 +364,24 @@ struct Executor::Impl {
     }
     auto planned = planner.planPlace(*in.cloud, job.pixel, in.baseFromCamera, held_object, in.start, in.home,
                                      release_opening);
-    if (!planned) return finishPlanning(job.id, kKindPlace, planned.rejection());
-    if (auto late = lateCheck(job.id, job.expiry)) return finishPlanning(job.id, kKindPlace, *late);
+    if (!planned) return finishPlanning(job.id, PlanKind::kPlace, planned.rejection());
+    if (auto late = lateCheck(job.id, job.expiry)) return finishPlanning(job.id, PlanKind::kPlace, *late);
     const PlannedPlace& p = planned.value();
-    ProposalContent content;
-    content.kind = kKindPlace;
+    Proposal content;
+    content.kind = PlanKind::kPlace;
     content.pose = p.releasePose;
-    content.approachType = pats_msgs_msg_dds__Plan_Constants_APPROACH_TOP_;
+    content.approachType = ApproachType::kTop;
     content.width = held_width;
     content.approach = p.lowerDirection;
     content.approachDistance = p.lowerDistance;
+    content.transit = p.transit;
     const double duration = p.transit.duration() + p.lower.duration() + p.retreat.duration() + p.home.duration();
     const std::string summary = "place on the surface under the tap; motion " + formatSeconds(duration) +
                                 "; confirm to execute";
-    propose(Pending{job.id, kKindPlace, job.expiry, p}, content, p.transit, summary);
+    propose(PendingPlan{job.id, PlanKind::kPlace, job.expiry, p}, std::move(content), summary);
   }
 
   // ---------------------------------------------------------------- execution
-  struct StepFailure {
-    std::uint8_t result = kResultFailed;
-    std::string message;
-  };
-
   bool aborted() const { return abort.load() != Abort::kNone; }
 
   // Sets the abort and stops the arm (and a moving hand) under the motion gate. Returns the
@@ -577,15 +397,15 @@ struct Executor::Impl {
     return std::nullopt;
   }
 
-  std::optional<StepFailure> abortFailure(const std::string& what) const {
-    if (abort.load() == Abort::kStop) return StepFailure{kResultStopped, "stopped by the operator during " + what};
+  std::optional<ExecutionFailure> abortFailure(const std::string& what) const {
+    if (abort.load() == Abort::kStop) return ExecutionFailure{Result::kStopped, "stopped by the operator during " + what};
     if (abort.load() == Abort::kCancel) {
-      return StepFailure{kResultCancelled, "cancelled by the operator during " + what};
+      return ExecutionFailure{Result::kCancelled, "cancelled by the operator during " + what};
     }
     return std::nullopt;
   }
 
-  std::optional<StepFailure> runTrajectory(const std::string& id, const std::vector<ExecutionStep>& steps,
+  std::optional<ExecutionFailure> runTrajectory(const std::string& id, const std::vector<ExecutionStep>& steps,
                                            std::size_t index) {
     const ExecutionStep& step = steps[index];
     const motion::Trajectory& t = step.trajectory;
@@ -612,7 +432,7 @@ struct Executor::Impl {
         char text[200];
         std::snprintf(text, sizeof text, " within %.1f s (a joint still %.3f rad away); stopped",
                       std::chrono::duration<double>(limit).count(), off);
-        return StepFailure{kResultFailed, "the arm did not reach the end of " + step.what + text};
+        return ExecutionFailure{Result::kFailed, "the arm did not reach the end of " + step.what + text};
       }
       const double fraction = t.duration() > 0.0 ? std::chrono::duration<double>(elapsed).count() / t.duration() : 1.0;
       board.progress(id, progressAt(steps, index, std::min(fraction, 0.99)));
@@ -621,15 +441,15 @@ struct Executor::Impl {
 
   // A second driver on the domain follows our commands too and its states are not ours to
   // judge by: the execution stops rather than move two robots.
-  std::optional<StepFailure> driverConflictFailure(const std::string& what) {
+  std::optional<ExecutionFailure> driverConflictFailure(const std::string& what) {
     const auto conflict = driver.driverConflict();
     if (!conflict) return std::nullopt;
     driver.stopAll();
     log("driver conflict: " + *conflict);
-    return StepFailure{kResultFailed, *conflict + "; stopped during " + what};
+    return ExecutionFailure{Result::kFailed, *conflict + "; stopped during " + what};
   }
 
-  std::optional<StepFailure> runGripper(const ExecutionStep& step) {
+  std::optional<ExecutionFailure> runGripper(const ExecutionStep& step) {
     std::string command;
     {
       const std::lock_guard<std::mutex> gate(motion_gate);
@@ -641,32 +461,32 @@ struct Executor::Impl {
     if (r == WaitResult::kAborted) return abortFailure(step.what);
     if (r == WaitResult::kTimeout) {
       driver.stopAll();
-      return StepFailure{kResultFailed, "the hand did not answer while " + step.what + "; stopped"};
+      return ExecutionFailure{Result::kFailed, "the hand did not answer while " + step.what + "; stopped"};
     }
-    if (reading.lastResult == pats_msgs_msg_dds__GripperState_Constants_RESULT_REJECTED_) {
-      return StepFailure{kResultFailed, "the hand refused the command while " + step.what};
+    if (reading.lastResult == GripperResult::kRejected) {
+      return ExecutionFailure{Result::kFailed, "the hand refused the command while " + step.what};
     }
     if (step.mustGrasp && !reading.grasped) {
-      return StepFailure{kResultFailed, "nothing between the fingers: the hand closed on empty space"};
+      return ExecutionFailure{Result::kFailed, "nothing between the fingers: the hand closed on empty space"};
     }
-    if (!step.mustGrasp && reading.lastResult == pats_msgs_msg_dds__GripperState_Constants_RESULT_FAILED_) {
-      return StepFailure{kResultFailed, "the hand did not reach its opening while " + step.what};
+    if (!step.mustGrasp && reading.lastResult == GripperResult::kFailed) {
+      return ExecutionFailure{Result::kFailed, "the hand did not reach its opening while " + step.what};
     }
     return std::nullopt;
   }
 
-  void execute(const Pending& job) {
+  void execute(const PendingPlan& job) {
     const std::vector<ExecutionStep> steps =
-        job.kind == kKindGrasp ? graspSteps(std::get<PlannedGrasp>(job.plan), options.gripper)
+        job.kind == PlanKind::kGrasp ? graspSteps(std::get<PlannedGrasp>(job.plan), options.gripper)
                                : placeSteps(std::get<PlannedPlace>(job.plan), options.gripper);
-    std::optional<StepFailure> failure;
+    std::optional<ExecutionFailure> failure;
     bool sent_gripper = false;
     for (std::size_t i = 0; i < steps.size() && !failure; ++i) {
       const ExecutionStep& step = steps[i];
       if ((failure = abortFailure(step.what))) break;
       if ((failure = driverConflictFailure(step.what))) break;
       board.executing(job.id, step.phase, progressAt(steps, i, 0.0));
-      log("request " + job.id + ": " + std::string(step.phase) + " (" + step.what + ")");
+      log("request " + job.id + ": " + toString(step.phase) + " (" + step.what + ")");
       failure = step.kind == ExecutionStep::Kind::kTrajectory ? runTrajectory(job.id, steps, i) : runGripper(step);
       sent_gripper = sent_gripper || step.kind == ExecutionStep::Kind::kGripper;
       if (!failure) failure = driverConflictFailure(step.what);
@@ -677,48 +497,29 @@ struct Executor::Impl {
         if (hand && sent_gripper && !driver.sentGripperCommand(hand->lastRequestId)) {
           // The hand's last command is not the one we sent: someone else commands it.
           driver.stopAll();
-          failure = StepFailure{kResultFailed, "the hand took a gripper command that is not ours (" +
+          failure = ExecutionFailure{Result::kFailed, "the hand took a gripper command that is not ours (" +
                                                    hand->lastRequestId + ") during " + step.what +
                                                    ": another client commands this robot; stopped"};
         } else if (!hand || !hand->grasped) {
-          failure = StepFailure{kResultFailed, "the object slipped out of the hand during " + step.what};
+          failure = ExecutionFailure{Result::kFailed, "the object slipped out of the hand during " + step.what};
         }
       }
     }
     const auto hand = driver.gripper();
     const bool grasped = hand && hand->grasped;
     const std::lock_guard<std::mutex> lock(state_mutex);
-    executing_id.clear();
-    if (!failure) {
-      if (job.kind == kKindGrasp) {
-        held = std::get<PlannedGrasp>(job.plan);
-        board.finished(job.id, kResultSucceeded, "holding the object; tap where to put it", true);
-      } else {
-        held.reset();
-        board.finished(job.id, kResultSucceeded, "object placed; the arm is back home", false);
-      }
-      log("request " + job.id + " succeeded");
-      return;
-    }
-    // After a failure the hand holds whatever the gripper says it holds.
-    if (!grasped) {
-      held.reset();
-    } else if (job.kind == kKindGrasp) {
-      held = std::get<PlannedGrasp>(job.plan);
-    }
-    board.finished(job.id, failure->result, failure->message, grasped);
-    log("request " + job.id + " ended: " + failure->message);
+    lifecycle.executionEnded(job, failure, grasped);
+    log("request " + job.id + (failure ? " ended: " + failure->message : std::string(" succeeded")));
   }
 
   void executionLoop() {
     while (running.load()) {
-      Pending job;
+      PendingPlan job;
       {
         std::unique_lock<std::mutex> lock(state_mutex);
-        execution_ready.wait(lock, [&] { return confirmed.has_value() || !running.load(); });
+        execution_ready.wait(lock, [&] { return lifecycle.hasConfirmed() || !running.load(); });
         if (!running.load()) return;
-        job = std::move(*confirmed);
-        confirmed.reset();
+        job = std::move(*lifecycle.takeConfirmed());
       }
       try {
         execute(job);
@@ -728,27 +529,16 @@ struct Executor::Impl {
         } catch (const std::exception&) {
         }
         const std::lock_guard<std::mutex> lock(state_mutex);
-        executing_id.clear();
-        board.finished(job.id, kResultFailed, std::string("execution failed: ") + error.what(),
-                       driver.gripper() && driver.gripper()->grasped);
+        lifecycle.executionError(job.id, std::string("execution failed: ") + error.what(),
+                                 driver.gripper() && driver.gripper()->grasped);
       }
     }
   }
 
   // ---------------------------------------------------------------- status and preview
   void publishStatus(const StatusValue& v) {
-    comms::Message<comms::msg::ExecutorStatus> message;
-    comms::setHeader(message->header_, Clock::now(), protocol::kBaseFrame);
-    message->state_ = v.state;
-    comms::assignString(message->phase_, v.phase);
-    message->progress_ = v.progress;
-    comms::assignString(message->current_request_id_, v.currentRequestId);
-    message->holding_ = v.holding;
-    message->last_result_ = v.lastResult;
-    comms::assignString(message->last_request_id_, v.lastRequestId);
-    comms::assignString(message->message_, v.message);
     try {
-      status_writer.write(*message);
+      port.sendStatus(v);
     } catch (const std::exception& error) {
       log(std::string("status not sent: ") + error.what());
     }
@@ -760,10 +550,7 @@ struct Executor::Impl {
     const auto pose = cameraPose(cloud->frameId);
     if (!pose) return;
     last_stamp = cloud->stampNs;
-    const comms::OrganizedCloud preview = makePreview(cloud->cloud, *pose, options.previewStride);
-    const auto stamp = Clock::time_point(std::chrono::duration_cast<Clock::duration>(
-        std::chrono::nanoseconds(cloud->stampNs)));
-    preview_writer.write(*comms::toPointCloud2(preview.view(), stamp, protocol::kBaseFrame));
+    port.sendCloudPreview(makePreview(cloud->cloud, *pose, options.previewStride), cloud->stampNs);
   }
 
   void statusLoop() {
@@ -798,9 +585,8 @@ struct Executor::Impl {
   }
 };
 
-Executor::Executor(const comms::Participant& participant, const comms::TopicCatalog& topics,
-                   ExecutorOptions options)
-    : impl_(std::make_unique<Impl>(participant, topics, std::move(options))) {}
+Executor::Executor(ExecutorPort& port, ExecutorOptions options)
+    : impl_(std::make_unique<Impl>(port, std::move(options))) {}
 
 Executor::~Executor() = default;
 

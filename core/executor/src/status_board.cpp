@@ -3,22 +3,14 @@
 #include <algorithm>
 #include <utility>
 
-#include "pats/comms/executor_protocol.hpp"
-#include "pats/comms/messages.hpp"
-
 namespace pats::executor {
 
-namespace protocol = comms::protocol;
-
-StatusBoard::StatusBoard(Publish publish) : publish_(std::move(publish)) {
-  value_.state = pats_msgs_msg_dds__ExecutorStatus_Constants_STATE_IDLE_;
-  value_.lastResult = pats_msgs_msg_dds__ExecutorStatus_Constants_RESULT_NONE_;
-}
+StatusBoard::StatusBoard(Publish publish) : publish_(std::move(publish)) {}
 
 void StatusBoard::planning(std::string_view id) {
   const std::lock_guard<std::mutex> lock(mutex_);
-  value_.state = pats_msgs_msg_dds__ExecutorStatus_Constants_STATE_PLANNING_;
-  value_.phase = protocol::kPlanningPhase;
+  value_.state = ExecutorState::kPlanning;
+  value_.phase = Phase::kPlanning;
   value_.progress = 0.0F;
   value_.currentRequestId = id;
   value_.message = "planning request ";
@@ -28,21 +20,21 @@ void StatusBoard::planning(std::string_view id) {
 
 void StatusBoard::proposed(std::string_view id, std::string_view message) {
   const std::lock_guard<std::mutex> lock(mutex_);
-  value_.state = pats_msgs_msg_dds__ExecutorStatus_Constants_STATE_AWAITING_CONFIRMATION_;
-  value_.phase = protocol::kPlanningPhase;
+  value_.state = ExecutorState::kAwaitingConfirmation;
+  value_.phase = Phase::kPlanning;
   value_.progress = 0.0F;
   value_.currentRequestId = id;
   value_.message = message;
   publishLocked();
 }
 
-void StatusBoard::executing(std::string_view id, std::string_view phase, float progress) {
+void StatusBoard::executing(std::string_view id, Phase phase, float progress) {
   const std::lock_guard<std::mutex> lock(mutex_);
-  value_.state = pats_msgs_msg_dds__ExecutorStatus_Constants_STATE_EXECUTING_;
+  value_.state = ExecutorState::kExecuting;
   value_.phase = phase;
   value_.progress = std::clamp(progress, 0.0F, 1.0F);
   value_.currentRequestId = id;
-  value_.message = phase;
+  value_.message = toString(phase);
   publishLocked();
 }
 
@@ -55,22 +47,22 @@ void StatusBoard::progress(std::string_view id, float progress) {
   publishLocked();
 }
 
-void StatusBoard::finished(std::string_view id, std::uint8_t result, std::string_view message,
+void StatusBoard::finished(std::string_view id, Result result, std::string_view message,
                            bool holding) {
   const std::lock_guard<std::mutex> lock(mutex_);
-  const bool succeeded = result == pats_msgs_msg_dds__ExecutorStatus_Constants_RESULT_SUCCEEDED_;
-  const bool stopped = result == pats_msgs_msg_dds__ExecutorStatus_Constants_RESULT_STOPPED_;
-  value_.state = stopped ? pats_msgs_msg_dds__ExecutorStatus_Constants_STATE_STOPPED_
-                         : pats_msgs_msg_dds__ExecutorStatus_Constants_STATE_IDLE_;
+  const bool succeeded = result == Result::kSucceeded;
+  const bool stopped = result == Result::kStopped;
+  value_.state = stopped ? ExecutorState::kStopped
+                         : ExecutorState::kIdle;
   if (succeeded) {
-    value_.phase = holding ? protocol::kHoldingPhase : protocol::kDonePhase;
+    value_.phase = holding ? Phase::kHolding : Phase::kDone;
     value_.progress = 1.0F;
   } else if (stopped) {
-    value_.phase = protocol::kStoppedPhase;
-  } else if (result == pats_msgs_msg_dds__ExecutorStatus_Constants_RESULT_FAILED_) {
-    value_.phase = protocol::kFailedPhase;
+    value_.phase = Phase::kStopped;
+  } else if (result == Result::kFailed) {
+    value_.phase = Phase::kFailed;
   } else {
-    value_.phase.clear();
+    value_.phase = Phase::kNone;
     value_.progress = 0.0F;
   }
   value_.currentRequestId.clear();
@@ -83,7 +75,7 @@ void StatusBoard::finished(std::string_view id, std::uint8_t result, std::string
 
 void StatusBoard::rejected(std::string_view id, std::string_view message) {
   const std::lock_guard<std::mutex> lock(mutex_);
-  value_.lastResult = pats_msgs_msg_dds__ExecutorStatus_Constants_RESULT_REJECTED_;
+  value_.lastResult = Result::kRejected;
   value_.lastRequestId = id;
   value_.message = message;
   publishLocked();

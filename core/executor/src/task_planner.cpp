@@ -5,7 +5,6 @@
 #include <cmath>
 #include <utility>
 
-#include "pats/comms/messages.hpp"
 
 namespace pats::executor {
 
@@ -13,11 +12,11 @@ namespace {
 
 constexpr std::size_t kPlaceGoalCandidates = 6;
 
-comms::Rejection noGrasp(std::string reason) {
-  return comms::Rejection{pats_msgs_msg_dds__Plan_Constants_REJECT_NO_GRASP_, std::move(reason)};
+Rejection noGrasp(std::string reason) {
+  return Rejection{RejectCode::kNoGrasp, std::move(reason)};
 }
-comms::Rejection noPath(std::string reason) {
-  return comms::Rejection{pats_msgs_msg_dds__Plan_Constants_REJECT_NO_PATH_, std::move(reason)};
+Rejection noPath(std::string reason) {
+  return Rejection{RejectCode::kNoPath, std::move(reason)};
 }
 
 // Sets one of the scene's settings for a scope and restores its previous value when leaving it.
@@ -443,7 +442,7 @@ PlanOutcome<PlannedPlace> TaskPlanner::planPlace(const CameraCloud& cloud, grasp
   // top grasps the other way round, side grasps a heading 30° either side.
   const std::vector<Eigen::Isometry3d> releases = releaseCandidates(release, held.type);
   if (planner_params_.seed != 0) ik.reseed(planner_params_.seed);
-  comms::Rejection last = noPath("the pre-place pose is out of the arm's reach");
+  Rejection last = noPath("the pre-place pose is out of the arm's reach");
   bool any_ik = false;
   for (const auto& pose : releases) {
     Eigen::Isometry3d pre = pose;

@@ -1,14 +1,15 @@
 #pragma once
 /// \file
-/// \brief The executor's side of the driver topics: sends trajectories and gripper commands,
-/// and keeps the latest joint and gripper states so the execution can wait on them.
+/// \brief The executor's side of the driver: sends trajectories and gripper commands through
+/// the ExecutorPort, and keeps the latest joint and gripper states so the execution can wait on
+/// them.
 ///
-/// Threading: on*() are called from DDS listener threads; send/stop from any thread (a STOP
+/// Threading: on*() are called from the port's threads; send/stop from any thread (a STOP
 /// arrives on a listener thread while the execution thread waits); the wait functions block
 /// the calling thread on a condition variable that every new state and every interrupt()
 /// wakes.
 ///
-/// One driver: the link binds /joint_states and /gripper/state each to the writer it first
+/// One driver: the link binds the joint states and the gripper state each to the writer it first
 /// hears and ignores samples of any other writer while the bound one keeps publishing (a second
 /// robot or simulator on the same DDS domain, e.g. two test runs on one host, would otherwise
 /// interleave its arm and hand with ours); driverConflict() reports such a second writer. A
@@ -25,26 +26,11 @@
 
 #include <Eigen/Core>
 
-#include "pats/comms/participant.hpp"
-#include "pats/comms/topic_names.hpp"
-#include "pats/comms/writer.hpp"
-#include "pats/motion/time_parameterization.hpp"
+#include "pats/executor/executor_port.hpp"
 #include "pats/executor/trajectory_building.hpp"
+#include "pats/motion/time_parameterization.hpp"
 
 namespace pats::executor {
-
-/// \brief What /gripper/state last said.
-struct GripperReading {
-  double width = 0.0;  ///< m
-  bool moving = false;
-  bool grasped = false;
-  std::string lastRequestId;
-  std::uint8_t lastResult = 0;  ///< GripperState RESULT_*
-};
-
-/// \brief Identity of the DDS writer a state came from (comms::SampleMeta::publication);
-/// 0 = unknown (accepted from anyone).
-using PublisherId = std::uint64_t;
 
 /// \brief A bound writer silent this long may be replaced by another (a restarted driver).
 inline constexpr std::chrono::milliseconds kDriverSilence{1000};
@@ -56,23 +42,23 @@ enum class WaitResult { kDone, kTimeout, kAborted };
 
 class DriverLink {
  public:
+  /// \param port where commands go; it outlives the link.
   /// \param joint_names the arm joints, in the order of the trajectories sent.
-  DriverLink(const comms::Participant& participant, const comms::TopicCatalog& topics,
-             std::vector<std::string> joint_names);
+  DriverLink(ExecutorPort& port, std::vector<std::string> joint_names);
 
-  // ---- inputs (listener threads) ----
+  // ---- inputs (the port's threads) ----
   /// \param from the writer of the sample (see the class comment); samples of a second
   /// writer are dropped and recorded for driverConflict().
-  void onJointState(const comms::msg::JointState& message, PublisherId from = 0);
-  void onGripperState(const comms::msg::GripperState& message, PublisherId from = 0);
+  void onJointState(const JointStateReading& reading, PublisherId from = 0);
+  void onGripperState(const GripperReading& reading, PublisherId from = 0);
 
   // ---- commands ----
   /// \brief Sends `trajectory` (from the arm's current position; see toJointTrajectory).
   void sendTrajectory(const motion::Trajectory& trajectory);
-  /// \brief The empty trajectory (stop where you are) and gripper MODE_STOP.
+  /// \brief The empty trajectory (stop where you are) and GripperMode::kStop.
   void stopAll();
   /// \brief Sends a gripper command; returns its request id. `expiry_after` from now.
-  std::string sendGripper(std::uint8_t mode, double width, double speed, double force,
+  std::string sendGripper(GripperMode mode, double width, double speed, double force,
                           std::chrono::milliseconds expiry_after = std::chrono::seconds(5));
 
   // ---- state ----
@@ -80,7 +66,7 @@ class DriverLink {
   std::optional<GripperReading> gripper() const;
   /// \brief The first arm state received (the configuration the driver started in).
   std::optional<ArmState> firstArm() const;
-  /// \brief Set while a second writer of /joint_states or /gripper/state was heard within the
+  /// \brief Set while a second writer of the joint or gripper states was heard within the
   /// last kConflictMemory: what was heard (the commands of this link reach that driver too).
   std::optional<std::string> driverConflict() const;
   /// \brief Whether `request_id` (e.g. GripperReading::lastRequestId) names a gripper command
@@ -103,8 +89,7 @@ class DriverLink {
 
  private:
   std::vector<std::string> joint_names_;
-  comms::Writer<comms::msg::JointTrajectory> trajectories_;
-  comms::Writer<comms::msg::GripperCommand> gripper_commands_;
+  ExecutorPort& port_;
   mutable std::mutex mutex_;
   std::condition_variable changed_;
   std::optional<ArmState> arm_;

@@ -1,7 +1,7 @@
 #pragma once
 /// \file
 /// \brief A confirmed plan as the list of steps the execution thread performs, each with its
-/// phase (comms/executor_protocol.hpp) and a share of the progress bar.
+/// phase and a share of the progress bar.
 ///
 /// Grasp: open the hand, transit, approach ("approaching") → close with a force limit
 /// ("grasping"; an empty close fails: "nothing between the fingers") → lift, withdraw (side
@@ -11,11 +11,10 @@
 /// axis and go home ("retreating").
 
 #include <cstddef>
-#include <cstdint>
 #include <string>
-#include <string_view>
 #include <vector>
 
+#include "pats/executor/vocabulary.hpp"
 #include "pats/motion/time_parameterization.hpp"
 #include "pats/executor/task_planner.hpp"
 
@@ -32,10 +31,10 @@ struct GripperSettings {
 struct ExecutionStep {
   enum class Kind { kTrajectory, kGripper };
   Kind kind = Kind::kTrajectory;
-  std::string_view phase;  ///< one of the protocol's phase strings
+  Phase phase = Phase::kNone;
   std::string what;        ///< for messages: "the approach", "closing the hand", ...
   motion::Trajectory trajectory;  ///< kTrajectory
-  std::uint8_t gripperMode = 0;   ///< kGripper: GripperCommand MODE_*
+  GripperMode gripperMode = GripperMode::kMove;  ///< kGripper
   double gripperWidth = 0.0;
   double gripperSpeed = 0.0;
   double gripperForce = 0.0;

@@ -1,21 +1,16 @@
 #pragma once
 /// \file
-/// \brief The pats-executor daemon's wiring: the DDS topics of INTERFACES.md, a planning
-/// thread, an execution thread and a status thread around the pieces of this folder.
+/// \brief The executor: grasp and place requests in, plans and arm / hand commands out, all
+/// through an ExecutorPort, with a cloud intake thread, a planning thread, an execution thread
+/// and a status thread around the pieces of this library.
 ///
-/// Topics (robot namespace `ns`, driver topics at "/"; QoS of comms/qos.hpp):
-/// - in:  /camera/depth/points (sensor), /camera/color/camera_info (latched), /joint_states
-///   (sensor), /gripper/state (reliable), /tf_static (latched), <ns>/grasp_request,
-///   <ns>/place_request, <ns>/command (command: reliable, keep all);
-/// - out: /arm/joint_trajectory (reliable), /gripper/command (command), <ns>/plan (reliable),
-///   <ns>/status (status: reliable, transient local, keep last 1, liveliness lease),
-///   <ns>/cloud_preview (sensor).
-///
-/// Threads: DDS listeners only copy samples (clouds into the ring, requests into the planning
-/// queue, states into the DriverLink) — except STOP, which sends the empty trajectory and
-/// gripper MODE_STOP from the listener at once. Planning runs on the planning thread,
-/// execution on the execution thread; the status thread republishes the status (~5 Hz) and the
-/// cloud preview (≤ 5 Hz). Destruction stops the threads and the arm (if it was moving).
+/// Threads: the port's handlers only copy (requests into the planning queue, states into the
+/// DriverLink, camera poses into a table) — except STOP, which sends the empty trajectory and
+/// GripperMode::kStop from the handler at once. Camera clouds are taken from the port and
+/// converted on the cloud intake thread, planning runs on the planning thread, execution on the
+/// execution thread; the status thread republishes the status (~5 Hz) and the cloud preview
+/// (≤ 5 Hz). Request state lives in one RequestLifecycle under one mutex. Destruction stops the
+/// port's delivery, the threads and the arm (if it was moving).
 
 #include <chrono>
 #include <functional>
@@ -27,8 +22,7 @@
 
 #include "pats/executor/cloud_ring.hpp"
 #include "pats/executor/execution_steps.hpp"
-#include "pats/comms/participant.hpp"
-#include "pats/comms/topic_names.hpp"
+#include "pats/executor/executor_port.hpp"
 #include "pats/executor/task_planner.hpp"
 #include "pats/executor/trajectory_building.hpp"
 
@@ -43,7 +37,7 @@ struct ExecutorOptions {
   std::string robotsDir = PATS_DEFAULT_ROBOTS_DIR;
   TaskPlannerOptions planner;
   GripperSettings gripper;
-  /// base_from_camera; when set it is used instead of /tf_static.
+  /// base_from_camera; when set it is used instead of the port's camera poses.
   std::optional<Eigen::Isometry3d> cameraPose;
   /// Home configuration (model joint order); default: the first joint state received.
   std::optional<Eigen::VectorXd> home;
@@ -62,10 +56,11 @@ struct ExecutorOptions {
 
 class Executor {
  public:
-  /// \throws motion::MotionError if the robot model cannot be loaded, comms::DdsError if the
-  /// DDS entities cannot be created, std::invalid_argument for an unknown robot.
-  Executor(const comms::Participant& participant, const comms::TopicCatalog& topics,
-           ExecutorOptions options);
+  /// \brief Loads the robot model, starts the port's delivery and the threads.
+  /// \param port the outside world; it outlives the executor (which stops it on destruction).
+  /// \throws motion::MotionError if the robot model cannot be loaded, std::invalid_argument for
+  /// an unknown robot.
+  Executor(ExecutorPort& port, ExecutorOptions options);
   ~Executor();
   Executor(const Executor&) = delete;
   Executor& operator=(const Executor&) = delete;

@@ -1,36 +1,36 @@
 #pragma once
 /// \file
-/// \brief The executor's status (pats_msgs/ExecutorStatus) as one thread-safe value, and the
-/// rules by which it changes. Every change is handed to the publish callback at once (under
+/// \brief The executor's status as one thread-safe value, and the rules by which it changes. Every change is handed to the publish callback at once (under
 /// the board's lock, so subscribers see changes in order); republish() repeats the last one.
 ///
-/// Sequencing (phase strings of comms/executor_protocol.hpp):
-/// - planning(id): STATE_PLANNING, phase "planning", current = id.
-/// - proposed(id): STATE_AWAITING_CONFIRMATION, phase "planning" done, current = id.
-/// - executing(id, phase, progress): STATE_EXECUTING.
-/// - finished(id, result, ...): current cleared; STATE_IDLE (STATE_STOPPED for
-///   RESULT_STOPPED); phase "holding" / "done" on success, "failed" / "stopped" otherwise,
-///   empty after a rejection or cancellation; last_result / last_request_id set.
-/// - rejected(id, message): only last_result = REJECTED / last_request_id = id change; a
+/// Sequencing:
+/// - planning(id): kPlanning, phase kPlanning, current = id.
+/// - proposed(id): kAwaitingConfirmation, phase kPlanning done, current = id.
+/// - executing(id, phase, progress): kExecuting.
+/// - finished(id, result, ...): current cleared; kIdle (kStopped for Result::kStopped);
+///   phase kHolding / kDone on success, kFailed / kStopped otherwise, kNone after a rejection
+///   or cancellation; lastResult / lastRequestId set.
+/// - rejected(id, message): only lastResult = kRejected / lastRequestId = id change; a
 ///   request being planned or executed is not disturbed (a confirm for a stale id must not
 ///   change what the arm is doing).
 
-#include <cstdint>
 #include <functional>
 #include <mutex>
 #include <string>
 #include <string_view>
 
+#include "pats/executor/vocabulary.hpp"
+
 namespace pats::executor {
 
-/// \brief The content of an ExecutorStatus sample (constants as in ExecutorStatus.msg).
+/// \brief What the executor reports about itself.
 struct StatusValue {
-  std::uint8_t state = 0;  ///< STATE_*
-  std::string phase;
+  ExecutorState state = ExecutorState::kIdle;
+  Phase phase = Phase::kNone;
   float progress = 0.0F;   ///< 0..1
   std::string currentRequestId;
   bool holding = false;
-  std::uint8_t lastResult = 0;  ///< RESULT_*
+  Result lastResult = Result::kNone;
   std::string lastRequestId;
   std::string message;
 };
@@ -44,10 +44,10 @@ class StatusBoard {
 
   void planning(std::string_view id);
   void proposed(std::string_view id, std::string_view message);
-  void executing(std::string_view id, std::string_view phase, float progress);
+  void executing(std::string_view id, Phase phase, float progress);
   /// \brief Progress of the running request (no-op when `id` is not current).
   void progress(std::string_view id, float progress);
-  void finished(std::string_view id, std::uint8_t result, std::string_view message, bool holding);
+  void finished(std::string_view id, Result result, std::string_view message, bool holding);
   void rejected(std::string_view id, std::string_view message);
   void setHolding(bool holding);
   /// \brief A message without a state change (e.g. "waiting for the camera pose").

@@ -22,7 +22,7 @@
 #include "pats/executor/arm_self_filter.hpp"
 #include "pats/executor/camera_cloud.hpp"
 #include "pats/common/outcome.hpp"
-#include "pats/comms/request_validation.hpp"
+#include "pats/executor/vocabulary.hpp"
 #include "pats/grasp/grasp_planner.hpp"
 #include "pats/grasp/place_planner.hpp"
 #include "pats/motion/arm_model.hpp"
@@ -31,9 +31,9 @@
 
 namespace pats::executor {
 
-/// \brief A value or a Plan rejection (REJECT_* code and reason).
+/// \brief A value or a rejection (its code and reason).
 template <class T>
-using PlanOutcome = BasicOutcome<T, comms::Rejection>;
+using PlanOutcome = BasicOutcome<T, Rejection>;
 
 /// \brief Planner settings.
 struct TaskPlannerOptions {
@@ -156,7 +156,7 @@ class TaskPlanner {
   double approachDistance() const { return grasp_geometry_.params().approachDistance; }
 
   /// \brief Grasp of the object `mask` selects at `pixel`, from `start`; the carry returns
-  /// to `home`. Rejections: REJECT_NO_GRASP (geometry), REJECT_NO_PATH (motion), with reasons.
+  /// to `home`. Rejections: kNoGrasp (geometry), kNoPath (motion), with reasons.
   PlanOutcome<PlannedGrasp> planGrasp(const CameraCloud& cloud, const grasp::Mask& mask,
                                       grasp::Pixel pixel, const Eigen::Isometry3d& base_from_camera,
                                       const Eigen::VectorXd& start, const Eigen::VectorXd& home);

@@ -1,0 +1,117 @@
+#include "pats/comms/dds_executor_port.hpp"
+
+#include <utility>
+
+#include "pats/comms/executor_conversion.hpp"
+#include "pats/comms/executor_protocol.hpp"
+#include "pats/comms/point_cloud_conversion.hpp"
+#include "pats/comms/qos.hpp"
+
+namespace pats::comms {
+
+DdsExecutorPort::DdsExecutorPort(const Participant& participant, const TopicCatalog& topics,
+                                 std::function<void(const std::string&)> log)
+    : participant_(participant),
+      topics_(topics),
+      log_(std::move(log)),
+      plan_writer_(participant, topics_.plan(), reliableQos()),
+      status_writer_(participant, topics_.status(), statusQos()),
+      preview_writer_(participant, topics_.cloudPreview(), sensorQos()),
+      trajectory_writer_(participant, topics_.armTrajectory(), reliableQos()),
+      gripper_writer_(participant, topics_.gripperCommand(), commandQos()),
+      cloud_reader_(participant, topics_.depthPoints(), sensorQos()) {}
+
+DdsExecutorPort::~DdsExecutorPort() { stop(); }
+
+void DdsExecutorPort::start(Handlers handlers) {
+  handlers_ = std::move(handlers);
+  info_reader_ = std::make_unique<Reader<msg::CameraInfo>>(participant_, topics_.colorCameraInfo(), latchedQos(),
+                                                           [](const msg::CameraInfo&, const SampleMeta&) {});
+  joint_reader_ = std::make_unique<Reader<msg::JointState>>(
+      participant_, topics_.jointStates(), sensorQos(), [this](const msg::JointState& m, const SampleMeta& meta) {
+        handlers_.jointState(toJointStateReading(m), meta.publication);
+      });
+  gripper_reader_ = std::make_unique<Reader<msg::GripperState>>(
+      participant_, topics_.gripperState(), reliableQos(),
+      [this](const msg::GripperState& m, const SampleMeta& meta) {
+        handlers_.gripperState(toGripperReading(m), meta.publication);
+      });
+  tf_reader_ = std::make_unique<Reader<msg::TFMessage>>(
+      participant_, topics_.tfStatic(), latchedQos(),
+      [this](const msg::TFMessage& m, const SampleMeta&) { onTf(m); });
+  grasp_reader_ = std::make_unique<Reader<msg::GraspRequest>>(
+      participant_, topics_.graspRequest(), commandQos(), [this](const msg::GraspRequest& m, const SampleMeta&) {
+        handlers_.graspRequest(takeGraspRequest(m, Clock::now()));
+      });
+  place_reader_ = std::make_unique<Reader<msg::PlaceRequest>>(
+      participant_, topics_.placeRequest(), commandQos(), [this](const msg::PlaceRequest& m, const SampleMeta&) {
+        handlers_.placeRequest(takePlaceRequest(m, Clock::now()));
+      });
+  command_reader_ = std::make_unique<Reader<msg::Command>>(
+      participant_, topics_.command(), commandQos(),
+      [this](const msg::Command& m, const SampleMeta&) { handlers_.command(takeCommand(m, Clock::now())); });
+}
+
+void DdsExecutorPort::stop() {
+  info_reader_.reset();
+  joint_reader_.reset();
+  gripper_reader_.reset();
+  tf_reader_.reset();
+  grasp_reader_.reset();
+  place_reader_.reset();
+  command_reader_.reset();
+}
+
+void DdsExecutorPort::onTf(const msg::TFMessage& message) {
+  for (const auto& t : viewSequence(message.transforms_)) {
+    const std::string child(viewString(t.child_frame_id_));
+    try {
+      const auto pose = cameraPoseFromTf(message, child);
+      if (!pose) continue;
+      handlers_.cameraPose(child, *pose);
+    } catch (const std::exception& error) {
+      if (log_) log_("tf_static transform to " + child + " ignored: " + error.what());
+    }
+  }
+}
+
+std::shared_ptr<const executor::CameraCloud> DdsExecutorPort::takeCloud(std::chrono::milliseconds timeout) {
+  if (!cloud_reader_.takeInto(cloud_message_, timeout)) return nullptr;
+  return toCameraCloud(cloud_message_.get());
+}
+
+void DdsExecutorPort::sendProposal(const executor::Proposal& proposal) {
+  plan_writer_.write(*toPlanMsg(proposal, Clock::now()));
+}
+
+void DdsExecutorPort::sendRejection(const std::string& request_id, executor::PlanKind kind,
+                                    const executor::Rejection& why) {
+  plan_writer_.write(*toRejectionMsg(request_id, kind, why, Clock::now()));
+}
+
+void DdsExecutorPort::sendStatus(const executor::StatusValue& status) {
+  status_writer_.write(*toStatusMsg(status, Clock::now()));
+}
+
+void DdsExecutorPort::sendCloudPreview(const executor::PreviewCloud& preview, std::int64_t stamp_ns) {
+  const auto stamp =
+      Clock::time_point(std::chrono::duration_cast<Clock::duration>(std::chrono::nanoseconds(stamp_ns)));
+  const CloudView view{preview.width, preview.height, preview.xyz, preview.rgb};
+  preview_writer_.write(*toPointCloud2(view, stamp, protocol::kBaseFrame));
+}
+
+void DdsExecutorPort::sendTrajectory(const motion::Trajectory& trajectory,
+                                     const std::vector<std::string>& joint_names) {
+  const auto now = Clock::now();
+  if (trajectory.positions.empty()) {
+    trajectory_writer_.write(*stopTrajectory(now, protocol::kBaseFrame));
+  } else {
+    trajectory_writer_.write(*toJointTrajectory(trajectory, joint_names, now, protocol::kBaseFrame));
+  }
+}
+
+void DdsExecutorPort::sendGripperCommand(const executor::GripperCommand& command) {
+  gripper_writer_.write(*toGripperCommandMsg(command, Clock::now()));
+}
+
+}  // namespace pats::comms

@@ -1,0 +1,115 @@
+#pragma once
+/// \file
+/// \brief What happens to a request on the robot side from its receipt to its result, and the
+/// one place where request state lives: the request being planned, the plan awaiting
+/// confirmation, the confirmed plan waiting for the execution thread, the request being
+/// executed, and what the hand holds. The robot-side mirror of session::Workflow.
+///
+/// Lifecycle. admit() starts planning a request (or refuses it: busy, hand full or empty) and
+/// drops a plan still awaiting confirmation (superseded); planning ends in planningRejected() or
+/// proposed(). confirm() turns the plan into the confirmed one (refused when another request
+/// runs, the plan is unknown, expired, or the arm moved away from its start); the execution
+/// thread takes it (takeConfirmed()) and reports executionEnded(). cancel() drops a plan, marks a
+/// planning request aborted, or asks the executor to abort the running one; stop() drops the plan
+/// and marks planning aborted (the executor has already stopped the arm). Every decision is
+/// reported on the StatusBoard at once.
+///
+/// Threading: none of its own and no I/O; not thread-safe. The executor calls it under one
+/// mutex. Times are passed in (`now`), so tests drive it with exact expectations.
+
+#include <optional>
+#include <string>
+#include <string_view>
+#include <variant>
+
+#include "pats/executor/request_intake.hpp"
+#include "pats/executor/status_board.hpp"
+#include "pats/executor/task_planner.hpp"
+#include "pats/executor/trajectory_building.hpp"
+#include "pats/executor/vocabulary.hpp"
+
+namespace pats::executor {
+
+/// \brief A plan awaiting (or under) confirmation.
+struct PendingPlan {
+  std::string id;
+  PlanKind kind = PlanKind::kGrasp;
+  Clock::time_point expiry;
+  std::variant<PlannedGrasp, PlannedPlace> plan;
+};
+
+/// \brief Why an execution ended early: kFailed, kCancelled or kStopped, and a sentence.
+struct ExecutionFailure {
+  Result result = Result::kFailed;
+  std::string message;
+};
+
+/// \brief What the executor must do after a cancel.
+enum class CancelEffect {
+  kNone,            ///< handled here (plan dropped, planning marked aborted, or refused)
+  kAbortExecution,  ///< the request is being executed: abort its motion
+};
+
+class RequestLifecycle {
+ public:
+  /// \param board receives every status change; it outlives the lifecycle.
+  /// \param plan_start_tolerance rad: a confirm is refused if the arm moved farther than this
+  /// from the plan's start.
+  RequestLifecycle(StatusBoard& board, double plan_start_tolerance);
+
+  // ---- planning ----
+  /// \brief Checks common to both kinds before planning (kBusy while a request is confirmed or
+  /// executed, or for a grasp while holding; kInvalid for a place with an empty hand); on
+  /// success a plan awaiting confirmation is superseded and planning of `id` starts.
+  std::optional<Rejection> admit(const std::string& id, PlanKind kind);
+  /// \brief After planning: kExpired past `expiry`, kInvalid when `id` was cancelled or stopped
+  /// meanwhile.
+  std::optional<Rejection> checkAfterPlanning(const std::string& id, Clock::time_point expiry,
+                                              Clock::time_point now) const;
+  /// \brief `id` gets no plan: the status ends it (REJECTED) when it was being planned, and
+  /// only records the rejection otherwise (the running request is not disturbed).
+  void planningRejected(const std::string& id, const Rejection& why);
+  /// \brief The plan of the request being planned awaits confirmation.
+  void proposed(PendingPlan plan, std::string_view summary);
+  /// \brief The grasp whose object the hand holds, or null.
+  const PlannedGrasp* held() const { return held_ ? &*held_ : nullptr; }
+
+  // ---- commands ----
+  /// \brief A confirm or cancel refused where it was read (Command::invalid).
+  void refused(const Command& command);
+  /// \brief Confirms the plan of `id` if it may run now, from `arm` (the measured state):
+  /// true when it became the confirmed plan (the execution thread takes it).
+  bool confirm(const std::string& id, Clock::time_point now, const std::optional<ArmState>& arm);
+  CancelEffect cancel(const std::string& id);
+  /// \brief After the executor stopped the arm: planning is aborted, a plan awaiting
+  /// confirmation dropped; `grasped` is what the hand reports (nullopt: unknown).
+  void stop(const std::string& id, std::optional<bool> grasped);
+
+  // ---- execution ----
+  bool hasConfirmed() const { return confirmed_.has_value(); }
+  /// \brief The confirmed plan, now being executed (nullopt when there is none).
+  std::optional<PendingPlan> takeConfirmed();
+  /// \brief True from a confirm until the execution ended.
+  bool executing() const { return !executing_id_.empty(); }
+  /// \brief The execution of `job` ended: succeeded without `failure`; `grasped` is what the
+  /// hand reports and decides what it holds after a failure.
+  void executionEnded(const PendingPlan& job, const std::optional<ExecutionFailure>& failure,
+                      bool grasped);
+  /// \brief The execution of `id` broke off with an error (FAILED with `message`); what the
+  /// hand holds is left as it was.
+  void executionError(const std::string& id, const std::string& message, bool grasped);
+
+ private:
+  bool holding() const;
+
+  StatusBoard& board_;
+  double plan_start_tolerance_;
+  std::optional<PendingPlan> pending_;
+  std::optional<PendingPlan> confirmed_;
+  std::string planning_id_;
+  bool planning_aborted_ = false;
+  std::string executing_id_;
+  std::optional<PlannedGrasp> held_;  // what the hand holds (from its grasp plan)
+};
+
+}  // namespace pats::executor

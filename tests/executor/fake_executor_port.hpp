@@ -1,0 +1,136 @@
+#pragma once
+// An in-memory ExecutorPort: the test plays the operator, the camera and the driver through
+// it (its calls run the executor's handlers on the test thread) and reads back what the
+// executor sent. Everything it records is guarded by one mutex; waitFor() blocks on it.
+
+#include <chrono>
+#include <condition_variable>
+#include <deque>
+#include <functional>
+#include <memory>
+#include <mutex>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "pats/executor/executor_port.hpp"
+
+namespace pats::executor::testing {
+
+class FakeExecutorPort final : public ExecutorPort {
+ public:
+  struct SentRejection {
+    std::string requestId;
+    PlanKind kind = PlanKind::kGrasp;
+    Rejection why;
+  };
+  struct SentTrajectory {
+    motion::Trajectory trajectory;
+    std::vector<std::string> jointNames;
+  };
+  /// What the executor has sent so far.
+  struct Record {
+    std::vector<Proposal> proposals;
+    std::vector<SentRejection> rejections;
+    std::vector<StatusValue> statuses;
+    std::vector<std::int64_t> previews;  ///< stamps
+    std::vector<SentTrajectory> trajectories;
+    std::vector<GripperCommand> gripperCommands;
+  };
+
+  // ---- ExecutorPort ----
+  void start(Handlers handlers) override {
+    const std::lock_guard<std::mutex> lock(mutex_);
+    handlers_ = std::move(handlers);
+    started_ = true;
+  }
+  void stop() override {
+    {
+      const std::lock_guard<std::mutex> lock(mutex_);
+      stopped_ = true;
+    }
+    changed_.notify_all();
+  }
+  std::shared_ptr<const CameraCloud> takeCloud(std::chrono::milliseconds timeout) override {
+    std::unique_lock<std::mutex> lock(mutex_);
+    changed_.wait_for(lock, timeout, [&] { return !clouds_.empty() || stopped_; });
+    if (clouds_.empty()) return nullptr;
+    auto cloud = std::move(clouds_.front());
+    clouds_.pop_front();
+    return cloud;
+  }
+  void sendProposal(const Proposal& proposal) override {
+    record([&](Record& r) { r.proposals.push_back(proposal); });
+  }
+  void sendRejection(const std::string& request_id, PlanKind kind, const Rejection& why) override {
+    record([&](Record& r) { r.rejections.push_back({request_id, kind, why}); });
+  }
+  void sendStatus(const StatusValue& status) override {
+    record([&](Record& r) { r.statuses.push_back(status); });
+  }
+  void sendCloudPreview(const PreviewCloud&, std::int64_t stamp_ns) override {
+    record([&](Record& r) { r.previews.push_back(stamp_ns); });
+  }
+  void sendTrajectory(const motion::Trajectory& trajectory, const std::vector<std::string>& joint_names) override {
+    record([&](Record& r) { r.trajectories.push_back({trajectory, joint_names}); });
+  }
+  void sendGripperCommand(const GripperCommand& command) override {
+    record([&](Record& r) { r.gripperCommands.push_back(command); });
+  }
+
+  // ---- the test's side ----
+  bool started() const {
+    const std::lock_guard<std::mutex> lock(mutex_);
+    return started_ && !stopped_;
+  }
+  void pushCloud(std::shared_ptr<const CameraCloud> cloud) {
+    {
+      const std::lock_guard<std::mutex> lock(mutex_);
+      clouds_.push_back(std::move(cloud));
+    }
+    changed_.notify_all();
+  }
+  void grasp(GraspRequest request) { handlers().graspRequest(std::move(request)); }
+  void place(PlaceRequest request) { handlers().placeRequest(std::move(request)); }
+  void command(CommandAction action, const std::string& id, std::optional<Rejection> invalid = std::nullopt) {
+    handlers().command(Command{id, action, std::move(invalid)});
+  }
+  void cameraPose(const std::string& frame, const Eigen::Isometry3d& pose) { handlers().cameraPose(frame, pose); }
+  void jointState(const JointStateReading& reading, PublisherId from = 1) { handlers().jointState(reading, from); }
+  void gripperState(const GripperReading& reading, PublisherId from = 1) { handlers().gripperState(reading, from); }
+
+  Record sent() const {
+    const std::lock_guard<std::mutex> lock(mutex_);
+    return record_;
+  }
+  /// Waits until `done(record)` holds (true) or `timeout` passes (false).
+  bool waitFor(const std::function<bool(const Record&)>& done,
+               std::chrono::milliseconds timeout = std::chrono::seconds(10)) {
+    std::unique_lock<std::mutex> lock(mutex_);
+    return changed_.wait_for(lock, timeout, [&] { return done(record_); });
+  }
+
+ private:
+  Handlers handlers() const {
+    const std::lock_guard<std::mutex> lock(mutex_);
+    return handlers_;
+  }
+  template <class F>
+  void record(F&& change) {
+    {
+      const std::lock_guard<std::mutex> lock(mutex_);
+      change(record_);
+    }
+    changed_.notify_all();
+  }
+
+  mutable std::mutex mutex_;
+  std::condition_variable changed_;
+  Handlers handlers_;
+  bool started_ = false;
+  bool stopped_ = false;
+  std::deque<std::shared_ptr<const CameraCloud>> clouds_;
+  Record record_;
+};
+
+}  // namespace pats::executor::testing
