@@ -5,7 +5,13 @@ endif()
 pats_add_gtest(pats_executor_unit_tests LABELS unit
     SOURCES camera_cloud_test.cpp cloud_ring_test.cpp request_intake_test.cpp
             status_board_test.cpp trajectory_building_test.cpp execution_steps_test.cpp
-            driver_link_test.cpp object_box_test.cpp
+            driver_link_test.cpp object_box_test.cpp request_lifecycle_test.cpp
+    LIBS pats::executor)
+
+# The whole executor through the in-memory port (fake_executor_port.hpp): threads, lifecycle
+# and driver link, no DDS.
+pats_add_gtest(pats_executor_port_tests LABELS unit
+    SOURCES executor_port_test.cpp
     LIBS pats::executor)
 
 # The daemon alone, the test as its driver and operator: /tf_static, preview, bad input.
@@ -24,6 +30,10 @@ if(TARGET pats_sim_app AND TARGET pats::sim)
   # The planning on the simulator's rendered cloud, in-process.
   pats_add_gtest(pats_executor_sim_planning_tests LABELS integration TIMEOUT 200
       SOURCES task_planner_sim_test.cpp
+      LIBS pats::executor pats::sim)
+  # The executor through the in-memory port on the simulator's cloud: plan, confirm, STOP.
+  pats_add_gtest(pats_executor_port_sim_tests LABELS integration TIMEOUT 200
+      SOURCES executor_port_sim_test.cpp
       LIBS pats::executor pats::sim)
   pats_add_gtest(pats_executor_integration_tests LABELS integration physics TIMEOUT 180
       SOURCES executor_sim_test.cpp

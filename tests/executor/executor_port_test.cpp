@@ -1,0 +1,156 @@
+// The whole executor (threads, lifecycle, planner inputs, driver link) driven through the
+// in-memory port: the test plays operator, camera and driver, without DDS.
+#include "pats/executor/executor.hpp"
+
+#include <gtest/gtest.h>
+
+#include <chrono>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "fake_executor_port.hpp"
+
+namespace pats::executor {
+namespace {
+
+using namespace std::chrono_literals;
+using Record = testing::FakeExecutorPort::Record;
+
+constexpr int kW = 8;
+constexpr int kH = 6;
+constexpr std::int64_t kStamp = 1'765'000'000'000'000'000LL;
+
+std::shared_ptr<const CameraCloud> cloudAt(std::int64_t stamp) {
+  auto c = std::make_shared<CameraCloud>();
+  c->stampNs = stamp;
+  c->frameId = std::string(kCameraOpticalFrame);
+  c->cloud.width = kW;
+  c->cloud.height = kH;
+  c->cloud.points.assign(static_cast<std::size_t>(kW * kH), Eigen::Vector3f(0.0F, 0.0F, 1.0F));
+  return c;
+}
+
+JointStateReading pandaAtZero() {
+  JointStateReading js;
+  for (int i = 1; i <= 7; ++i) js.names.push_back("panda_joint" + std::to_string(i));
+  js.positions.assign(7, 0.0);
+  js.velocities.assign(7, 0.0);
+  return js;
+}
+
+GraspRequest graspOf(const std::string& id, int mask_w, int mask_h, std::int64_t snapshot = kStamp) {
+  GraspRequest r;
+  r.id = id;
+  r.expiry = Clock::now() + 30s;
+  r.snapshotNs = snapshot;
+  r.pixel = {1, 1};
+  r.mask.width = mask_w;
+  r.mask.height = mask_h;
+  r.mask.data.assign(static_cast<std::size_t>(mask_w * mask_h), 0);
+  r.mask.data[static_cast<std::size_t>(mask_w + 1)] = 255;
+  return r;
+}
+
+const Rejection* rejectionOf(const Record& r, const std::string& id) {
+  for (const auto& x : r.rejections) {
+    if (x.requestId == id) return &x.why;
+  }
+  return nullptr;
+}
+
+bool statusSays(const Record& r, const std::string& id, Result result) {
+  return !r.statuses.empty() && r.statuses.back().lastRequestId == id && r.statuses.back().lastResult == result;
+}
+
+class ExecutorOverFakePort : public ::testing::Test {
+ protected:
+  ExecutorOverFakePort() {
+    ExecutorOptions options;
+    options.robotsDir = std::string(PATS_SHARED_DATA_DIR) + "/robots";
+    options.cameraPose = Eigen::Isometry3d::Identity();
+    executor_ = std::make_unique<Executor>(port_, options);
+    port_.jointState(pandaAtZero());
+    port_.pushCloud(cloudAt(kStamp));
+    // Once it has the arm, a cloud and the camera pose the executor says so (a status message
+    // of its own, which must not interleave with the ones a test checks).
+    EXPECT_TRUE(port_.waitFor([](const Record& r) { return !r.statuses.empty() && r.statuses.back().message == "ready"; }));
+  }
+  testing::FakeExecutorPort port_;
+  std::unique_ptr<Executor> executor_;
+};
+
+TEST_F(ExecutorOverFakePort, AMaskOfAnotherSizeThanTheCloudIsRejectedAsInvalid) {
+  ASSERT_TRUE(port_.started());
+  port_.grasp(graspOf("1", 4, 4));
+  ASSERT_TRUE(port_.waitFor([](const Record& r) { return rejectionOf(r, "1") != nullptr; }));
+  const Record sent = port_.sent();
+  const Rejection* why = rejectionOf(sent, "1");
+  EXPECT_EQ(why->code, RejectCode::kInvalid);
+  EXPECT_EQ(why->reason, "the mask is 4x4 but the camera cloud is 8x6");
+  EXPECT_TRUE(port_.waitFor([](const Record& r) { return statusSays(r, "1", Result::kRejected); }));
+  EXPECT_TRUE(sent.proposals.empty());
+  EXPECT_TRUE(sent.trajectories.empty());
+}
+
+TEST_F(ExecutorOverFakePort, ARequestRefusedWhereItWasReadIsAnsweredWithItsCode) {
+  GraspRequest late = graspOf("2", kW, kH);
+  late.invalid = Rejection{RejectCode::kExpired, "request expired 12 ms ago"};
+  port_.grasp(late);
+  ASSERT_TRUE(port_.waitFor([](const Record& r) { return rejectionOf(r, "2") != nullptr; }));
+  EXPECT_EQ(rejectionOf(port_.sent(), "2")->code, RejectCode::kExpired);
+}
+
+TEST_F(ExecutorOverFakePort, AnUnknownSnapshotHasNoCloud) {
+  port_.grasp(graspOf("3", kW, kH, kStamp - 1'000'000'000));
+  ASSERT_TRUE(port_.waitFor([](const Record& r) { return rejectionOf(r, "3") != nullptr; }));
+  EXPECT_EQ(rejectionOf(port_.sent(), "3")->code, RejectCode::kNoSnapshot);
+}
+
+TEST_F(ExecutorOverFakePort, APlaceWithAnEmptyHandIsInvalid) {
+  PlaceRequest place;
+  place.id = "4";
+  place.expiry = Clock::now() + 30s;
+  place.snapshotNs = kStamp;
+  place.pixel = {2, 2};
+  port_.place(place);
+  ASSERT_TRUE(port_.waitFor([](const Record& r) { return rejectionOf(r, "4") != nullptr; }));
+  const Record sent = port_.sent();
+  const Rejection* why = rejectionOf(sent, "4");
+  EXPECT_EQ(why->code, RejectCode::kInvalid);
+  EXPECT_EQ(why->reason, "the hand holds nothing to place: grasp an object first");
+}
+
+TEST_F(ExecutorOverFakePort, AnExpiredOrUnknownConfirmIsRefused) {
+  port_.command(CommandAction::kConfirm, "5", Rejection{RejectCode::kExpired, "request expired 40 ms ago"});
+  ASSERT_TRUE(port_.waitFor([](const Record& r) {
+    return !r.statuses.empty() && r.statuses.back().message == "confirm refused: request expired 40 ms ago";
+  }));
+  EXPECT_TRUE(statusSays(port_.sent(), "5", Result::kRejected));
+  port_.command(CommandAction::kConfirm, "6");
+  ASSERT_TRUE(port_.waitFor([](const Record& r) { return statusSays(r, "6", Result::kRejected); }));
+  EXPECT_EQ(port_.sent().statuses.back().message,
+            "confirm refused: there is no plan for request 6 (unknown, superseded, cancelled or already executed)");
+  EXPECT_TRUE(port_.sent().trajectories.empty());
+}
+
+TEST_F(ExecutorOverFakePort, StopSendsTheArmAndTheHandAStopAtOnce) {
+  port_.command(CommandAction::kStop, "");
+  // The handler sends the stop before it returns: no waiting.
+  const Record sent = port_.sent();
+  ASSERT_EQ(sent.trajectories.size(), 1U);
+  EXPECT_TRUE(sent.trajectories[0].trajectory.positions.empty());
+  ASSERT_EQ(sent.gripperCommands.size(), 1U);
+  EXPECT_EQ(sent.gripperCommands[0].mode, GripperMode::kStop);
+  ASSERT_FALSE(sent.statuses.empty());
+  EXPECT_EQ(sent.statuses.back().state, ExecutorState::kStopped);
+  EXPECT_EQ(sent.statuses.back().lastResult, Result::kStopped);
+}
+
+TEST_F(ExecutorOverFakePort, DestructionStopsThePortsDelivery) {
+  executor_.reset();
+  EXPECT_FALSE(port_.started());
+}
+
+}  // namespace
+}  // namespace pats::executor
