@@ -5,13 +5,13 @@
 /// them.
 ///
 /// Threading: on*() are called from the port's threads; send/stop from any thread (a STOP
-/// arrives on a listener thread while the execution thread waits); the wait functions block
+/// arrives on a port thread while the execution thread waits); the wait functions block
 /// the calling thread on a condition variable that every new state and every interrupt()
 /// wakes.
 ///
 /// One driver: the link binds the joint states and the gripper state each to the writer it first
 /// hears and ignores samples of any other writer while the bound one keeps publishing (a second
-/// robot or simulator on the same DDS domain, e.g. two test runs on one host, would otherwise
+/// robot or simulator on the same network domain, e.g. two test runs on one host, would otherwise
 /// interleave its arm and hand with ours); driverConflict() reports such a second writer. A
 /// bound writer silent for kDriverSilence is replaced by the next one (a restarted driver).
 
