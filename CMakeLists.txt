@@ -34,7 +34,9 @@ set(PATS_LAYERS
     core/grasp
     core/motion
     core/sim
+    core/executor
     comms
+    comms/executor
     ui
     app/cli
     app/executor

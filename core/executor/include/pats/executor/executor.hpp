@@ -1,0 +1,76 @@
+#pragma once
+/// \file
+/// \brief The executor: grasp and place requests in, plans and arm / hand commands out, all
+/// through an ExecutorPort, with a cloud intake thread, a planning thread, an execution thread
+/// and a status thread around the pieces of this library.
+///
+/// Threads: the port's handlers only copy (requests into the planning queue, states into the
+/// DriverLink, camera poses into a table) — except STOP, which sends the empty trajectory and
+/// GripperMode::kStop from the handler at once. Camera clouds are taken from the port and
+/// converted on the cloud intake thread, planning runs on the planning thread, execution on the
+/// execution thread; the status thread republishes the status (~5 Hz) and the cloud preview
+/// (≤ 5 Hz). Request state lives in one RequestLifecycle under one mutex. Destruction stops the
+/// port's delivery, the threads and the arm (if it was moving).
+
+#include <chrono>
+#include <functional>
+#include <memory>
+#include <optional>
+#include <string>
+
+#include <Eigen/Geometry>
+
+#include "pats/executor/cloud_ring.hpp"
+#include "pats/executor/execution_steps.hpp"
+#include "pats/executor/executor_port.hpp"
+#include "pats/executor/task_planner.hpp"
+#include "pats/executor/trajectory_building.hpp"
+
+#ifndef PATS_DEFAULT_ROBOTS_DIR
+#define PATS_DEFAULT_ROBOTS_DIR "/usr/share/pats/robots"
+#endif
+
+namespace pats::executor {
+
+struct ExecutorOptions {
+  std::string robot = "panda";  ///< panda | iiwa (core/motion robot_configs)
+  std::string robotsDir = PATS_DEFAULT_ROBOTS_DIR;
+  TaskPlannerOptions planner;
+  GripperSettings gripper;
+  /// base_from_camera; when set it is used instead of the port's camera poses.
+  std::optional<Eigen::Isometry3d> cameraPose;
+  /// Home configuration (model joint order); default: the first joint state received.
+  std::optional<Eigen::VectorXd> home;
+  CloudRingParams ring;
+  int previewStride = 4;
+  double previewRateHz = 5.0;
+  double statusRateHz = 5.0;
+  ArrivalTolerance arrival;
+  double planStartTolerance = 0.05;  ///< rad: a confirm is refused if the arm moved farther
+  /// Extra time allowed per trajectory beyond twice its duration before it counts as failed.
+  std::chrono::milliseconds trajectorySlack{10000};
+  std::chrono::milliseconds gripperTimeout{15000};
+  /// Where verbose lines go (null: nowhere). Called from any thread.
+  std::function<void(const std::string&)> log;
+};
+
+class Executor {
+ public:
+  /// \brief Loads the robot model, starts the port's delivery and the threads.
+  /// \param port the outside world; it outlives the executor (which stops it on destruction).
+  /// \throws motion::MotionError if the robot model cannot be loaded, std::invalid_argument for
+  /// an unknown robot.
+  Executor(ExecutorPort& port, ExecutorOptions options);
+  ~Executor();
+  Executor(const Executor&) = delete;
+  Executor& operator=(const Executor&) = delete;
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+/// \brief The ArmModelConfig of `robot` ("panda" or "iiwa"). \throws std::invalid_argument.
+motion::ArmModelConfig robotConfig(const std::string& robot, const std::string& robots_dir);
+
+}  // namespace pats::executor

@@ -1,0 +1,593 @@
+#include "pats/executor/executor.hpp"
+
+#include <atomic>
+#include <condition_variable>
+#include <cstdio>
+#include <deque>
+#include <map>
+#include <mutex>
+#include <thread>
+#include <utility>
+#include <variant>
+
+#include "pats/executor/driver_link.hpp"
+#include "pats/executor/request_intake.hpp"
+#include "pats/executor/request_lifecycle.hpp"
+#include "pats/executor/status_board.hpp"
+#include "pats/motion/robot_configs.hpp"
+
+namespace pats::executor {
+
+using Job = std::variant<GraspRequest, PlaceRequest>;
+
+namespace {
+
+constexpr auto kProgressTick = std::chrono::milliseconds(200);
+// How long a request about a snapshot newer than every cloud held waits for that cloud.
+constexpr auto kSnapshotCloudWait = std::chrono::milliseconds(500);
+// The cloud intake thread re-checks its stop flag this often.
+constexpr auto kCloudPoll = std::chrono::milliseconds(100);
+
+Rejection rejection(RejectCode code, std::string reason) { return Rejection{code, std::move(reason)}; }
+
+std::string formatSeconds(double s) {
+  char text[32];
+  std::snprintf(text, sizeof text, "%.1f s", s);
+  return text;
+}
+
+}  // namespace
+
+motion::ArmModelConfig robotConfig(const std::string& robot, const std::string& robots_dir) {
+  if (robot == "panda") return motion::pandaConfig(robots_dir);
+  if (robot == "iiwa") return motion::iiwaConfig(robots_dir);
+  throw std::invalid_argument("unknown robot '" + robot + "' (panda or iiwa)");
+}
+
+namespace {
+// The planner's view of the hand: its aperture, and the finger joint only where the model has it.
+TaskPlannerOptions plannerOptions(const ExecutorOptions& options) {
+  TaskPlannerOptions out = options.planner;
+  out.aperture = options.gripper.aperture;
+  if (options.robot != "panda") out.fingerJoint.clear();
+  return out;
+}
+}  // namespace
+
+struct Executor::Impl {
+  enum class Abort { kNone, kStop, kCancel };
+
+  ExecutorPort& port;
+  ExecutorOptions options;
+  std::shared_ptr<const motion::ArmModel> model;
+  TaskPlanner planner;
+  DriverLink driver;
+  CloudRing ring;
+  StatusBoard board;
+
+  // Camera poses from the port: camera frame → base_from_frame.
+  std::mutex tf_mutex;
+  std::map<std::string, Eigen::Isometry3d> camera_poses;
+
+  // Planning queue.
+  std::mutex job_mutex;
+  std::condition_variable job_ready;
+  std::deque<Job> jobs;
+
+  // Motion commands of an execution and the stop of an abort go through this gate: an abort
+  // sets `abort` and stops the arm under it, a step sends its trajectory or gripper command under
+  // it only when not aborted — so no command of the execution can follow a STOP.
+  std::mutex motion_gate;
+
+  // Request state, under state_mutex.
+  std::mutex state_mutex;
+  std::condition_variable execution_ready;
+  RequestLifecycle lifecycle;
+  std::atomic<Abort> abort{Abort::kNone};
+
+  std::atomic<bool> running{true};
+  std::thread planning_thread, execution_thread, status_thread;
+  // Camera clouds are taken from the port and converted on a thread of ours, not on one of the
+  // port's: a DDS receive thread may run realtime (SCHED_FIFO), and a 9.8 MB cloud's copies and
+  // conversion held a core for up to 118 ms there, off-limits to every ordinary thread of the
+  // host (ftrace of the operator demo, 2 cores).
+  std::atomic<bool> cloud_intake_running{true};
+  std::thread cloud_thread;
+
+  Impl(ExecutorPort& executor_port, ExecutorOptions opts)
+      : port(executor_port),
+        options(std::move(opts)),
+        model(motion::ArmModel::load(robotConfig(options.robot, options.robotsDir))),
+        planner(model, plannerOptions(options)),
+        driver(port, planner.jointNames()),
+        ring(options.ring),
+        board([this](const StatusValue& v) { publishStatus(v); }),
+        lifecycle(board, options.planStartTolerance) {
+    board.note("waiting for the camera and the arm");
+    ExecutorPort::Handlers handlers;
+    handlers.graspRequest = [this](GraspRequest r) { enqueue(std::move(r)); };
+    handlers.placeRequest = [this](PlaceRequest r) { enqueue(std::move(r)); };
+    handlers.command = [this](Command c) { onCommand(c); };
+    handlers.cameraPose = [this](const std::string& frame, const Eigen::Isometry3d& pose) {
+      const std::lock_guard<std::mutex> lock(tf_mutex);
+      camera_poses[frame] = pose;
+    };
+    handlers.jointState = [this](const JointStateReading& r, PublisherId from) { driver.onJointState(r, from); };
+    handlers.gripperState = [this](const GripperReading& r, PublisherId from) { driver.onGripperState(r, from); };
+    port.start(std::move(handlers));
+    cloud_thread = std::thread([this] { cloudIntakeLoop(); });
+    planning_thread = std::thread([this] { planningLoop(); });
+    execution_thread = std::thread([this] { executionLoop(); });
+    status_thread = std::thread([this] { statusLoop(); });
+  }
+
+  ~Impl() {
+    cloud_intake_running.store(false);
+    cloud_thread.join();
+    port.stop();
+    bool was_executing = false;
+    {
+      const std::lock_guard<std::mutex> lock(state_mutex);
+      was_executing = lifecycle.executing();
+    }
+    running.store(false);
+    if (was_executing) {
+      (void)abortMotion(Abort::kStop);
+    } else {
+      abort.store(Abort::kStop);
+    }
+    job_ready.notify_all();
+    execution_ready.notify_all();
+    driver.interrupt();
+    planning_thread.join();
+    execution_thread.join();
+    status_thread.join();
+  }
+
+  void log(const std::string& line) const {
+    if (options.log) options.log(line);
+  }
+
+  // ---------------------------------------------------------------- inputs
+  void cloudIntakeLoop() {
+    while (cloud_intake_running.load()) {
+      try {
+        if (auto cloud = port.takeCloud(kCloudPoll)) ring.push(std::move(cloud));
+      } catch (const std::exception& error) {
+        log(std::string("cloud dropped: ") + error.what());
+      }
+    }
+  }
+
+  std::optional<Eigen::Isometry3d> cameraPose(const std::string& frame) {
+    if (options.cameraPose) return options.cameraPose;
+    const std::lock_guard<std::mutex> lock(tf_mutex);
+    auto it = camera_poses.find(frame);
+    if (it == camera_poses.end()) it = camera_poses.find(std::string(kCameraOpticalFrame));
+    if (it == camera_poses.end()) return std::nullopt;
+    return it->second;
+  }
+
+  void enqueue(Job job) {
+    {
+      const std::lock_guard<std::mutex> lock(job_mutex);
+      jobs.push_back(std::move(job));
+    }
+    job_ready.notify_one();
+  }
+
+  void onCommand(const Command& command) {
+    if (command.action == CommandAction::kStop) {
+      onStop(command.requestId);
+      return;
+    }
+    if (command.invalid) {
+      const std::lock_guard<std::mutex> lock(state_mutex);
+      lifecycle.refused(command);
+      return;
+    }
+    if (command.action == CommandAction::kConfirm) {
+      onConfirm(command.requestId);
+    } else {
+      onCancel(command.requestId);
+    }
+  }
+
+  void onStop(const std::string& id) {
+    if (const auto error = abortMotion(Abort::kStop)) log("stop: " + *error);  // at once, whatever the state
+    driver.interrupt();
+    log("STOP");
+    const std::lock_guard<std::mutex> lock(state_mutex);
+    const auto hand = driver.gripper();
+    lifecycle.stop(id, hand ? std::optional<bool>(hand->grasped) : std::nullopt);
+  }
+
+  void onConfirm(const std::string& id) {
+    const std::lock_guard<std::mutex> lock(state_mutex);
+    const auto now = Clock::now();
+    if (!lifecycle.confirm(id, now, driver.arm())) return;
+    abort.store(Abort::kNone);
+    execution_ready.notify_one();
+  }
+
+  void onCancel(const std::string& id) {
+    const std::lock_guard<std::mutex> lock(state_mutex);
+    if (lifecycle.cancel(id) == CancelEffect::kAbortExecution) {
+      if (const auto error = abortMotion(Abort::kCancel)) log("cancel: " + *error);
+      driver.interrupt();
+    }
+  }
+
+  // ---------------------------------------------------------------- planning
+  void planningLoop() {
+    while (running.load()) {
+      Job job;
+      {
+        std::unique_lock<std::mutex> lock(job_mutex);
+        job_ready.wait(lock, [&] { return !jobs.empty() || !running.load(); });
+        if (!running.load()) return;
+        job = std::move(jobs.front());
+        jobs.pop_front();
+      }
+      try {
+        if (std::holds_alternative<GraspRequest>(job)) {
+          handle(std::get<GraspRequest>(job));
+        } else {
+          handle(std::get<PlaceRequest>(job));
+        }
+      } catch (const std::exception& error) {
+        // Anything unexpected: the request is answered, the daemon keeps running.
+        const std::string id = std::visit([](const auto& j) { return j.id; }, job);
+        const PlanKind kind = std::holds_alternative<GraspRequest>(job) ? PlanKind::kGrasp : PlanKind::kPlace;
+        finishPlanning(id, kind, rejection(RejectCode::kNoPath, std::string("planning failed: ") + error.what()));
+      }
+    }
+  }
+
+  // Sends the rejection and ends the request (status REJECTED).
+  void finishPlanning(const std::string& id, PlanKind kind, const Rejection& why) {
+    log("request " + id + " rejected: " + why.reason);
+    try {
+      port.sendRejection(id, kind, why);
+    } catch (const std::exception& error) {
+      log(std::string("plan not sent: ") + error.what());
+    }
+    const std::lock_guard<std::mutex> lock(state_mutex);
+    lifecycle.planningRejected(id, why);
+  }
+
+  std::optional<Rejection> admit(const std::string& id, PlanKind kind) {
+    const std::lock_guard<std::mutex> lock(state_mutex);
+    return lifecycle.admit(id, kind);
+  }
+
+  struct Inputs {
+    std::shared_ptr<const CameraCloud> cloud;
+    Eigen::Isometry3d baseFromCamera;
+    Eigen::VectorXd start;
+    Eigen::VectorXd home;
+  };
+
+  // Cloud, camera pose, arm state and home for a snapshot, or why not.
+  std::variant<Inputs, Rejection> gather(std::int64_t snapshot_ns) {
+    (void)ring.waitFor(snapshot_ns, kSnapshotCloudWait);
+    auto paired = pairWithCloud(snapshot_ns, ring);
+    if (paired.rejection) return *paired.rejection;
+    Inputs in;
+    in.cloud = paired.cloud;
+    const auto pose = cameraPose(in.cloud->frameId);
+    if (!pose) {
+      return rejection(RejectCode::kNoSnapshot,
+                       "the camera pose is unknown: /tf_static has no transform base → " +
+                           in.cloud->frameId + " (is the driver running? or give --camera-pose)");
+    }
+    in.baseFromCamera = *pose;
+    const auto arm = driver.arm();
+    if (!arm) {
+      return rejection(RejectCode::kNoPath,
+                       "no joint states from the arm: the executor does not know where it is");
+    }
+    in.start = arm->positions;
+    if (options.home && options.home->size() == in.start.size()) {
+      in.home = *options.home;
+    } else if (const auto first = driver.firstArm()) {
+      in.home = first->positions;
+    }
+    return in;
+  }
+
+  // After planning: expired or aborted meanwhile?
+  std::optional<Rejection> lateCheck(const std::string& id, Clock::time_point expiry) {
+    const auto now = Clock::now();
+    const std::lock_guard<std::mutex> lock(state_mutex);
+    return lifecycle.checkAfterPlanning(id, expiry, now);
+  }
+
+  void propose(PendingPlan next, Proposal proposal, const std::string& summary) {
+    const std::string id = next.id;
+    proposal.requestId = id;
+    proposal.expiry = next.expiry;
+    proposal.jointNames = planner.jointNames();
+    {
+      const std::lock_guard<std::mutex> lock(state_mutex);
+      lifecycle.proposed(std::move(next), summary);
+    }
+    log("request " + id + ": " + summary);
+    port.sendProposal(proposal);
+  }
+
+  void handle(const GraspRequest& job) {
+    if (job.invalid) return finishPlanning(job.id, PlanKind::kGrasp, *job.invalid);
+    if (auto busy = admit(job.id, PlanKind::kGrasp)) return finishPlanning(job.id, PlanKind::kGrasp, *busy);
+    auto gathered = gather(job.snapshotNs);
+    if (auto* why = std::get_if<Rejection>(&gathered)) return finishPlanning(job.id, PlanKind::kGrasp, *why);
+    const Inputs& in = std::get<Inputs>(gathered);
+    if (auto bad = checkAgainstCloud(job, *in.cloud)) return finishPlanning(job.id, PlanKind::kGrasp, *bad);
+    const auto t0 = std::chrono::steady_clock::now();
+    auto planned = planner.planGrasp(*in.cloud, job.mask, job.pixel, in.baseFromCamera, in.start, in.home);
+    const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    if (!planned) return finishPlanning(job.id, PlanKind::kGrasp, planned.rejection());
+    if (auto late = lateCheck(job.id, job.expiry)) return finishPlanning(job.id, PlanKind::kGrasp, *late);
+    const PlannedGrasp& g = planned.value();
+    Proposal content;
+    content.kind = PlanKind::kGrasp;
+    content.pose = g.graspPose;
+    content.approachType = g.geometry.type == grasp::GraspType::Top ? ApproachType::kTop : ApproachType::kSide;
+    content.width = g.geometry.width;
+    content.approach = g.graspPose.linear().col(2);
+    content.approachDistance = planner.approachDistance();
+    content.transit = g.motion.transitTrajectory;
+    const std::string summary = std::string(grasp::toString(g.geometry.type)) + " grasp, " +
+                                grasp::formatCentimetres(g.geometry.width) + " wide; motion " +
+                                formatSeconds(g.motion.duration()) + ", planned in " +
+                                formatSeconds(seconds) + "; confirm to execute";
+    propose(PendingPlan{job.id, PlanKind::kGrasp, job.expiry, g}, std::move(content), summary);
+  }
+
+  void handle(const PlaceRequest& job) {
+    if (job.invalid) return finishPlanning(job.id, PlanKind::kPlace, *job.invalid);
+    if (auto busy = admit(job.id, PlanKind::kPlace)) return finishPlanning(job.id, PlanKind::kPlace, *busy);
+    auto gathered = gather(job.snapshotNs);
+    if (auto* why = std::get_if<Rejection>(&gathered)) return finishPlanning(job.id, PlanKind::kPlace, *why);
+    const Inputs& in = std::get<Inputs>(gathered);
+    if (auto bad = checkAgainstCloud(job, *in.cloud)) return finishPlanning(job.id, PlanKind::kPlace, *bad);
+    grasp::HeldObject held_object;
+    double held_width = 0.0;
+    double release_opening = options.gripper.aperture;
+    {
+      const std::lock_guard<std::mutex> lock(state_mutex);
+      if (const PlannedGrasp* held = lifecycle.held()) {
+        held_object = held->held;
+        held_width = held->geometry.width;
+        release_opening = held->preshape;
+      }
+    }
+    auto planned = planner.planPlace(*in.cloud, job.pixel, in.baseFromCamera, held_object, in.start, in.home,
+                                     release_opening);
+    if (!planned) return finishPlanning(job.id, PlanKind::kPlace, planned.rejection());
+    if (auto late = lateCheck(job.id, job.expiry)) return finishPlanning(job.id, PlanKind::kPlace, *late);
+    const PlannedPlace& p = planned.value();
+    Proposal content;
+    content.kind = PlanKind::kPlace;
+    content.pose = p.releasePose;
+    content.approachType = ApproachType::kTop;
+    content.width = held_width;
+    content.approach = p.lowerDirection;
+    content.approachDistance = p.lowerDistance;
+    content.transit = p.transit;
+    const double duration = p.transit.duration() + p.lower.duration() + p.retreat.duration() + p.home.duration();
+    const std::string summary = "place on the surface under the tap; motion " + formatSeconds(duration) +
+                                "; confirm to execute";
+    propose(PendingPlan{job.id, PlanKind::kPlace, job.expiry, p}, std::move(content), summary);
+  }
+
+  // ---------------------------------------------------------------- execution
+  bool aborted() const { return abort.load() != Abort::kNone; }
+
+  // Sets the abort and stops the arm (and a moving hand) under the motion gate. Returns the
+  // driver's error, if any (the abort stands either way).
+  std::optional<std::string> abortMotion(Abort why) {
+    const std::lock_guard<std::mutex> gate(motion_gate);
+    abort.store(why);
+    try {
+      driver.stopAll();
+    } catch (const std::exception& error) {
+      return std::string(error.what());
+    }
+    return std::nullopt;
+  }
+
+  std::optional<ExecutionFailure> abortFailure(const std::string& what) const {
+    if (abort.load() == Abort::kStop) return ExecutionFailure{Result::kStopped, "stopped by the operator during " + what};
+    if (abort.load() == Abort::kCancel) {
+      return ExecutionFailure{Result::kCancelled, "cancelled by the operator during " + what};
+    }
+    return std::nullopt;
+  }
+
+  std::optional<ExecutionFailure> runTrajectory(const std::string& id, const std::vector<ExecutionStep>& steps,
+                                           std::size_t index) {
+    const ExecutionStep& step = steps[index];
+    const motion::Trajectory& t = step.trajectory;
+    if (t.positions.empty()) return std::nullopt;
+    {
+      const std::lock_guard<std::mutex> gate(motion_gate);
+      if (aborted()) return abortFailure(step.what);
+      driver.sendTrajectory(t);
+    }
+    const Eigen::VectorXd& goal = t.positions.back();
+    const auto started = std::chrono::steady_clock::now();
+    const auto limit = std::chrono::duration_cast<std::chrono::milliseconds>(
+                           std::chrono::duration<double>(2.0 * t.duration())) +
+                       options.trajectorySlack;
+    for (;;) {
+      const WaitResult r = driver.waitForArrival(goal, options.arrival, kProgressTick, [this] { return aborted(); });
+      if (r == WaitResult::kDone) return std::nullopt;
+      if (r == WaitResult::kAborted) return abortFailure(step.what);
+      const auto elapsed = std::chrono::steady_clock::now() - started;
+      if (elapsed > limit) {
+        driver.stopAll();
+        const auto arm = driver.arm();
+        const double off = arm ? maxJointDistance(arm->positions, goal) : 0.0;
+        char text[200];
+        std::snprintf(text, sizeof text, " within %.1f s (a joint still %.3f rad away); stopped",
+                      std::chrono::duration<double>(limit).count(), off);
+        return ExecutionFailure{Result::kFailed, "the arm did not reach the end of " + step.what + text};
+      }
+      const double fraction = t.duration() > 0.0 ? std::chrono::duration<double>(elapsed).count() / t.duration() : 1.0;
+      board.progress(id, progressAt(steps, index, std::min(fraction, 0.99)));
+    }
+  }
+
+  // A second driver on the domain follows our commands too and its states are not ours to
+  // judge by: the execution stops rather than move two robots.
+  std::optional<ExecutionFailure> driverConflictFailure(const std::string& what) {
+    const auto conflict = driver.driverConflict();
+    if (!conflict) return std::nullopt;
+    driver.stopAll();
+    log("driver conflict: " + *conflict);
+    return ExecutionFailure{Result::kFailed, *conflict + "; stopped during " + what};
+  }
+
+  std::optional<ExecutionFailure> runGripper(const ExecutionStep& step) {
+    std::string command;
+    {
+      const std::lock_guard<std::mutex> gate(motion_gate);
+      if (aborted()) return abortFailure(step.what);
+      command = driver.sendGripper(step.gripperMode, step.gripperWidth, step.gripperSpeed, step.gripperForce);
+    }
+    GripperReading reading;
+    const WaitResult r = driver.waitForGripper(command, options.gripperTimeout, [this] { return aborted(); }, &reading);
+    if (r == WaitResult::kAborted) return abortFailure(step.what);
+    if (r == WaitResult::kTimeout) {
+      driver.stopAll();
+      return ExecutionFailure{Result::kFailed, "the hand did not answer while " + step.what + "; stopped"};
+    }
+    if (reading.lastResult == GripperResult::kRejected) {
+      return ExecutionFailure{Result::kFailed, "the hand refused the command while " + step.what};
+    }
+    if (step.mustGrasp && !reading.grasped) {
+      return ExecutionFailure{Result::kFailed, "nothing between the fingers: the hand closed on empty space"};
+    }
+    if (!step.mustGrasp && reading.lastResult == GripperResult::kFailed) {
+      return ExecutionFailure{Result::kFailed, "the hand did not reach its opening while " + step.what};
+    }
+    return std::nullopt;
+  }
+
+  void execute(const PendingPlan& job) {
+    const std::vector<ExecutionStep> steps =
+        job.kind == PlanKind::kGrasp ? graspSteps(std::get<PlannedGrasp>(job.plan), options.gripper)
+                               : placeSteps(std::get<PlannedPlace>(job.plan), options.gripper);
+    std::optional<ExecutionFailure> failure;
+    bool sent_gripper = false;
+    for (std::size_t i = 0; i < steps.size() && !failure; ++i) {
+      const ExecutionStep& step = steps[i];
+      if ((failure = abortFailure(step.what))) break;
+      if ((failure = driverConflictFailure(step.what))) break;
+      board.executing(job.id, step.phase, progressAt(steps, i, 0.0));
+      log("request " + job.id + ": " + toString(step.phase) + " (" + step.what + ")");
+      failure = step.kind == ExecutionStep::Kind::kTrajectory ? runTrajectory(job.id, steps, i) : runGripper(step);
+      sent_gripper = sent_gripper || step.kind == ExecutionStep::Kind::kGripper;
+      if (!failure) failure = driverConflictFailure(step.what);
+      if (!failure && step.mustStillHold) {
+        const auto hand = driver.gripper();
+        // After a gripper command of this job the hand must still report one of ours (a
+        // restarted executor may carry on with a hand a predecessor closed: not judged then).
+        if (hand && sent_gripper && !driver.sentGripperCommand(hand->lastRequestId)) {
+          // The hand's last command is not the one we sent: someone else commands it.
+          driver.stopAll();
+          failure = ExecutionFailure{Result::kFailed, "the hand took a gripper command that is not ours (" +
+                                                   hand->lastRequestId + ") during " + step.what +
+                                                   ": another client commands this robot; stopped"};
+        } else if (!hand || !hand->grasped) {
+          failure = ExecutionFailure{Result::kFailed, "the object slipped out of the hand during " + step.what};
+        }
+      }
+    }
+    const auto hand = driver.gripper();
+    const bool grasped = hand && hand->grasped;
+    const std::lock_guard<std::mutex> lock(state_mutex);
+    lifecycle.executionEnded(job, failure, grasped);
+    log("request " + job.id + (failure ? " ended: " + failure->message : std::string(" succeeded")));
+  }
+
+  void executionLoop() {
+    while (running.load()) {
+      PendingPlan job;
+      {
+        std::unique_lock<std::mutex> lock(state_mutex);
+        execution_ready.wait(lock, [&] { return lifecycle.hasConfirmed() || !running.load(); });
+        if (!running.load()) return;
+        job = std::move(*lifecycle.takeConfirmed());
+      }
+      try {
+        execute(job);
+      } catch (const std::exception& error) {
+        try {
+          driver.stopAll();
+        } catch (const std::exception&) {
+        }
+        const std::lock_guard<std::mutex> lock(state_mutex);
+        lifecycle.executionError(job.id, std::string("execution failed: ") + error.what(),
+                                 driver.gripper() && driver.gripper()->grasped);
+      }
+    }
+  }
+
+  // ---------------------------------------------------------------- status and preview
+  void publishStatus(const StatusValue& v) {
+    try {
+      port.sendStatus(v);
+    } catch (const std::exception& error) {
+      log(std::string("status not sent: ") + error.what());
+    }
+  }
+
+  void publishPreview(std::int64_t& last_stamp) {
+    const auto cloud = ring.latest();
+    if (!cloud || cloud->stampNs == last_stamp) return;
+    const auto pose = cameraPose(cloud->frameId);
+    if (!pose) return;
+    last_stamp = cloud->stampNs;
+    port.sendCloudPreview(makePreview(cloud->cloud, *pose, options.previewStride), cloud->stampNs);
+  }
+
+  void statusLoop() {
+    const auto status_period = std::chrono::duration_cast<std::chrono::milliseconds>(
+        std::chrono::duration<double>(1.0 / std::max(options.statusRateHz, 0.1)));
+    const auto preview_period = std::chrono::duration_cast<std::chrono::milliseconds>(
+        std::chrono::duration<double>(1.0 / std::max(options.previewRateHz, 0.1)));
+    auto next_status = std::chrono::steady_clock::now();
+    auto next_preview = next_status;
+    std::int64_t last_preview = 0;
+    bool announced = false;
+    while (running.load()) {
+      const auto now = std::chrono::steady_clock::now();
+      if (now >= next_status) {
+        if (!announced && driver.arm() && ring.latest() && cameraPose(ring.latest()->frameId)) {
+          board.note("ready");
+          announced = true;
+        }
+        board.republish();
+        next_status = now + status_period;
+      }
+      if (now >= next_preview) {
+        try {
+          publishPreview(last_preview);
+        } catch (const std::exception& error) {
+          log(std::string("preview not sent: ") + error.what());
+        }
+        next_preview = now + preview_period;
+      }
+      std::this_thread::sleep_for(std::min(status_period, preview_period) / 4);
+    }
+  }
+};
+
+Executor::Executor(ExecutorPort& port, ExecutorOptions options)
+    : impl_(std::make_unique<Impl>(port, std::move(options))) {}
+
+Executor::~Executor() = default;
+
+}  // namespace pats::executor
