@@ -16,6 +16,7 @@ uint8 REJECT_INVALID = 4                # malformed request (empty mask, pixel o
 uint8 REJECT_NO_GRASP = 5               # no feasible grasp / place pose for the selection
 uint8 REJECT_NO_PATH = 6                # motion planning failed
 uint8 REJECT_BUSY = 7                   # executor is executing another request
+uint8 REJECT_QUEUE_FULL = 8             # admission: as many requests wait as the executor takes
 
 std_msgs/Header header                  # stamp: when planned; frame_id: frame of the poses (the robot base frame)
 string request_id                       # the request this answers

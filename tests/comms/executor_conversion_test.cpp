@@ -208,10 +208,11 @@ TEST(ExecutorConversion, VocabularyMapsToThePatsMsgsConstants) {
   EXPECT_EQ(toWire(ex::ApproachType::kSide), pats_msgs_msg_dds__Plan_Constants_APPROACH_SIDE_);
   for (const ex::RejectCode code : {ex::RejectCode::kNone, ex::RejectCode::kExpired, ex::RejectCode::kUnknownRequest,
                                     ex::RejectCode::kNoSnapshot, ex::RejectCode::kInvalid, ex::RejectCode::kNoGrasp,
-                                    ex::RejectCode::kNoPath, ex::RejectCode::kBusy}) {
+                                    ex::RejectCode::kNoPath, ex::RejectCode::kBusy, ex::RejectCode::kQueueFull}) {
     EXPECT_EQ(rejectCodeFromWire(toWire(code)), code) << ex::toString(code);
   }
   EXPECT_EQ(toWire(ex::RejectCode::kBusy), pats_msgs_msg_dds__Plan_Constants_REJECT_BUSY_);
+  EXPECT_EQ(toWire(ex::RejectCode::kQueueFull), 8);
   EXPECT_EQ(rejectCodeFromWire(200), ex::RejectCode::kInvalid);
   EXPECT_EQ(toWire(ex::ExecutorState::kAwaitingConfirmation),
             pats_msgs_msg_dds__ExecutorStatus_Constants_STATE_AWAITING_CONFIRMATION_);

@@ -141,14 +141,23 @@ class ExecutorDaemon : public ::testing::Test {
     grasps_->write(*r);
   }
 
+  // The plan answering `id`. Answers come in any order (a malformed request is answered where
+  // it is read, before the requests waiting to be planned): the others are kept for later calls.
   std::optional<comms::Message<comms::msg::Plan>> planFor(const std::string& id) {
     const auto deadline = std::chrono::steady_clock::now() + 20s;
-    while (std::chrono::steady_clock::now() < deadline) {
-      auto p = plans_->take(200ms);
-      if (p && comms::viewString((*p)->request_id_) == id) return p;
+    while (true) {
+      if (auto kept = other_plans_.find(id); kept != other_plans_.end()) {
+        auto p = std::move(kept->second);
+        other_plans_.erase(kept);
+        return p;
+      }
+      if (std::chrono::steady_clock::now() >= deadline) return std::nullopt;
+      if (auto p = plans_->take(200ms)) {
+        other_plans_.emplace(std::string(comms::viewString((*p)->request_id_)), std::move(*p));
+      }
     }
-    return std::nullopt;
   }
+  std::map<std::string, comms::Message<comms::msg::Plan>> other_plans_;
 
   comms::TopicCatalog topics_;
   std::unique_ptr<comms::Participant> participant_;

@@ -152,5 +152,63 @@ TEST_F(ExecutorOverFakePort, DestructionStopsThePortsDelivery) {
   EXPECT_FALSE(port_.started());
 }
 
+// A request the planning thread takes ~0.5 s for: its snapshot is newer than every cloud, so it
+// waits for a cloud that never comes (then NO_SNAPSHOT).
+GraspRequest slowGrasp(const std::string& id) { return graspOf(id, kW, kH, kStamp + 1'000'000'000); }
+
+std::size_t answered(const Record& r) { return r.rejections.size() + r.proposals.size(); }
+
+TEST_F(ExecutorOverFakePort, AFloodOfRequestsIsBoundedAndAStopEndsWhatWaits) {
+  constexpr int kFlood = 20;
+  for (int i = 1; i <= kFlood; ++i) port_.grasp(slowGrasp(std::to_string(i)));
+  // Beyond the 8 waiting (and the one being planned) every request is refused at once.
+  Record sent = port_.sent();
+  std::size_t full = 0;
+  for (const auto& x : sent.rejections) full += x.why.code == RejectCode::kQueueFull ? 1 : 0;
+  EXPECT_GE(full, static_cast<std::size_t>(kFlood - 9));
+  EXPECT_LE(full, static_cast<std::size_t>(kFlood - 8));
+  const Rejection* refused = rejectionOf(sent, std::to_string(kFlood));
+  ASSERT_NE(refused, nullptr);
+  EXPECT_EQ(refused->code, RejectCode::kQueueFull);
+  EXPECT_EQ(refused->reason, "8 requests are waiting to be planned; send it again later");
+  // STOP: nothing that waited is planned.
+  port_.command(CommandAction::kStop, "");
+  ASSERT_TRUE(port_.waitFor([](const Record& r) { return answered(r) == kFlood; }));
+  sent = port_.sent();
+  std::size_t stopped = 0;
+  for (const auto& x : sent.rejections) {
+    stopped += x.why.reason == "stopped by the operator before it was planned" ? 1 : 0;
+  }
+  EXPECT_GE(stopped, 7U);
+  EXPECT_TRUE(sent.proposals.empty());
+  // Once the queue has drained, a new request is taken again.
+  port_.grasp(graspOf("next", 4, 4));
+  ASSERT_TRUE(port_.waitFor([](const Record& r) { return rejectionOf(r, "next") != nullptr; }));
+  EXPECT_EQ(rejectionOf(port_.sent(), "next")->code, RejectCode::kInvalid);
+}
+
+TEST_F(ExecutorOverFakePort, ARequestThatExpiredWhileItWaitedIsNeverPlanned) {
+  port_.grasp(slowGrasp("slow"));
+  GraspRequest brief = graspOf("brief", kW, kH);
+  brief.expiry = Clock::now() + 100ms;  // waits ~0.5 s behind the slow one
+  port_.grasp(brief);
+  ASSERT_TRUE(port_.waitFor([](const Record& r) { return rejectionOf(r, "brief") != nullptr; }));
+  const Record sent = port_.sent();
+  EXPECT_EQ(rejectionOf(sent, "brief")->code, RejectCode::kExpired);
+  EXPECT_EQ(rejectionOf(sent, "slow")->code, RejectCode::kNoSnapshot);
+  EXPECT_TRUE(sent.proposals.empty());
+}
+
+TEST_F(ExecutorOverFakePort, AnExpiryFurtherAheadThanTheLimitIsRefused) {
+  GraspRequest far = graspOf("far", kW, kH);
+  far.expiry = Clock::now() + 200s;
+  port_.grasp(far);
+  const Record sent = port_.sent();
+  const Rejection* why = rejectionOf(sent, "far");  // answered where it was read
+  ASSERT_NE(why, nullptr);
+  EXPECT_EQ(why->code, RejectCode::kInvalid);
+  EXPECT_EQ(why->reason, "its expiry is more than 120 s ahead (a station clock far off?)");
+}
+
 }  // namespace
 }  // namespace pats::executor

@@ -147,17 +147,36 @@ TEST(RequestLifecycle, AConfirmWhileExecutingLeavesTheRunningRequestAlone) {
   EXPECT_EQ(r.last().message, "confirm refused: the arm is executing request 1");
 }
 
-TEST(RequestLifecycle, ANewRequestSupersedesAPlanAwaitingConfirmation) {
+TEST(RequestLifecycle, OnlyANewPlanSupersedesAPlanAwaitingConfirmation) {
   Recorder r;
   propose(r, graspPlan("1", kT0 + 5s));
+  // Request 2 is planned meanwhile, and rejected: plan 1 is still there to confirm.
   ASSERT_FALSE(r.lifecycle.admit("2", PlanKind::kGrasp).has_value());
+  EXPECT_EQ(r.last().state, ExecutorState::kPlanning);
+  r.lifecycle.planningRejected("2", Rejection{RejectCode::kExpired, "request expired"});
+  EXPECT_EQ(r.last().lastRequestId, "2");
+  EXPECT_EQ(r.last().lastResult, Result::kRejected);
+  // Request 3 gets a plan: that one replaces plan 1.
+  ASSERT_FALSE(r.lifecycle.admit("3", PlanKind::kGrasp).has_value());
+  r.lifecycle.proposed(graspPlan("3", kT0 + 5s), "ready");
   ASSERT_GE(r.seen.size(), 2U);
   const StatusValue& superseded = r.seen[r.seen.size() - 2];
   EXPECT_EQ(superseded.lastRequestId, "1");
   EXPECT_EQ(superseded.lastResult, Result::kCancelled);
-  EXPECT_EQ(superseded.message, "superseded by request 2");
-  EXPECT_EQ(r.last().state, ExecutorState::kPlanning);
+  EXPECT_EQ(superseded.message, "superseded by request 3");
   EXPECT_FALSE(r.lifecycle.confirm("1", kT0, armAt(0.0)));
+  EXPECT_TRUE(r.lifecycle.confirm("3", kT0, armAt(0.0)));
+}
+
+TEST(RequestLifecycle, APlanConfirmedWhileTheNextIsPlannedMakesTheNextBusy) {
+  Recorder r;
+  propose(r, graspPlan("1", kT0 + 5s));
+  ASSERT_FALSE(r.lifecycle.admit("2", PlanKind::kGrasp).has_value());
+  EXPECT_TRUE(r.lifecycle.confirm("1", kT0, armAt(0.0)));  // still confirmable while 2 is planned
+  const auto busy = r.lifecycle.checkAfterPlanning("2", kT0 + 5s, kT0);
+  ASSERT_TRUE(busy.has_value());
+  EXPECT_EQ(busy->code, RejectCode::kBusy);
+  EXPECT_EQ(busy->reason, "the arm started executing request 1 while this one was planned");
 }
 
 TEST(RequestLifecycle, CancelDropsAPlanAbortsPlanningOrAsksForTheExecutionToStop) {

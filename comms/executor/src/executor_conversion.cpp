@@ -68,6 +68,7 @@ std::uint8_t toWire(ex::RejectCode code) {
     case ex::RejectCode::kNoGrasp: return pats_msgs_msg_dds__Plan_Constants_REJECT_NO_GRASP_;
     case ex::RejectCode::kNoPath: return pats_msgs_msg_dds__Plan_Constants_REJECT_NO_PATH_;
     case ex::RejectCode::kBusy: return pats_msgs_msg_dds__Plan_Constants_REJECT_BUSY_;
+    case ex::RejectCode::kQueueFull: return pats_msgs_msg_dds__Plan_Constants_REJECT_QUEUE_FULL_;
   }
   return pats_msgs_msg_dds__Plan_Constants_REJECT_INVALID_;
 }
@@ -75,7 +76,7 @@ std::uint8_t toWire(ex::RejectCode code) {
 ex::RejectCode rejectCodeFromWire(std::uint8_t code) {
   for (const ex::RejectCode c : {ex::RejectCode::kNone, ex::RejectCode::kExpired, ex::RejectCode::kUnknownRequest,
                                  ex::RejectCode::kNoSnapshot, ex::RejectCode::kInvalid, ex::RejectCode::kNoGrasp,
-                                 ex::RejectCode::kNoPath, ex::RejectCode::kBusy}) {
+                                 ex::RejectCode::kNoPath, ex::RejectCode::kBusy, ex::RejectCode::kQueueFull}) {
     if (toWire(c) == code) return c;
   }
   return ex::RejectCode::kInvalid;

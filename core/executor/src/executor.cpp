@@ -4,6 +4,7 @@
 #include <condition_variable>
 #include <cstdio>
 #include <deque>
+#include <tuple>
 #include <map>
 #include <mutex>
 #include <thread>
@@ -168,12 +169,48 @@ struct Executor::Impl {
     return it->second;
   }
 
+  static PlanKind kindOf(const Job& job) {
+    return std::holds_alternative<GraspRequest>(job) ? PlanKind::kGrasp : PlanKind::kPlace;
+  }
+
+  // Admission, on the port's thread: a malformed request is answered at once, and the queue is
+  // bounded (memory and latency of a flood), so only well-formed requests within their
+  // time-to-live wait for the planning thread.
   void enqueue(Job job) {
+    const auto [id, expiry, invalid] = std::visit(
+        [](const auto& j) { return std::make_tuple(j.id, j.expiry, j.invalid); }, job);
+    std::optional<Rejection> refused = invalid;
+    if (!refused && expiry - Clock::now() > options.maxTimeToLive) {
+      refused = rejection(RejectCode::kInvalid,
+                          "its expiry is more than " + std::to_string(options.maxTimeToLive.count()) +
+                              " s ahead (a station clock far off?)");
+    }
+    if (!refused) {
+      const std::lock_guard<std::mutex> lock(job_mutex);
+      if (jobs.size() >= options.maxQueuedRequests) {
+        refused = rejection(RejectCode::kQueueFull,
+                            std::to_string(jobs.size()) +
+                                " requests are waiting to be planned; send it again later");
+      } else {
+        jobs.push_back(std::move(job));
+      }
+    }
+    if (refused) return finishPlanning(id, kindOf(job), *refused);
+    job_ready.notify_one();
+  }
+
+  // A STOP ends every request still waiting: none is planned after it.
+  void dropQueuedJobs() {
+    std::deque<Job> dropped;
     {
       const std::lock_guard<std::mutex> lock(job_mutex);
-      jobs.push_back(std::move(job));
+      dropped.swap(jobs);
     }
-    job_ready.notify_one();
+    for (const Job& job : dropped) {
+      const std::string id = std::visit([](const auto& j) { return j.id; }, job);
+      finishPlanning(id, kindOf(job),
+                     rejection(RejectCode::kInvalid, "stopped by the operator before it was planned"));
+    }
   }
 
   void onCommand(const Command& command) {
@@ -197,9 +234,12 @@ struct Executor::Impl {
     if (const auto error = abortMotion(Abort::kStop)) log("stop: " + *error);  // at once, whatever the state
     driver.interrupt();
     log("STOP");
-    const std::lock_guard<std::mutex> lock(state_mutex);
-    const auto hand = driver.gripper();
-    lifecycle.stop(id, hand ? std::optional<bool>(hand->grasped) : std::nullopt);
+    {
+      const std::lock_guard<std::mutex> lock(state_mutex);
+      const auto hand = driver.gripper();
+      lifecycle.stop(id, hand ? std::optional<bool>(hand->grasped) : std::nullopt);
+    }
+    dropQueuedJobs();
   }
 
   void onConfirm(const std::string& id) {
@@ -238,8 +278,7 @@ struct Executor::Impl {
       } catch (const std::exception& error) {
         // Anything unexpected: the request is answered, the daemon keeps running.
         const std::string id = std::visit([](const auto& j) { return j.id; }, job);
-        const PlanKind kind = std::holds_alternative<GraspRequest>(job) ? PlanKind::kGrasp : PlanKind::kPlace;
-        finishPlanning(id, kind, rejection(RejectCode::kNoPath, std::string("planning failed: ") + error.what()));
+        finishPlanning(id, kindOf(job), rejection(RejectCode::kNoPath, std::string("planning failed: ") + error.what()));
       }
     }
   }
@@ -317,10 +356,11 @@ struct Executor::Impl {
   }
 
   void handle(const GraspRequest& job) {
-    if (job.invalid) return finishPlanning(job.id, PlanKind::kGrasp, *job.invalid);
+    if (auto expired = checkNotExpired(job.expiry, Clock::now())) return finishPlanning(job.id, PlanKind::kGrasp, *expired);
     if (auto busy = admit(job.id, PlanKind::kGrasp)) return finishPlanning(job.id, PlanKind::kGrasp, *busy);
     auto gathered = gather(job.snapshotNs);
     if (auto* why = std::get_if<Rejection>(&gathered)) return finishPlanning(job.id, PlanKind::kGrasp, *why);
+    if (auto late = lateCheck(job.id, job.expiry)) return finishPlanning(job.id, PlanKind::kGrasp, *late);
     const Inputs& in = std::get<Inputs>(gathered);
     if (auto bad = checkAgainstCloud(job, *in.cloud)) return finishPlanning(job.id, PlanKind::kGrasp, *bad);
     const auto t0 = std::chrono::steady_clock::now();
@@ -345,10 +385,11 @@ struct Executor::Impl {
   }
 
   void handle(const PlaceRequest& job) {
-    if (job.invalid) return finishPlanning(job.id, PlanKind::kPlace, *job.invalid);
+    if (auto expired = checkNotExpired(job.expiry, Clock::now())) return finishPlanning(job.id, PlanKind::kPlace, *expired);
     if (auto busy = admit(job.id, PlanKind::kPlace)) return finishPlanning(job.id, PlanKind::kPlace, *busy);
     auto gathered = gather(job.snapshotNs);
     if (auto* why = std::get_if<Rejection>(&gathered)) return finishPlanning(job.id, PlanKind::kPlace, *why);
+    if (auto late = lateCheck(job.id, job.expiry)) return finishPlanning(job.id, PlanKind::kPlace, *late);
     const Inputs& in = std::get<Inputs>(gathered);
     if (auto bad = checkAgainstCloud(job, *in.cloud)) return finishPlanning(job.id, PlanKind::kPlace, *bad);
     grasp::HeldObject held_object;

@@ -21,10 +21,6 @@ std::optional<Rejection> RequestLifecycle::admit(const std::string& id, PlanKind
   if (kind == PlanKind::kPlace && !held_) {
     return Rejection{RejectCode::kInvalid, "the hand holds nothing to place: grasp an object first"};
   }
-  if (pending_) {
-    board_.finished(pending_->id, Result::kCancelled, "superseded by request " + id, holding());
-    pending_.reset();
-  }
   planning_id_ = id;
   planning_aborted_ = false;
   board_.planning(id);
@@ -37,6 +33,11 @@ std::optional<Rejection> RequestLifecycle::checkAfterPlanning(const std::string&
   if (auto expired = checkNotExpired(expiry, now)) return expired;
   if (planning_id_ == id && planning_aborted_) {
     return Rejection{RejectCode::kInvalid, "cancelled or stopped by the operator while planning"};
+  }
+  if (!executing_id_.empty() || confirmed_) {
+    return Rejection{RejectCode::kBusy, "the arm started executing request " +
+                                            (executing_id_.empty() ? confirmed_->id : executing_id_) +
+                                            " while this one was planned"};
   }
   return std::nullopt;
 }
@@ -54,6 +55,11 @@ void RequestLifecycle::planningRejected(const std::string& id, const Rejection& 
 void RequestLifecycle::proposed(PendingPlan plan, std::string_view summary) {
   const std::string id = plan.id;
   planning_id_.clear();
+  // Only a plan replaces a plan: a request that is rejected or expires leaves the one awaiting
+  // confirmation alone.
+  if (pending_) {
+    board_.finished(pending_->id, Result::kCancelled, "superseded by request " + id, holding());
+  }
   pending_ = std::move(plan);
   board_.proposed(id, summary);
 }

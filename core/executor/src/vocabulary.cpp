@@ -16,6 +16,7 @@ const char* toString(RejectCode code) {
     case RejectCode::kNoGrasp: return "no grasp";
     case RejectCode::kNoPath: return "no path";
     case RejectCode::kBusy: return "busy";
+    case RejectCode::kQueueFull: return "queue full";
   }
   return "?";
 }

@@ -50,6 +50,11 @@ struct ExecutorOptions {
   /// Extra time allowed per trajectory beyond twice its duration before it counts as failed.
   std::chrono::milliseconds trajectorySlack{10000};
   std::chrono::milliseconds gripperTimeout{15000};
+  /// Admission: requests waiting to be planned at most; one more is refused kQueueFull at once.
+  std::size_t maxQueuedRequests = 8;
+  /// Admission: a request whose expiry lies further ahead is refused kInvalid (a TTL above the
+  /// trial's 60 s is a station bug or a clock far off, and would pin a queue slot for long).
+  std::chrono::seconds maxTimeToLive{120};
   /// Where verbose lines go (null: nowhere). Called from any thread.
   std::function<void(const std::string&)> log;
 };

@@ -5,9 +5,10 @@
 /// confirmation, the confirmed plan waiting for the execution thread, the request being
 /// executed, and what the hand holds. The robot-side mirror of session::Workflow.
 ///
-/// Lifecycle. admit() starts planning a request (or refuses it: busy, hand full or empty) and
-/// drops a plan still awaiting confirmation (superseded); planning ends in planningRejected() or
-/// proposed(). confirm() turns the plan into the confirmed one (refused when another request
+/// Lifecycle. admit() starts planning a request (or refuses it: busy, hand full or empty);
+/// planning ends in planningRejected() or proposed(), and only proposed() replaces a plan still
+/// awaiting confirmation (superseded), so a request that fails never costs the operator a valid
+/// plan, which stays confirmable while the next one is planned. confirm() turns the plan into the confirmed one (refused when another request
 /// runs, the plan is unknown, expired, or the arm moved away from its start); the execution
 /// thread takes it (takeConfirmed()) and reports executionEnded(). cancel() drops a plan, marks a
 /// planning request aborted, or asks the executor to abort the running one; stop() drops the plan
@@ -60,10 +61,10 @@ class RequestLifecycle {
   // ---- planning ----
   /// \brief Checks common to both kinds before planning (kBusy while a request is confirmed or
   /// executed, or for a grasp while holding; kInvalid for a place with an empty hand); on
-  /// success a plan awaiting confirmation is superseded and planning of `id` starts.
+  /// success planning of `id` starts (a plan awaiting confirmation stays until proposed()).
   std::optional<Rejection> admit(const std::string& id, PlanKind kind);
-  /// \brief After planning: kExpired past `expiry`, kInvalid when `id` was cancelled or stopped
-  /// meanwhile.
+  /// \brief After planning (and before it starts): kExpired past `expiry`, kInvalid when `id`
+  /// was cancelled or stopped meanwhile, kBusy when another plan was confirmed meanwhile.
   std::optional<Rejection> checkAfterPlanning(const std::string& id, Clock::time_point expiry,
                                               Clock::time_point now) const;
   /// \brief `id` gets no plan: the status ends it (REJECTED) when it was being planned, and

@@ -38,6 +38,7 @@ enum class RejectCode {
   kNoGrasp,         ///< no feasible grasp / place pose for the selection
   kNoPath,          ///< motion planning failed
   kBusy,            ///< the arm is busy with another request, or the hand is full
+  kQueueFull,       ///< admission: as many requests wait as the executor takes
 };
 const char* toString(RejectCode code);
 
