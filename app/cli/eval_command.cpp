@@ -23,9 +23,9 @@ struct EvalArgs {
   bool json = false;
 };
 
-/// Draws the mean precision–recall curve (fixed thresholds) on white, axes 0…1.
-cv::Mat plotPr(const std::array<double, kThresholds>& p, const std::array<double, kThresholds>& r,
-               double fbeta) {
+/// Draws the benchmark precision–recall curve (one threshold for every image) on white, axes 0…1.
+cv::Mat plotPr(const pats::vision::BenchmarkScores& scores) {
+  const auto p = scores.meanPrecision(), r = scores.meanRecall();
   constexpr int kSize = 480, kMargin = 50;
   cv::Mat img(kSize + 2 * kMargin, kSize + 2 * kMargin, CV_8UC3, cv::Scalar(255, 255, 255));
   auto pt = [&](double recall, double precision) {
@@ -45,8 +45,9 @@ cv::Mat plotPr(const std::array<double, kThresholds>& p, const std::array<double
   for (int t = 1; t < kThresholds; ++t) {
     cv::line(img, pt(r[t - 1], p[t - 1]), pt(r[t], p[t]), cv::Scalar(200, 80, 0), 2, cv::LINE_AA);
   }
-  char title[64];
-  std::snprintf(title, sizeof title, "PR curve (mean over images), max-F %.3f", fbeta);
+  char title[96];
+  std::snprintf(title, sizeof title, "mean PR curve: max-F %.3f; per-image best F %.3f",
+                scores.maxFBeta(), scores.meanFBeta());
   cv::putText(img, title, {kMargin, 30}, cv::FONT_HERSHEY_SIMPLEX, 0.55, {0, 0, 0}, 1, cv::LINE_AA);
   cv::putText(img, "recall", pt(0.45, 0) + cv::Point(0, 40), cv::FONT_HERSHEY_SIMPLEX, 0.5,
               {0, 0, 0});
@@ -57,9 +58,7 @@ cv::Mat plotPr(const std::array<double, kThresholds>& p, const std::array<double
 int runEval(const EvalArgs& a) {
   std::vector<std::string> errors;
   const std::vector<fs::path> gts = collectImages({a.gt}, errors);
-  double fb = 0, mc = 0, mae = 0;
-  std::array<double, kThresholds> p{}, r{};
-  std::size_t n = 0;
+  pats::vision::BenchmarkScores scores;
   for (const fs::path& g : gts) {
     const fs::path m = fs::path(a.maps) / (g.stem().string() + ".png");
     const cv::Mat gt = cv::imread(g.string(), cv::IMREAD_GRAYSCALE);
@@ -77,39 +76,33 @@ int runEval(const EvalArgs& a) {
       continue;
     }
     try {
-      const auto s = pats::vision::evaluateMap(map, gt);
-      fb += s.bestFBeta;
-      mc += s.bestMcc;
-      mae += s.mae;
-      for (int t = 0; t < kThresholds; ++t) {
-        p[t] += s.precision[t];
-        r[t] += s.recall[t];
-      }
-      ++n;
+      scores.add(pats::vision::evaluateMap(map, gt));
     } catch (const std::exception& e) {
       errors.push_back(g.string() + ": " + e.what());
     }
   }
-  if (n > 0) {
-    fb /= n;
-    mc /= n;
-    mae /= n;
-    for (int t = 0; t < kThresholds; ++t) {
-      p[t] /= n;
-      r[t] /= n;
-    }
+  const std::size_t n = scores.count();
+  if (n == 0) {
+    // Scores of no image would read as a measurement of zero: report only why.
+    if (errors.empty()) errors.push_back("no ground-truth mask found");
+    return reportErrors(errors, n);
   }
   if (a.json) {
-    nlohmann::json j{{"n", n}, {"fbeta", fb}, {"mcc", mc}, {"mae", mae}};
+    nlohmann::json j{{"n", n},
+                     {"fbeta", scores.meanFBeta()},
+                     {"mcc", scores.meanMcc()},
+                     {"maxf", scores.maxFBeta()},
+                     {"mae", scores.meanMae()}};
     std::cout << j.dump() << "\n";
   } else {
-    std::cout << std::fixed << std::setprecision(4) << "images " << n << "  Fbeta " << fb
-              << "  MCC " << mc << "  MAE " << mae << "\n";
+    std::cout << std::fixed << std::setprecision(4) << "images " << n << "  per-image Fbeta "
+              << scores.meanFBeta() << "  per-image MCC " << scores.meanMcc()
+              << "  benchmark max-Fbeta " << scores.maxFBeta() << "  MAE " << scores.meanMae()
+              << "\n";
   }
-  if (!a.plot.empty() && n > 0 && !cv::imwrite(a.plot, plotPr(p, r, fb))) {
+  if (!a.plot.empty() && !cv::imwrite(a.plot, plotPr(scores))) {
     errors.push_back(a.plot + ": cannot write the plot");
   }
-  if (n == 0 && errors.empty()) errors.push_back("no ground-truth mask found");
   return reportErrors(errors, n);
 }
 
@@ -118,12 +111,17 @@ int runEval(const EvalArgs& a) {
 void addEvalCommand(CLI::App& app) {
   auto args = std::make_shared<EvalArgs>();
   CLI::App* cmd = app.add_subcommand(
-      "eval", "Score saliency maps: per-image optimal-threshold F-beta (beta^2 = 0.3), MCC, MAE");
+      "eval",
+      "Score saliency maps: per-image optimal-threshold F-beta (beta^2 = 0.3) and MCC, "
+      "benchmark max-F-beta (one threshold for all images), MAE");
   cmd->add_option("--gt", args->gt, "Folder of ground-truth masks (<stem>.png, >= 128 = object)")
       ->required();
   cmd->add_option("--maps", args->maps, "Folder of maps (<stem>.png)")->required();
-  cmd->add_flag("--json", args->json, "Print {\"n\", \"fbeta\", \"mcc\", \"mae\"} as JSON");
-  cmd->add_option("--plot", args->plot, "Write the mean precision-recall curve to this PNG");
+  cmd->add_flag("--json", args->json,
+                "Print {\"n\", \"fbeta\", \"mcc\", \"maxf\", \"mae\"} as JSON (fbeta, mcc: "
+                "per-image best, averaged; maxf: benchmark-wide)");
+  cmd->add_option("--plot", args->plot,
+                  "Write the benchmark precision-recall curve (means over images) to this PNG");
   cmd->callback([args] {
     const int rc = runEval(*args);
     if (rc != 0) throw CLI::RuntimeError(rc);

@@ -88,7 +88,12 @@ TEST(Radig, VariantsAreNamedAndDefaultFirst) {
   EXPECT_EQ(variantByName("shifted").options.saliency.contrast, Contrast::kShifted);
   EXPECT_EQ(variantByName("exp-gamma").options.radig.sigmaTerm, SigmaTerm::kPerChannel);
   EXPECT_EQ(variantByName("exp:sum").options.radig.sigmaTerm, SigmaTerm::kSumDifference);
-  EXPECT_EQ(variants().size(), 8u);
+  EXPECT_EQ(variants().front().options.saliency.calibration, Calibration::kTwoClass);
+  EXPECT_EQ(variantByName("exp-gamma:uncalibrated").options.saliency.calibration,
+            Calibration::kNone);
+  EXPECT_EQ(variantByName("exp:sum:uncalibrated").options.radig.sigmaTerm,
+            SigmaTerm::kSumDifference);
+  EXPECT_EQ(variants().size(), 16u);
   EXPECT_THROW(variantByName("nope"), std::invalid_argument);
 }
 

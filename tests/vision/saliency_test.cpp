@@ -71,7 +71,7 @@ TEST(PartitionTree, RejectsInconsistentMerges) {
 //   node 1 (sibling 2, D = log 2): S_fg = 1, B = 6 → S_peri = 4 / (4 + (36 + 12)/2) = 1/7
 TEST(Saliency, PatsEquationsOnFourLeafTree) {
   const PartitionTree t = fourLeafTree();
-  const Saliency s = computeSaliency(t, {Contrast::kExp, 1.0});
+  const Saliency s = computeSaliency(t, {Contrast::kExp, 1.0, Calibration::kNone});
   const double h4 = 13.5 * 8 / (8 + (16 + std::sqrt(8.0) * 4) / 2);
   const double h5 = 13.5 * 8 / (8 + (144 + std::sqrt(8.0) * 12) / 2);
   EXPECT_NEAR(s.hier[4], h4, 1e-9);
@@ -92,6 +92,75 @@ TEST(Saliency, PatsEquationsOnFourLeafTree) {
   EXPECT_EQ(map(1, 1), 255);
   EXPECT_EQ(map(0, 1), cv::saturate_cast<uchar>(h4 / s.maxValue * 255));
   EXPECT_EQ(map(0, 0), cv::saturate_cast<uchar>(h5 / s.maxValue * 255));
+}
+
+// The same tree with the two-class calibration. Pixel values x = S_hier / max per most salient
+// segment: node 0 (4 px) x = 1, node 4's other pixels (leaf 3, 4 px) x4 = h4 / max, node 5
+// (8 px) x5 = h5 / max. Otsu's best split of {x5: 8, x4: 4, 1: 4} is found by hand below.
+TEST(Saliency, TwoClassCalibrationOnFourLeafTree) {
+  const PartitionTree t = fourLeafTree();
+  SaliencyOptions o{Contrast::kExp, 1.0};
+  const Saliency s = computeSaliency(t, o);
+  const double h4 = 13.5 * 8 / (8 + (16 + std::sqrt(8.0) * 4) / 2);
+  const double h5 = 13.5 * 8 / (8 + (144 + std::sqrt(8.0) * 12) / 2);
+  const double mx = h4 / 2 + 4, x4 = h4 / mx, x5 = h5 / mx;
+  auto between = [](double w0, double m0, double w1, double m1) {
+    return w0 * w1 * (m1 - m0) * (m1 - m0);
+  };
+  const double lowSplit = between(8, x5, 8, (4 * x4 + 4) / 8);
+  const double highSplit = between(12, (8 * x5 + 4 * x4) / 12, 4, 1.0);
+  const double mu0 = lowSplit > highSplit ? x5 : (8 * x5 + 4 * x4) / 12;
+  const double mu1 = lowSplit > highSplit ? (4 * x4 + 4) / 8 : 1.0;
+  EXPECT_NEAR(s.calibration.scale, 1 / mx, 1e-12);
+  EXPECT_NEAR(s.calibration.centre, (mu0 + mu1) / 2, 1e-12);
+  EXPECT_NEAR(s.calibration.slope, o.calibrationSlope / (mu1 - mu0), 1e-9);
+  EXPECT_EQ(s.calibration.leak, o.calibrationLeak);
+  auto expected = [&](double x) {
+    return (1 - o.calibrationLeak) / (1 + std::exp(-s.calibration.slope * (x - (mu0 + mu1) / 2))) +
+           o.calibrationLeak * x;
+  };
+  EXPECT_NEAR(s.mapValue(0), expected(1.0), 1e-12);
+  EXPECT_NEAR(s.mapValue(3), expected(x4), 1e-12);
+  const cv::Mat1b map = renderSaliency(t, s);
+  EXPECT_EQ(map(1, 1), cv::saturate_cast<uchar>(expected(1.0) * 255));
+  EXPECT_EQ(map(0, 0), cv::saturate_cast<uchar>(expected(x5) * 255));
+  // The calibration changes values, not segments: the most salient nodes are those of S_hier.
+  const Saliency raw = computeSaliency(t, {Contrast::kExp, 1.0, Calibration::kNone});
+  EXPECT_EQ(s.mostSalient, raw.mostSalient);
+}
+
+TEST(Saliency, CalibrationIsMonotoneAndInUnitRange) {
+  MapCalibration c;
+  c.scale = 0.5;
+  c.centre = 0.3;
+  c.slope = 40;
+  c.leak = 0.05;
+  double previous = -1;
+  for (double h = -1; h <= 3; h += 0.001) {
+    const double v = c(h);
+    EXPECT_GE(v, 0.0);
+    EXPECT_LE(v, 1.0);
+    EXPECT_GE(v, previous) << "h = " << h;
+    // Strictly increasing over the image's range [0, max]: the pixels' order is kept.
+    if (h > 0 && h <= 2) EXPECT_GT(v, previous) << "h = " << h;
+    previous = v;
+  }
+  MapCalibration identity;
+  identity.scale = 0.25;
+  EXPECT_DOUBLE_EQ(identity(1.0), 0.25);
+}
+
+TEST(Saliency, UniformValuesFallBackToTheUncalibratedMap) {
+  // Two leaves of equal size: both siblings get the same S_hier, so there is one value.
+  cv::Mat1i l(2, 2, 0);
+  l.col(1) = 1;
+  const Merge merges[] = {{0, 1, std::log(4.0)}};
+  const PartitionTree t(l, PartitionTree::leafInfoFromLabels(l, 2), merges);
+  const Saliency s = computeSaliency(t);
+  EXPECT_EQ(s.calibration.leak, 1.0);
+  const cv::Mat1b map = renderSaliency(t, s);
+  EXPECT_EQ(map(0, 0), 255);
+  EXPECT_EQ(map(1, 1), 255);
 }
 
 TEST(Saliency, ContrastReadings) {

@@ -1,5 +1,6 @@
 #include "pats/vision/metrics.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <stdexcept>
 #include <string>
@@ -17,6 +18,46 @@ double mcc(const Confusion& c) {
   const double den = (tp + fp) * (tp + fn) * (tn + fp) * (tn + fn);
   if (den <= 0) return 0.0;
   return (tp * tn - fp * fn) / std::sqrt(den);
+}
+
+double fBeta(double precision, double recall, double betaSquared) {
+  const double den = betaSquared * precision + recall;
+  return den > 0 ? (1 + betaSquared) * precision * recall / den : 0.0;
+}
+
+void BenchmarkScores::add(const ImageScores& s) {
+  ++n_;
+  fBeta_ += s.bestFBeta;
+  mcc_ += s.bestMcc;
+  mae_ += s.mae;
+  for (int t = 0; t < kThresholds; ++t) {
+    // Recall 0 means no true positive: precision 0 or, with nothing predicted, undefined.
+    precision_[t] += s.recall[t] > 0 ? s.precision[t] : 0.0;
+    recall_[t] += s.recall[t];
+  }
+}
+
+double BenchmarkScores::meanFBeta() const { return n_ > 0 ? fBeta_ / n_ : 0.0; }
+double BenchmarkScores::meanMcc() const { return n_ > 0 ? mcc_ / n_ : 0.0; }
+double BenchmarkScores::meanMae() const { return n_ > 0 ? mae_ / n_ : 0.0; }
+
+std::array<double, kThresholds> BenchmarkScores::meanPrecision() const {
+  std::array<double, kThresholds> p{};
+  for (int t = 0; t < kThresholds && n_ > 0; ++t) p[t] = precision_[t] / n_;
+  return p;
+}
+
+std::array<double, kThresholds> BenchmarkScores::meanRecall() const {
+  std::array<double, kThresholds> r{};
+  for (int t = 0; t < kThresholds && n_ > 0; ++t) r[t] = recall_[t] / n_;
+  return r;
+}
+
+double BenchmarkScores::maxFBeta() const {
+  const auto p = meanPrecision(), r = meanRecall();
+  double best = 0;
+  for (int t = 0; t < kThresholds; ++t) best = std::max(best, fBeta(p[t], r[t]));
+  return best;
 }
 
 ImageScores evaluateMap(const cv::Mat1b& map, const cv::Mat1b& gt) {

@@ -22,6 +22,65 @@ std::string_view toString(Contrast c) {
   return "?";
 }
 
+std::string_view toString(Calibration c) {
+  switch (c) {
+    case Calibration::kTwoClass:
+      return "two-class";
+    case Calibration::kNone:
+      return "uncalibrated";
+  }
+  return "?";
+}
+
+double MapCalibration::operator()(double hier) const {
+  const double x = std::clamp(hier * scale, 0.0, 1.0);
+  if (leak >= 1) return x;
+  return (1 - leak) / (1 + std::exp(-slope * (x - centre))) + leak * x;
+}
+
+MapCalibration calibrate(const PartitionTree& tree, const Saliency& saliency,
+                         const SaliencyOptions& options) {
+  MapCalibration cal;
+  if (saliency.maxValue <= 0) return cal;
+  cal.scale = 1.0 / saliency.maxValue;
+  if (options.calibration == Calibration::kNone) return cal;
+
+  // Pixels take their most salient segment's value: pool the leaves' areas per segment.
+  std::vector<double> area(tree.nodeCount(), 0.0);
+  for (NodeId l = 0; l < tree.leafCount(); ++l) area[saliency.mostSalient[l]] += tree.area(l);
+  std::vector<std::pair<double, double>> values;  // (x, area)
+  double total = 0, sum = 0;
+  for (NodeId n = 0; n < tree.nodeCount(); ++n) {
+    if (area[n] <= 0) continue;
+    const double x = std::clamp(saliency.hier[n] * cal.scale, 0.0, 1.0);
+    values.emplace_back(x, area[n]);
+    total += area[n];
+    sum += area[n] * x;
+  }
+  std::sort(values.begin(), values.end());
+
+  // Otsu: the split between two distinct values with the largest w0·w1·(µ0 − µ1)².
+  double w0 = 0, s0 = 0, best = 0, mu0 = 0, mu1 = 0;
+  for (std::size_t i = 0; i + 1 < values.size(); ++i) {
+    w0 += values[i].second;
+    s0 += values[i].second * values[i].first;
+    if (values[i + 1].first <= values[i].first) continue;
+    const double w1 = total - w0;
+    const double m0 = s0 / w0, m1 = (sum - s0) / w1;
+    const double between = w0 * w1 * (m1 - m0) * (m1 - m0);
+    if (between > best) {
+      best = between;
+      mu0 = m0;
+      mu1 = m1;
+    }
+  }
+  if (best <= 0) return cal;
+  cal.centre = (mu0 + mu1) / 2;
+  cal.slope = options.calibrationSlope / (mu1 - mu0);
+  cal.leak = options.calibrationLeak;
+  return cal;
+}
+
 Contrast contrastFromString(std::string_view s) {
   for (Contrast c :
        {Contrast::kExpGamma, Contrast::kExp, Contrast::kShifted, Contrast::kAltitude}) {
@@ -74,16 +133,15 @@ Saliency computeSaliency(const PartitionTree& tree, const SaliencyOptions& optio
     s.mostSalient[p] = s.hier[p] > s.hier[best] ? p : best;
     s.maxValue = std::max(s.maxValue, s.hier[p]);
   }
+  s.calibration = calibrate(tree, s, options);
   return s;
 }
 
 cv::Mat1b renderSaliency(const PartitionTree& tree, const Saliency& saliency) {
+  constexpr double kFullScale = 255.0;
   std::vector<uchar> lut(tree.leafCount(), 0);
-  if (saliency.maxValue > 0) {
-    const double scale = 255.0 / saliency.maxValue;
-    for (NodeId l = 0; l < tree.leafCount(); ++l) {
-      lut[l] = cv::saturate_cast<uchar>(saliency.valueOf(l) * scale);
-    }
+  for (NodeId l = 0; l < tree.leafCount(); ++l) {
+    lut[l] = cv::saturate_cast<uchar>(saliency.mapValue(l) * kFullScale);
   }
   cv::Mat1b out(tree.height(), tree.width());
   const cv::Mat1i& labels = tree.leafLabels();

@@ -23,18 +23,25 @@ double msSince(Clock::time_point& t) {
 
 std::vector<Variant> makeVariants() {
   std::vector<Variant> out;
-  for (SigmaTerm sigma : {SigmaTerm::kPerChannel, SigmaTerm::kSumDifference}) {
-    for (Contrast c :
-         {Contrast::kExpGamma, Contrast::kExp, Contrast::kShifted, Contrast::kAltitude}) {
-      Variant v;
-      v.name = std::string(toString(c));
-      if (sigma != SigmaTerm::kPerChannel) {
-        v.name += ':';
-        v.name += toString(sigma);
+  for (Calibration cal : {Calibration::kTwoClass, Calibration::kNone}) {
+    for (SigmaTerm sigma : {SigmaTerm::kPerChannel, SigmaTerm::kSumDifference}) {
+      for (Contrast c :
+           {Contrast::kExpGamma, Contrast::kExp, Contrast::kShifted, Contrast::kAltitude}) {
+        Variant v;
+        v.name = std::string(toString(c));
+        if (sigma != SigmaTerm::kPerChannel) {
+          v.name += ':';
+          v.name += toString(sigma);
+        }
+        if (cal != Calibration::kTwoClass) {
+          v.name += ':';
+          v.name += toString(cal);
+        }
+        v.options.radig.sigmaTerm = sigma;
+        v.options.saliency.contrast = c;
+        v.options.saliency.calibration = cal;
+        out.push_back(std::move(v));
       }
-      v.options.radig.sigmaTerm = sigma;
-      v.options.saliency.contrast = c;
-      out.push_back(std::move(v));
     }
   }
   return out;

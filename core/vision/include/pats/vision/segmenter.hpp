@@ -38,7 +38,8 @@ struct Segmentation {
   StageTimings timings;
 };
 
-/// A named variant: the RaDiG σ term and the PaTS contrast reading.
+/// A named variant: the RaDiG σ term, the PaTS contrast reading and the map calibration
+/// ("exp-gamma", "exp-gamma:sum", "exp-gamma:uncalibrated", "exp:sum:uncalibrated", …).
 struct Variant {
   std::string name;
   SegmenterOptions options;
