@@ -131,6 +131,9 @@ TEST_F(PatsCli, UcmAndEvalJson) {
   EXPECT_GT(j.at("fbeta").get<double>(), 0.95);
   EXPECT_GT(j.at("mcc").get<double>(), 0.95);
   EXPECT_LT(j.at("mae").get<double>(), 0.2);
+  // One threshold for both images cannot beat each image's best, and is a fraction.
+  EXPECT_GT(j.at("maxf").get<double>(), 0.9);
+  EXPECT_LE(j.at("maxf").get<double>(), j.at("fbeta").get<double>() + 1e-12);
   EXPECT_FALSE(cv::imread((dir_ / "pr.png").string()).empty());
 }
 
@@ -141,6 +144,20 @@ TEST_F(PatsCli, EvalReportsMissingMaps) {
   const CliResult r2 = pats({"eval", "--gt", path("gt"), "--maps", path("img")});
   EXPECT_NE(r2.code, 0);
   EXPECT_NE(r2.err.find("s1.png: no map for this ground truth"), std::string::npos) << r2.err;
+}
+
+TEST_F(PatsCli, EvalWithoutAReadablePairPrintsOnlyTheError) {
+  fs::create_directories(dir_ / "nomaps");
+  { std::ofstream(dir_ / "nomaps" / "s0.png") << "not a PNG"; }
+  for (bool json : {false, true}) {
+    const CliResult r = json
+                            ? pats({"eval", "--json", "--gt", path("gt"), "--maps", path("nomaps")})
+                            : pats({"eval", "--gt", path("gt"), "--maps", path("nomaps")});
+    EXPECT_NE(r.code, 0);
+    EXPECT_TRUE(r.out.empty()) << r.out;
+    EXPECT_NE(r.err.find("s0.png: not a readable map"), std::string::npos) << r.err;
+    EXPECT_NE(r.err.find("s1.png: no map for this ground truth"), std::string::npos) << r.err;
+  }
 }
 
 TEST_F(PatsCli, BenchJsonHasStagesPeerAndScaling) {
