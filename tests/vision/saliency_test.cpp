@@ -115,11 +115,13 @@ TEST(Saliency, TwoClassCalibrationOnFourLeafTree) {
   EXPECT_NEAR(s.calibration.centre, (mu0 + mu1) / 2, 1e-12);
   EXPECT_NEAR(s.calibration.slope, o.calibrationSlope / (mu1 - mu0), 1e-9);
   EXPECT_EQ(s.calibration.leak, o.calibrationLeak);
-  auto expected = [&](double x) {
+  auto f = [&](double x) {
     return (1 - o.calibrationLeak) / (1 + std::exp(-s.calibration.slope * (x - (mu0 + mu1) / 2))) +
            o.calibrationLeak * x;
   };
-  EXPECT_NEAR(s.mapValue(0), expected(1.0), 1e-12);
+  auto expected = [&](double x) { return (f(x) - f(0)) / (f(1) - f(0)); };
+  EXPECT_NEAR(s.mapValue(0), 1.0, 1e-12);  // the most salient segment
+  EXPECT_NEAR(s.calibration(0.0), 0.0, 1e-12);
   EXPECT_NEAR(s.mapValue(3), expected(x4), 1e-12);
   const cv::Mat1b map = renderSaliency(t, s);
   EXPECT_EQ(map(1, 1), cv::saturate_cast<uchar>(expected(1.0) * 255));
@@ -130,11 +132,9 @@ TEST(Saliency, TwoClassCalibrationOnFourLeafTree) {
 }
 
 TEST(Saliency, CalibrationIsMonotoneAndInUnitRange) {
-  MapCalibration c;
-  c.scale = 0.5;
-  c.centre = 0.3;
-  c.slope = 40;
-  c.leak = 0.05;
+  const MapCalibration c = MapCalibration::twoClass(0.5, 0.3, 40, 0.05);
+  EXPECT_DOUBLE_EQ(c(0.0), 0.0);
+  EXPECT_DOUBLE_EQ(c(2.0), 1.0);
   double previous = -1;
   for (double h = -1; h <= 3; h += 0.001) {
     const double v = c(h);

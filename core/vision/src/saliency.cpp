@@ -32,10 +32,27 @@ std::string_view toString(Calibration c) {
   return "?";
 }
 
+namespace {
+double leakyLogistic(const MapCalibration& c, double x) {
+  return (1 - c.leak) / (1 + std::exp(-c.slope * (x - c.centre))) + c.leak * x;
+}
+}  // namespace
+
+MapCalibration MapCalibration::twoClass(double scale, double centre, double slope, double leak) {
+  MapCalibration c;
+  c.scale = scale;
+  c.centre = centre;
+  c.slope = slope;
+  c.leak = leak;
+  c.bottom = leakyLogistic(c, 0.0);
+  c.top = leakyLogistic(c, 1.0);
+  return c;
+}
+
 double MapCalibration::operator()(double hier) const {
   const double x = std::clamp(hier * scale, 0.0, 1.0);
   if (leak >= 1) return x;
-  return (1 - leak) / (1 + std::exp(-slope * (x - centre))) + leak * x;
+  return std::clamp((leakyLogistic(*this, x) - bottom) / (top - bottom), 0.0, 1.0);
 }
 
 MapCalibration calibrate(const PartitionTree& tree, const Saliency& saliency,
@@ -75,10 +92,8 @@ MapCalibration calibrate(const PartitionTree& tree, const Saliency& saliency,
     }
   }
   if (best <= 0) return cal;
-  cal.centre = (mu0 + mu1) / 2;
-  cal.slope = options.calibrationSlope / (mu1 - mu0);
-  cal.leak = options.calibrationLeak;
-  return cal;
+  return MapCalibration::twoClass(cal.scale, (mu0 + mu1) / 2,
+                                  options.calibrationSlope / (mu1 - mu0), options.calibrationLeak);
 }
 
 Contrast contrastFromString(std::string_view s) {

@@ -47,13 +47,19 @@ struct SaliencyOptions {
 };
 
 /// A non-decreasing map from S_hier to [0,1], fixed per image:
-///   x = S_hier·scale,  value = (1 − λ)/(1 + exp(−slope·(x − centre))) + λ·x.
+///   x = S_hier·scale,  f(x) = (1 − λ)/(1 + exp(−slope·(x − centre))) + λ·x,
+///   value = (f(x) − f(0)) / (f(1) − f(0)), so x = 0 → 0 and the maximum → 1.
 /// With leak = 1 it is the uncalibrated x.
 struct MapCalibration {
   double scale = 0;   ///< 1 / max S_hier; 0 when no node is salient (the map is 0)
   double centre = 0;  ///< midpoint of the two class means of x
   double slope = 0;   ///< k / (upper class mean − lower class mean)
   double leak = 1;    ///< λ
+  double bottom = 0;  ///< f(0)
+  double top = 1;     ///< f(1)
+
+  /// The two-class calibration with these parameters (bottom and top computed).
+  static MapCalibration twoClass(double scale, double centre, double slope, double leak);
   double operator()(double hier) const;
 };
 
