@@ -15,8 +15,8 @@
 #include <opencv2/imgproc.hpp>
 
 #include "input_files.hpp"
+#include "pats/common/pcd_reader.hpp"
 #include "pats/session/labelled_scene.hpp"
-#include "pats/session/pcd_reader.hpp"
 #include "pats/session/simulated_operator.hpp"
 #include "pats/vision/segmenter.hpp"
 
@@ -138,7 +138,7 @@ std::optional<Scene> imageScene(const fs::path& image, const std::string& gtDir,
 std::optional<Scene> cloudScene(const std::string& path, std::vector<std::string>& errors) {
   try {
     const session::LabelledScene scene =
-        session::labelledSceneFromCloud(session::readPcd(path), path);
+        session::labelledSceneFromCloud(common::readPcd(path), path);
     Scene s;
     s.name = fs::path(path).filename().string();
     s.image = scene.image;
@@ -149,7 +149,7 @@ std::optional<Scene> cloudScene(const std::string& path, std::vector<std::string
       return std::nullopt;
     }
     return s;
-  } catch (const session::PcdError& e) {
+  } catch (const common::PcdError& e) {
     errors.push_back(e.what());
     return std::nullopt;
   }

@@ -128,10 +128,54 @@ TEST(MosdGrasp, SupportPlaneOfThePclTestScenes) {
 }
 
 TEST(CloudIo, MissingOrForeignFilesAreTypedErrors) {
-  EXPECT_THROW(loadOrganizedPcd("/nonexistent/cloud.pcd"), CloudIoError);
+  EXPECT_THROW((void)loadOrganizedPcd("/nonexistent/cloud.pcd"), CloudIoError);
   const auto text = std::filesystem::temp_directory_path() / "pats_grasp_not_a_cloud.pcd";
   { std::ofstream(text) << "hello\n"; }
-  EXPECT_THROW(loadOrganizedPcd(text.string()), CloudIoError);  // PCL's reader alone would crash
+  EXPECT_THROW((void)loadOrganizedPcd(text.string()), CloudIoError);
+}
+
+// A real header over a zero-filled body (an interrupted copy) and an absurd COUNT: typed errors
+// naming the file, not a crash in the reader.
+TEST(CloudIo, ZeroFilledBodyAndAbsurdCountAreTypedErrors) {
+  const std::string head =
+      "VERSION 0.7\nFIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nWIDTH 64\nHEIGHT 48\n";
+  const auto zero = fs::temp_directory_path() / "pats_grasp_zero_body.pcd";
+  { std::ofstream(zero, std::ios::binary) << head << "DATA binary_compressed\n" << std::string(64 * 48 * 12, '\0'); }
+  const auto count = fs::temp_directory_path() / "pats_grasp_absurd_count.pcd";
+  {
+    std::string h = head;
+    h.insert(h.find("WIDTH"), "COUNT 1 1 1073741824\n");
+    std::ofstream(count, std::ios::binary) << h << "DATA binary\n" << std::string(4096, '\x01');
+  }
+  for (const fs::path& p : {zero, count}) {
+    try {
+      (void)loadOrganizedPcd(p.string());
+      ADD_FAILURE() << p << " was read";
+    } catch (const CloudIoError& e) {
+      EXPECT_EQ(std::string(e.what()).rfind(p.string() + ": ", 0), 0u) << e.what();
+    }
+    fs::remove(p);
+  }
+}
+
+TEST(CloudIo, AnUnorganizedCloudIsRefused) {
+  common::OrganizedCloud row;
+  row.width = 3;
+  row.height = 1;
+  row.points.assign(3, common::CloudPoint{0.1f, 0.2f, 0.9f});
+  const auto path = fs::temp_directory_path() / "pats_grasp_row.pcd";
+  {
+    const auto bytes = common::writePcd(row, common::PcdEncoding::kBinary);
+    std::ofstream(path, std::ios::binary)
+        .write(reinterpret_cast<const char*>(bytes.data()), static_cast<std::streamsize>(bytes.size()));
+  }
+  EXPECT_THROW((void)loadOrganizedPcd(path.string()), CloudIoError);
+  fs::remove(path);
+  row.height = 3;
+  row.width = 1;
+  const OrganizedCloud column = fromCommonCloud(row, "column");
+  ASSERT_EQ(column.points.size(), 3u);
+  EXPECT_FLOAT_EQ(column.points[2].z(), 0.9f);
 }
 
 }  // namespace

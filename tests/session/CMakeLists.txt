@@ -12,7 +12,7 @@ target_link_libraries(pats_session_test_support INTERFACE pats::session)
 find_package(OpenCV REQUIRED COMPONENTS core imgproc)
 
 pats_add_gtest(session_unit_tests LABELS unit
-  SOURCES selection_test.cpp workflow_test.cpp simulated_operator_test.cpp pcd_reader_test.cpp
+  SOURCES selection_test.cpp workflow_test.cpp simulated_operator_test.cpp labelled_scene_test.cpp
   LIBS pats::session pats::session_test_support opencv_imgproc)
 
 # The `pats clicks` command on a small subset of the shared data (needs the CLI).

@@ -11,7 +11,7 @@
 #include <opencv2/imgproc.hpp>
 
 #include "pats/session/labelled_scene.hpp"
-#include "pats/session/pcd_reader.hpp"
+#include "pats/common/pcd_reader.hpp"
 #include "pats/session/selection.hpp"
 #include "pats/vision/segmenter.hpp"
 
@@ -27,7 +27,7 @@ constexpr int kSyntheticBoxes = 60;
 cv::Mat sceneImage() {
   const std::string path = std::string(PATS_SHARED_DATA_DIR) + "/rgbd/pcl_mosd/test0.pcd";
   if (std::filesystem::exists(path))
-    return pats::session::labelledSceneFromCloud(pats::session::readPcd(path), path).image;
+    return pats::session::labelledSceneFromCloud(pats::common::readPcd(path), path).image;
   cv::Mat3b img(kHeight, kWidth, cv::Vec3b(120, 120, 120));
   cv::RNG rng(1);
   for (int i = 0; i < kSyntheticBoxes; ++i) {

@@ -5,8 +5,6 @@
 namespace pats::session {
 
 namespace {
-constexpr int kColourBytes = 4;
-constexpr int kLabelBytes = 4;
 constexpr int kRedShift = 16;
 constexpr int kGreenShift = 8;
 constexpr std::uint32_t kChannelMask = 0xff;
@@ -23,16 +21,13 @@ cv::Mat1b LabelledScene::objectMask(int k) const {
   return out;
 }
 
-LabelledScene labelledSceneFromCloud(const PcdCloud& cloud, const std::string& name) {
-  if (!cloud.organized())
-    throw PcdError(name + ": the cloud is not organized (HEIGHT is 1); no image to make");
-  const PcdField* label = cloud.field("label");
-  if (!label || label->size != kLabelBytes || label->type == 'F' || label->count != 1)
-    throw PcdError(name + ": needs a 4-byte integer 'label' field");
-  const PcdField* colour = cloud.field("rgba");
-  if (!colour) colour = cloud.field("rgb");
-  if (!colour || colour->size != kColourBytes || colour->count != 1)
-    throw PcdError(name + ": needs a 4-byte 'rgba' or 'rgb' field");
+LabelledScene labelledSceneFromCloud(const common::OrganizedCloud& cloud, const std::string& name) {
+  if (cloud.height <= 1)
+    throw common::PcdError(name + ": the cloud is not organized (HEIGHT is 1); no image to make");
+  if (cloud.labels.size() != cloud.size())
+    throw common::PcdError(name + ": needs a 4-byte integer 'label' field");
+  if (cloud.rgb.size() != cloud.size())
+    throw common::PcdError(name + ": needs a 4-byte 'rgba' or 'rgb' field");
   LabelledScene scene;
   scene.image.create(cloud.height, cloud.width);
   scene.labels.create(cloud.height, cloud.width);
@@ -41,14 +36,12 @@ LabelledScene labelledSceneFromCloud(const PcdCloud& cloud, const std::string& n
     cv::Vec3b* img = scene.image.ptr<cv::Vec3b>(v);
     int* lab = scene.labels.ptr<int>(v);
     for (int u = 0; u < cloud.width; ++u) {
-      const std::size_t i = static_cast<std::size_t>(v) * cloud.width + u;
-      const std::uint32_t c = cloud.value<std::uint32_t>(i, *colour);
+      const std::size_t i = cloud.index(u, v);
+      const std::uint32_t c = cloud.rgb[i];
       img[u] = cv::Vec3b(static_cast<uchar>(c & kChannelMask),
                          static_cast<uchar>((c >> kGreenShift) & kChannelMask),
                          static_cast<uchar>((c >> kRedShift) & kChannelMask));
-      const std::int32_t l = label->type == 'U'
-                                 ? static_cast<std::int32_t>(cloud.value<std::uint32_t>(i, *label))
-                                 : cloud.value<std::int32_t>(i, *label);
+      const auto l = static_cast<std::int32_t>(cloud.labels[i]);
       lab[u] = l;
       if (l / kMosdLabelsPerObject >= kMosdFirstObject) objects.insert(l / kMosdLabelsPerObject);
     }

@@ -12,11 +12,9 @@ namespace {
 constexpr double kBaseForward = 0.20;  // m, as pats grasp's offline placement
 constexpr double kBaseLateral = 0.35;  // m
 
-cv::Vec3d cameraPoint(const session::PcdCloud& pcd, std::size_t index) {
-  const auto* x = pcd.field("x");
-  const auto* y = pcd.field("y");
-  const auto* z = pcd.field("z");
-  return {pcd.value<float>(index, *x), pcd.value<float>(index, *y), pcd.value<float>(index, *z)};
+cv::Vec3d cameraPoint(const common::OrganizedCloud& pcd, std::size_t index) {
+  const common::CloudPoint& p = pcd.points[index];
+  return {p.x, p.y, p.z};
 }
 
 bool finite(const cv::Vec3d& p) {
@@ -37,12 +35,7 @@ cv::Vec3d MosdPreview::pointInBase(int u, int v) const {
 MosdPreview loadMosdPreview(const std::string& file, int step) {
   if (step < 1) throw std::invalid_argument("loadMosdPreview: step must be >= 1");
   MosdPreview out;
-  out.pcd = session::readPcd(std::string(PATS_SHARED_DATA_DIR) + "/rgbd/pcl_mosd/" + file);
-  for (const char* name : {"x", "y", "z"}) {
-    const auto* f = out.pcd.field(name);
-    if (f == nullptr || f->type != 'F' || f->size != 4)
-      throw session::PcdError(file + ": no float field " + name);
-  }
+  out.pcd = common::readPcd(std::string(PATS_SHARED_DATA_DIR) + "/rgbd/pcl_mosd/" + file);
   out.scene = session::labelledSceneFromCloud(out.pcd, file);
   const int width = out.pcd.width, height = out.pcd.height;
 

@@ -1,7 +1,7 @@
 #pragma once
 /// \file
 /// \brief A real preview cloud for the cloud-view tests and benchmark: an mOSD Kinect scene
-/// (/work/shared/data/rgbd/pcl_mosd, read with session's PCD reader, no PCL) put into a robot
+/// (/work/shared/data/rgbd/pcl_mosd, read with the one PCD reader, pats/common, no PCL) put into a robot
 /// `base` frame and decimated the way the executor's preview is (every `step`-th row and column).
 ///
 /// Base frame (no robot in a stored scene; the same offline placement `pats grasp` uses): z along
@@ -24,7 +24,7 @@ namespace pats::ui::test {
 struct MosdPreview {
   std::shared_ptr<const session::PreviewCloud> cloud;  ///< decimated, base frame
   session::LabelledScene scene;  ///< full-resolution image and labels (640×480)
-  session::PcdCloud pcd;         ///< the file as read (camera optical frame)
+  common::OrganizedCloud pcd;    ///< the file as read (camera optical frame)
   cv::Matx33d rotation;          ///< camera optical → base: p_base = rotation · p_cam + origin
   cv::Vec3d cameraOrigin;        ///< the camera's origin in base, m
 
@@ -36,7 +36,7 @@ struct MosdPreview {
 };
 
 /// Loads `file` (e.g. "test31.pcd") from the mOSD folder; `step` ≥ 1 decimation. Throws
-/// session::PcdError on unreadable data, std::runtime_error when the scene has no table.
+/// common::PcdError on unreadable data, std::runtime_error when the scene has no table.
 MosdPreview loadMosdPreview(const std::string& file, int step);
 
 /// A top-down grasp proposal on object `k` of the scene, made from its points: fingertips 3 cm

@@ -9,7 +9,7 @@
 #include <opencv2/core.hpp>
 #include <opencv2/imgproc.hpp>
 
-#include "pats/session/pcd_reader.hpp"
+#include "pats/common/pcd_reader.hpp"
 #include "pats/vision/segmenter.hpp"
 
 namespace pats::ui::testing {
@@ -18,18 +18,12 @@ namespace {
 
 constexpr int kPreviewStep = 4;
 
-cv::Mat3f pointsOf(const session::PcdCloud& cloud) {
-  const auto* fx = cloud.field("x");
-  const auto* fy = cloud.field("y");
-  const auto* fz = cloud.field("z");
-  if (fx == nullptr || fy == nullptr || fz == nullptr)
-    throw session::PcdError("the scene cloud has no x, y, z");
+cv::Mat3f pointsOf(const common::OrganizedCloud& cloud) {
   cv::Mat3f xyz(cloud.height, cloud.width);
   for (int v = 0; v < cloud.height; ++v)
     for (int u = 0; u < cloud.width; ++u) {
-      const std::size_t i = static_cast<std::size_t>(v) * cloud.width + u;
-      xyz(v, u) = {cloud.value<float>(i, *fx), cloud.value<float>(i, *fy),
-                   cloud.value<float>(i, *fz)};
+      const common::CloudPoint& p = cloud.points[cloud.index(u, v)];
+      xyz(v, u) = {p.x, p.y, p.z};
     }
   return xyz;
 }
@@ -174,7 +168,7 @@ const RealScene* realScene(const std::string& file) {
   if (!std::filesystem::exists(path)) return nullptr;
   auto s = std::make_unique<RealScene>();
   s->path = path;
-  const session::PcdCloud cloud = session::readPcd(path);
+  const common::OrganizedCloud cloud = common::readPcd(path);
   s->labelled = session::labelledSceneFromCloud(cloud, file);
   s->xyz = pointsOf(cloud);
   const auto t0 = std::chrono::steady_clock::now();

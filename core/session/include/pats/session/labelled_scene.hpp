@@ -7,7 +7,8 @@
 
 #include <opencv2/core.hpp>
 
-#include "pats/session/pcd_reader.hpp"
+#include "pats/common/organized_cloud.hpp"
+#include "pats/common/pcd_reader.hpp"
 
 namespace pats::session {
 
@@ -24,8 +25,9 @@ struct LabelledScene {
   cv::Mat1b objectMask(int k) const;
 };
 
-/// Needs an organized cloud with a `label` field (U or I, 4 bytes) and an `rgba` or `rgb` field
-/// (4 bytes, PCL packing 0x00RRGGBB in the low bytes). Throws PcdError otherwise.
-LabelledScene labelledSceneFromCloud(const PcdCloud& cloud, const std::string& name = "cloud");
+/// Needs an organized cloud (height > 1) with labels and colours (as common::readPcd gives them
+/// from a `label` and an `rgba` or `rgb` field). Throws common::PcdError otherwise.
+LabelledScene labelledSceneFromCloud(const common::OrganizedCloud& cloud,
+                                     const std::string& name = "cloud");
 
 }  // namespace pats::session
