@@ -15,6 +15,8 @@
 #include <opencv2/ximgproc/segmentation.hpp>
 
 #include "commands.hpp"
+#include "file_io.hpp"
+#include "finite_range.hpp"
 #include "input_files.hpp"
 #include "pats/vision/segmenter.hpp"
 
@@ -101,12 +103,8 @@ int runBench(const BenchArgs& a) {
   const auto files = collectImages(a.inputs, errors);
   std::vector<cv::Mat> images;
   for (const auto& f : files) {
-    cv::Mat m = cv::imread(f.string(), cv::IMREAD_COLOR);  // decoding is not timed
-    if (m.empty()) {
-      errors.push_back(f.string() + ": not a readable image");
-      continue;
-    }
-    images.push_back(m);
+    cv::Mat m = readImageOrNote(f, cv::IMREAD_COLOR, errors);  // decoding is not timed
+    if (!m.empty()) images.push_back(m);
   }
   if (images.empty()) {
     if (errors.empty()) errors.push_back("no input image");
@@ -220,7 +218,7 @@ void addBenchCommand(CLI::App& app) {
   cmd->add_flag("--no-peer", args->noPeer, "Skip the Felzenszwalb peer");
   cmd->add_option("--gradient-quantum", args->quantum,
                   "Gradient step (Lab units) before the watershed; 0 = exact")
-      ->check(CLI::Range(0.0f, 100.0f));
+      ->check(finiteRange(0.0, 100.0));
   cmd->add_flag("--json", args->json, "Print the figures as one JSON object");
   cmd->callback([args] {
     const int rc = runBench(*args);

@@ -13,11 +13,17 @@
 #include <stdexcept>
 #include <string>
 
+#include "finite_range.hpp"
 #include "pats/comms/dds_bench.hpp"
 #include "pats/comms/dds_environment.hpp"
 
 namespace pats::cli {
 namespace {
+
+constexpr double kMinSeconds = 0.1;
+constexpr double kMaxSeconds = 3600.0;
+constexpr double kMinHz = 0.1;
+constexpr double kMaxHz = 1000.0;
 
 struct BenchDdsArgs {
   bool json = false;
@@ -148,13 +154,17 @@ void addBenchDdsCommand(CLI::App& app) {
       "reliable requests/commands; then a cloud-rate ramp");
   cmd->add_flag("--json", args->json, "Print the results as JSON");
   cmd->add_option("--seconds", args->seconds, "Duration of the main phase (s)")
-      ->capture_default_str();
+      ->capture_default_str()
+      ->check(finiteRange(kMinSeconds, kMaxSeconds));
   cmd->add_option("--ramp-seconds", args->ramp_seconds, "Duration of each cloud-ramp step (s)")
-      ->capture_default_str();
+      ->capture_default_str()
+      ->check(finiteRange(kMinSeconds, kMaxSeconds));
   cmd->add_option("--image-hz", args->image_hz, "Image rate in the main phase and the ramp (Hz)")
-      ->capture_default_str();
+      ->capture_default_str()
+      ->check(finiteRange(kMinHz, kMaxHz));
   cmd->add_option("--cloud-hz", args->cloud_hz, "Cloud rate in the main phase (Hz)")
-      ->capture_default_str();
+      ->capture_default_str()
+      ->check(finiteRange(kMinHz, kMaxHz));
   cmd->add_flag("--reliable-sensors", args->reliable_sensors,
                 "Send image and cloud reliable (keep last 1) instead of best effort");
   cmd->add_flag("--callbacks", args->callbacks,

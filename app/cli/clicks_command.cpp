@@ -14,6 +14,7 @@
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
+#include "file_io.hpp"
 #include "input_files.hpp"
 #include "pats/common/pcd_reader.hpp"
 #include "pats/session/labelled_scene.hpp"
@@ -85,8 +86,7 @@ void printTable(const ClickSummary& p, const ClickSummary& g, int cap) {
 }
 
 void writeCsv(const std::string& path, const std::vector<Row>& rows, int cap) {
-  std::ofstream out(path);
-  if (!out) throw std::runtime_error(path + ": cannot write");
+  std::ostringstream out;
   out << "object,pats_iou1,pats_noc85,pats_noc90,pats_clicks,pats_actions,"
          "grabcut_iou1,grabcut_noc85,grabcut_noc90\n";
   for (const Row& r : rows) {
@@ -99,6 +99,7 @@ void writeCsv(const std::string& path, const std::vector<Row>& rows, int cap) {
         << r.grabcut.clicksToReach(session::kIou85, cap) << ','
         << r.grabcut.clicksToReach(session::kIou90, cap) << '\n';
   }
+  writeFile(path, out.str());  // FileError names the path and the reason
 }
 
 /// An image and its ground truth `<gt>/<stem>.png`; nullopt (with an error line) when unusable.
@@ -111,16 +112,10 @@ std::optional<Scene> imageScene(const fs::path& image, const std::string& gtDir,
   }
   Scene s;
   s.name = image.filename().string();
-  s.image = cv::imread(image.string(), cv::IMREAD_COLOR);
-  if (s.image.empty()) {
-    errors.push_back(image.string() + ": not a readable image");
-    return std::nullopt;
-  }
-  const cv::Mat gt = cv::imread(gtPath.string(), cv::IMREAD_GRAYSCALE);
-  if (gt.empty()) {
-    errors.push_back(gtPath.string() + ": not a readable mask");
-    return std::nullopt;
-  }
+  s.image = readImageOrNote(image, cv::IMREAD_COLOR, errors);
+  if (s.image.empty()) return std::nullopt;
+  const cv::Mat gt = readImageOrNote(gtPath, cv::IMREAD_GRAYSCALE, errors);
+  if (gt.empty()) return std::nullopt;
   if (gt.size() != s.image.size()) {
     errors.push_back(gtPath.string() + ": the mask's size differs from the image's");
     return std::nullopt;
@@ -210,13 +205,8 @@ int runClicks(const ClicksArgs& a) {
   } else {
     printTable(p, g, a.maxClicks);
   }
-  if (!a.csv.empty()) {
-    try {
-      writeCsv(a.csv, rows, a.maxClicks);
-    } catch (const std::exception& e) {
-      errors.push_back(e.what());
-    }
-  }
+  // A CSV that cannot be written ends the command with its one line (main: exit 2).
+  if (!a.csv.empty()) writeCsv(a.csv, rows, a.maxClicks);
   if (rows.empty() && errors.empty()) errors.push_back("no object to segment");
   return reportErrors(errors, rows.size());
 }

@@ -2,6 +2,7 @@
 
 #include <CLI/CLI.hpp>
 
+#include <cmath>
 #include <cstdio>
 #include <iostream>
 #include <memory>
@@ -14,6 +15,8 @@
 #include <nlohmann/json.hpp>
 #include <opencv2/imgcodecs.hpp>
 
+#include "file_io.hpp"
+#include "finite_range.hpp"
 #include "pats/grasp/cloud_io.hpp"
 #include "pats/grasp/grasp_planner.hpp"
 #include "pats/grasp/support_plane.hpp"
@@ -36,6 +39,7 @@ namespace {
 // scenes the objects then lie 0.3–0.6 m from the base.
 constexpr double kDefaultBaseForward = 0.20;  // m
 constexpr double kDefaultBaseLateral = 0.35;  // m
+constexpr double kMaxBaseOffset = 5.0;        // m, farther than any arm reaches
 constexpr double kLiftDistance = 0.10;        // m, straight lift after closing the hand
 constexpr int kExitRejected = 1;
 constexpr double kCentimetres = 100.0;
@@ -63,9 +67,9 @@ std::vector<double> parseNumbers(const std::string& text, std::size_t count, con
     try {
       std::size_t used = 0;
       values.push_back(std::stod(item, &used));
-      if (used != item.size()) throw std::invalid_argument(item);
+      if (used != item.size() || !std::isfinite(values.back())) throw std::invalid_argument(item);
     } catch (const std::exception&) {
-      throw CLI::ValidationError(what, "'" + text + "' is not a list of " + std::to_string(count) + " numbers");
+      throw CLI::ValidationError(what, "'" + text + "' is not a list of " + std::to_string(count) + " finite numbers");
     }
   }
   if (values.size() != count)
@@ -116,8 +120,7 @@ int run(const GraspArgs& args) {
   // Mask.
   grasp::Mask mask;
   if (!args.mask.empty()) {
-    const cv::Mat image = cv::imread(args.mask, cv::IMREAD_GRAYSCALE);
-    if (image.empty()) throw std::runtime_error("cannot read mask '" + args.mask + "'");
+    const cv::Mat image = readImage(args.mask, cv::IMREAD_GRAYSCALE);
     mask.width = image.cols;
     mask.height = image.rows;
     mask.data.assign(image.begin<std::uint8_t>(), image.end<std::uint8_t>());
@@ -260,9 +263,11 @@ void addGraspCommand(CLI::App& app) {
   cmd->add_option("--base-forward", args->baseForward,
                   "Offline placement: robot base this far (m) ahead of the point on the table below "
                   "the camera, along the viewing direction")
-      ->capture_default_str();
+      ->capture_default_str()
+      ->check(finiteRange(-kMaxBaseOffset, kMaxBaseOffset));
   cmd->add_option("--base-lateral", args->baseLateral, "Offline placement: base offset (m) to the left")
-      ->capture_default_str();
+      ->capture_default_str()
+      ->check(finiteRange(-kMaxBaseOffset, kMaxBaseOffset));
   cmd->add_option("--seed", args->seed, "Planner seed (non-zero: deterministic)")->capture_default_str();
   cmd->add_flag("--json", args->json, "Print one JSON object (ok, type, grasp_point, normal, width, reason, plan)");
   cmd->add_flag("--no-plan", args->noPlan, "Geometry only, no motion planning");

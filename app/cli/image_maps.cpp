@@ -1,10 +1,12 @@
 #include "image_maps.hpp"
 
 #include <iostream>
+#include <map>
 
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
+#include "file_io.hpp"
 #include "input_files.hpp"
 
 namespace pats::cli {
@@ -16,6 +18,7 @@ constexpr int kSheetTileHeight = 160;  ///< pixels per tile in the contact sheet
 constexpr int kSheetColumns = 3;       ///< image|map pairs per row
 constexpr int kSheetGap = 4;
 constexpr std::size_t kSheetMaxPairs = 24;
+constexpr int kExitUsage = 2;  ///< nothing or not everything could be written
 }  // namespace
 
 cv::Mat contactSheet(const std::vector<std::pair<cv::Mat, cv::Mat>>& pairs) {
@@ -58,45 +61,69 @@ cv::Mat contactSheet(const std::vector<std::pair<cv::Mat, cv::Mat>>& pairs) {
   return sheet;
 }
 
+fs::path mapPath(const fs::path& outDir, const fs::path& input) {
+  return outDir / (input.stem().string() + ".png");
+}
+
+std::string outputCollisions(const std::vector<fs::path>& inputs, const fs::path& outDir) {
+  std::map<fs::path, fs::path> writer;  // output → the first input writing it
+  std::string out;
+  for (const fs::path& f : inputs) {
+    const fs::path target = mapPath(outDir, f);
+    std::error_code ec;
+    if (fs::equivalent(f, target, ec)) {
+      out += "pats: " + f.string() + ": its map " + target.string() +
+             " would overwrite it; choose another --out\n";
+      continue;
+    }
+    const auto [it, fresh] = writer.emplace(target, f);
+    if (!fresh)
+      out += "pats: " + it->second.string() + " and " + f.string() + " would both write " +
+             target.string() + "; rename one or run them with different --out\n";
+  }
+  return out;
+}
+
 int runMapJob(const MapJob& job) {
   std::vector<std::string> errors;
   const std::vector<fs::path> files = collectImages(job.inputs, errors);
+  if (const std::string clash = outputCollisions(files, job.outDir); !clash.empty()) {
+    std::cerr << clash;
+    return kExitUsage;
+  }
   std::error_code ec;
   fs::create_directories(job.outDir, ec);
   if (ec) {
     std::cerr << "pats: cannot create " << job.outDir << ": " << ec.message() << "\n";
-    return 2;
+    return kExitUsage;
   }
   std::vector<std::pair<cv::Mat, cv::Mat>> sheetPairs;
   std::size_t done = 0;
   Progress progress(job.label, files.size());
-  for (const fs::path& f : files) {
-    progress.step();
-    const cv::Mat img = cv::imread(f.string(), cv::IMREAD_UNCHANGED);
-    if (img.empty()) {
-      errors.push_back(f.string() + ": not a readable image");
-      continue;
-    }
-    try {
-      const pats::vision::Segmentation s = pats::vision::segment(img, job.options);
-      const cv::Mat1b map = job.render(s);
-      const fs::path out = job.outDir / (f.stem().string() + ".png");
-      if (!cv::imwrite(out.string(), map)) {
-        errors.push_back(out.string() + ": cannot write");
+  try {
+    for (const fs::path& f : files) {
+      progress.step();
+      const cv::Mat img = readImageOrNote(f, cv::IMREAD_UNCHANGED, errors);
+      if (img.empty()) continue;
+      cv::Mat1b map;
+      try {
+        const pats::vision::Segmentation s = pats::vision::segment(img, job.options);
+        map = job.render(s);
+      } catch (const std::exception& e) {
+        errors.push_back(f.string() + ": " + e.what());
         continue;
       }
+      // A write that fails (full disk, no permission) would fail for the next map too: stop.
+      writeImage(mapPath(job.outDir, f), map);
       ++done;
       if (!job.sheet.empty() && sheetPairs.size() < kSheetMaxPairs) {
         sheetPairs.emplace_back(pats::vision::toBgr8(img), map);
       }
-    } catch (const std::exception& e) {
-      errors.push_back(f.string() + ": " + e.what());
     }
-  }
-  if (!job.sheet.empty() && !sheetPairs.empty()) {
-    if (!cv::imwrite(job.sheet.string(), contactSheet(sheetPairs))) {
-      errors.push_back(job.sheet.string() + ": cannot write the contact sheet");
-    }
+    if (!job.sheet.empty() && !sheetPairs.empty()) writeImage(job.sheet, contactSheet(sheetPairs));
+  } catch (const FileError& e) {
+    std::cerr << "pats: " << e.what() << "\n";
+    return kExitUsage;
   }
   if (files.empty() && errors.empty()) errors.push_back("no input image");
   return reportErrors(errors, done);

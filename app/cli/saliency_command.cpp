@@ -1,6 +1,7 @@
 #include <CLI/CLI.hpp>
 
 #include "commands.hpp"
+#include "finite_range.hpp"
 #include "image_maps.hpp"
 #include "pats/vision/ucm.hpp"
 
@@ -24,8 +25,12 @@ void addMapCommand(CLI::App& app, const char* name, const char* help, bool salie
   cmd->add_option("--sheet", *sheet, "Also write a contact sheet (image beside map) to this PNG");
   cmd->add_option("--gradient-quantum", *quantum,
                   "Gradient step (Lab units) before the watershed; 0 = exact")
-      ->check(CLI::Range(0.0f, 100.0f));
-  cmd->add_option("inputs", job->inputs, "Image files or folders of images")->required();
+      ->check(finiteRange(0.0, 100.0));
+  cmd->add_option("inputs", job->inputs,
+                  "Image files or folders of images (each up to 50 megapixels). Each map is "
+                  "DIR/<stem>.png: two inputs with one stem (a/x.jpg, b/x.png) are refused before "
+                  "any work, as is a map that would overwrite its input")
+      ->required();
   job->label = name;
   if (saliency) {
     job->render = [](const pats::vision::Segmentation& s) {

@@ -12,6 +12,7 @@
 #include <string>
 #include <vector>
 
+#include "finite_range.hpp"
 #include "trial_runner.hpp"
 #include "trial_table.hpp"
 
@@ -144,7 +145,7 @@ void addTrialCommand(CLI::App& app) {
       ->capture_default_str();
   cmd->add_option("--speed", args->speed, "simulated seconds per wall second (pats-sim --speed)")
       ->capture_default_str()
-      ->check(CLI::Range(0.1, 10.0));
+      ->check(finiteRange(0.1, 10.0));
   cmd->add_option("--seed", args->seed, "seed of the scene's jitter and of the planner")
       ->capture_default_str();
   cmd->add_option("--objects", args->objects, "only these objects (e.g. cup,large_bottle)")
