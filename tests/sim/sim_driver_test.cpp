@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <chrono>
+#include <cmath>
 #include <thread>
 
 #include "pats/comms/dds_environment.hpp"
@@ -116,10 +117,18 @@ TEST(SimDriver, BehavesLikeARobotOnTheDriverTopics) {
   comms::assignSequence(trajectory->points_._buffer[0].positions_, std::span<const double>(goal));
   trajectory->points_._buffer[0].time_from_start_ = comms::toDurationMsg(1s);
   arm.write(*trajectory);
-  std::this_thread::sleep_for(2500ms);
-  state = latest(joints, kSampleTimeout);
-  ASSERT_TRUE(state.has_value());
-  EXPECT_NEAR(comms::viewSequence((*state)->position_)[0], goal[0], 0.02);
+  // Wait for the joint state at the goal (the move takes 1 s of simulated time), not a fixed time.
+  constexpr double kGoalTolerance = 0.02;  // rad
+  constexpr auto kMoveDeadline = 30s;
+  const auto moveDeadline = std::chrono::steady_clock::now() + kMoveDeadline;
+  double reached = q1;
+  while (std::chrono::steady_clock::now() < moveDeadline &&
+         std::abs(reached - goal[0]) >= kGoalTolerance) {
+    state = latest(joints, kSampleTimeout);
+    ASSERT_TRUE(state.has_value());
+    reached = comms::viewSequence((*state)->position_)[0];
+  }
+  EXPECT_NEAR(reached, goal[0], kGoalTolerance);
 
   // A grasp on nothing fails, an expired command is rejected, a move succeeds.
   gripper_commands.write(*gripperCommand("grasp-1", pats_msgs_msg_dds__GripperCommand_Constants_MODE_GRASP_,

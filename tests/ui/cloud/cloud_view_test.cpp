@@ -35,8 +35,7 @@ double distance(const std::array<double, 3>& a, const std::array<double, 3>& b) 
 /// Waits until the frame shown includes every change made so far (the render thread renders
 /// them), then captures the widget.
 QImage renderNow(CloudView& view) {
-  for (int i = 0; i < 1000 && !view.frameCurrent(); ++i) settle(10);
-  EXPECT_TRUE(view.frameCurrent()) << "no frame from the render thread within 10 s";
+  EXPECT_TRUE(waitUntil([&] { return view.frameCurrent(); })) << "no frame from the render thread";
   return capture(view);
 }
 

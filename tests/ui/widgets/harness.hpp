@@ -61,13 +61,13 @@ struct Harness {
   QImage grab() {
     test::settle(30);
     // The selection's overlay is built on the scene view's background thread.
-    for (int i = 0; i < 1000 && !window.sceneView().selectionOverlayCurrent(); ++i)
-      test::settle(5);
+    EXPECT_TRUE(test::waitUntil([this] { return window.sceneView().selectionOverlayCurrent(); }));
     test::settle(5);  // its repaint
 #ifdef PATS_UI_HAS_CLOUD
     // The 3D view renders on its own thread: wait for the frame with every change so far.
-    if (CloudView* cloud = window.cloudView())
-      for (int i = 0; i < 1000 && !cloud->frameCurrent(); ++i) test::settle(10);
+    if (CloudView* cloud = window.cloudView()) {
+      EXPECT_TRUE(test::waitUntil([cloud] { return cloud->frameCurrent(); }));
+    }
 #endif
     EXPECT_EQ(window.size(), QSize(MainWindow::kDefaultWidth, MainWindow::kDefaultHeight));
     return test::capture(window);

@@ -6,8 +6,6 @@
 
 #include <gtest/gtest.h>
 
-#include <QCoreApplication>
-#include <QElapsedTimer>
 #include <functional>
 #include <string>
 
@@ -17,6 +15,7 @@
 #include "pats/common/thread_priority.hpp"
 #include "pats/session/testing/fake_robot_link.hpp"
 #include "pats/ui/operator_controller.hpp"
+#include "pats/ui/test/widget_capture.hpp"
 #include "pats/vision/segmenter.hpp"
 #include "scene_fixture.hpp"
 
@@ -26,13 +25,10 @@ namespace {
 using session::WorkflowState;
 constexpr session::TimeNs kMs = 1'000'000;
 
-/// Runs the event loop until `done` or 60 s; returns done().
+/// Runs the event loop until `done` or 60 s (a segmentation on a loaded machine); returns done().
 bool waitFor(const std::function<bool()>& done) {
-  QElapsedTimer timer;
-  timer.start();
-  while (!done() && timer.elapsed() < 60'000)
-    QCoreApplication::processEvents(QEventLoop::AllEvents, 10);
-  return done();
+  constexpr int kSegmentationTimeoutMs = 60'000;
+  return test::waitUntil(done, kSegmentationTimeoutMs);
 }
 
 /// Nice values of this process's Qt pool threads ("Thread (pooled)").

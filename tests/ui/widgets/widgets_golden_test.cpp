@@ -126,7 +126,7 @@ TEST_F(WidgetsGolden, SelectionWithAddedAndSubtractedParts) {
 TEST_F(WidgetsGolden, TreeBrowserJump) {
   selectA();
   TreeBrowser& tree = h_->window.treeBrowser();
-  test::settle(20);
+  ASSERT_TRUE(test::waitUntil([&] { return tree.ladder().size() >= 3; }));  // rebuilt on a timer
   const auto ladder = tree.ladder();
   ASSERT_GE(ladder.size(), 3u);
   const vision::NodeId before = h_->controller.workflow().selection()->activeNode();
@@ -139,8 +139,8 @@ TEST_F(WidgetsGolden, TreeBrowserJump) {
   const QRect row = tree.rowRect(target);
   ASSERT_FALSE(row.isEmpty());
   QTest::mouseClick(tree.rows(), Qt::LeftButton, Qt::NoModifier, row.center());
-  test::settle(20);
-  EXPECT_EQ(h_->controller.workflow().selection()->activeNode(), ladder[target]);
+  EXPECT_TRUE(test::waitUntil(
+      [&] { return h_->controller.workflow().selection()->activeNode() == ladder[target]; }));
   EXPECT_TRUE(matchesGolden(h_->grab(), "operator_tree_browser_jump"));
 }
 
@@ -150,27 +150,35 @@ TEST_F(WidgetsGolden, TreeBrowserJump) {
 TEST_F(WidgetsGolden, TreeBrowserPaintsItsRowsInOneWidgetAndMakesOnlyTheThumbnailsInView) {
   selectA();
   TreeBrowser& tree = h_->window.treeBrowser();
-  test::settle(20);
-  const auto ladder = tree.ladder();
-  ASSERT_GE(ladder.size(), 3u);
   QWidget* rows = tree.rows();
   ASSERT_NE(rows, nullptr);
+  // The ladder is rebuilt on a timer, scrolled to its active rung by a posted call, and its
+  // thumbnails made when the rows in view are painted: wait for all three.
+  const auto rowsInView = [&] {
+    const QRect visible = rows->visibleRegion().boundingRect();
+    std::size_t n = 0;
+    for (std::size_t i = 0; i < tree.ladder().size(); ++i)
+      n += tree.rowRect(i).intersects(visible) ? 1 : 0;
+    return n;
+  };
+  ASSERT_TRUE(test::waitUntil([&] {
+    return tree.ladder().size() >= 3 && rowsInView() > 0 && tree.thumbnailsMade() >= rowsInView();
+  })) << tree.ladder().size() << " rungs, " << rowsInView() << " in view, "
+      << tree.thumbnailsMade() << " thumbnails";
+  const auto ladder = tree.ladder();
   EXPECT_TRUE(rows->findChildren<QWidget*>().isEmpty());
   const qsizetype widgetsBefore = h_->window.findChildren<QWidget*>().size();
-
-  const QRect visible = rows->visibleRegion().boundingRect();
-  std::size_t inView = 0;
-  for (std::size_t i = 0; i < ladder.size(); ++i) inView += tree.rowRect(i).intersects(visible) ? 1 : 0;
-  ASSERT_GT(inView, 0u);
-  EXPECT_GE(tree.thumbnailsMade(), inView);
+  const std::size_t inView = rowsInView();
   if (ladder.size() > inView + 3) {
     EXPECT_LT(tree.thumbnailsMade(), ladder.size());
   }
 
   // An edit (one scale up) re-fills the rows: no new widget.
+  const std::uint64_t revision = h_->controller.workflow().selection()->revision();
   QTest::mouseClick(h_->window.controlPanel().buttonFor(h_->window.actions().up), Qt::LeftButton);
-  test::settle(20);
-  EXPECT_FALSE(tree.ladder().empty());
+  EXPECT_TRUE(test::waitUntil([&] {
+    return h_->controller.workflow().selection()->revision() != revision && !tree.ladder().empty();
+  }));
   EXPECT_EQ(h_->window.findChildren<QWidget*>().size(), widgetsBefore);
 
   // Press on one row, slide to the next, release: no jump.
@@ -187,9 +195,10 @@ TEST_F(WidgetsGolden, TreeBrowserPaintsItsRowsInOneWidgetAndMakesOnlyTheThumbnai
   test::settle(20);
   EXPECT_EQ(h_->controller.workflow().selection()->activeNode(), before);
   // A tap on it jumps.
+  const vision::NodeId tapped = tree.ladder()[from];
   QTest::mouseClick(rows, Qt::LeftButton, Qt::NoModifier, a.center());
-  test::settle(20);
-  EXPECT_EQ(h_->controller.workflow().selection()->activeNode(), tree.ladder()[from]);
+  EXPECT_TRUE(test::waitUntil(
+      [&] { return h_->controller.workflow().selection()->activeNode() == tapped; }));
 
   // Each row's tooltip names its scale and says what a tap does; none between rows.
   QHelpEvent help(QEvent::ToolTip, a.center(), rows->mapToGlobal(a.center()));
@@ -282,9 +291,8 @@ TEST_F(WidgetsGolden, TheStatusStripNeverWidensTheWindowAndKeepsItsChipsInPlace)
     std::sort(xs.begin(), xs.end());
     return xs;
   };
-  test::settle(30);
+  ASSERT_TRUE(test::waitUntil([&] { return chipXs().size() == 4U; }));
   const std::vector<int> before = chipXs();
-  ASSERT_EQ(before.size(), 4U);
   LinkHealth h = Harness::healthy();
   for (auto& t : h.topics) t.ageSeconds = 0.734;  // "… 734 ms"
   h.roundTripMs = 2345.0;
@@ -311,16 +319,15 @@ TEST_F(WidgetsGolden, TheStatusStripElidesALongExecutorMessage) {
   const std::string longMessage =
       "approaching the object from above along the gripper's axis, 12 cm to go, then closing";
   h_->link.push(session::RobotStatus{0, session::Phase::kApproaching, 0.3, false, longMessage, 0});
-  h_->deliver();
-  test::settle(30);
+  ASSERT_TRUE(test::waitUntil([&] { return strip.messageShown().endsWith(QChar(0x2026)); }))
+      << strip.messageShown().toStdString();
   const QString shown = strip.messageShown();
   EXPECT_TRUE(shown.endsWith(QChar(0x2026))) << shown.toStdString();
   EXPECT_LT(shown.size(), static_cast<qsizetype>(longMessage.size()));
   EXPECT_EQ(strip.messageToolTip().toStdString(), longMessage);
   h_->link.push(session::RobotStatus{0, session::Phase::kIdle, 0, false, "ready", 0});
-  h_->deliver();
-  test::settle(30);
-  EXPECT_EQ(strip.messageShown(), "ready");
+  EXPECT_TRUE(test::waitUntil([&] { return strip.messageShown() == "ready"; }))
+      << strip.messageShown().toStdString();
 }
 
 // A new selection's overlay is built and painted into a layer off the GUI thread: right after
@@ -331,8 +338,7 @@ TEST_F(WidgetsGolden, SelectionOverlayIsCachedAndBlitted) {
   SceneView& view = h_->window.sceneView();
   selectA();
   EXPECT_FALSE(view.selectionOverlayCurrent());
-  for (int i = 0; i < 400 && !view.selectionOverlayCurrent(); ++i) test::settle(5);
-  ASSERT_TRUE(view.selectionOverlayCurrent());
+  ASSERT_TRUE(test::waitUntil([&] { return view.selectionOverlayCurrent(); }));
   test::settle(20);
   view.resetPaintStats();
   for (int i = 0; i < 5; ++i) view.repaint();
@@ -352,8 +358,7 @@ TEST_F(WidgetsGolden, SelectionOverlayIsCachedAndBlitted) {
   ASSERT_NE(h_->controller.workflow().selection()->revision(), before)
       << h_->controller.lastMessage().toStdString();
   EXPECT_FALSE(view.selectionOverlayCurrent());
-  for (int i = 0; i < 400 && !view.selectionOverlayCurrent(); ++i) test::settle(5);
-  EXPECT_TRUE(view.selectionOverlayCurrent());
+  EXPECT_TRUE(test::waitUntil([&] { return view.selectionOverlayCurrent(); }));
 }
 
 // The camera image is scaled to the view once per frame and view on a background thread; paints
@@ -426,8 +431,7 @@ TEST_F(WidgetsGolden, HoverPreview) {
   QTest::mousePress(&view, Qt::LeftButton, Qt::NoModifier, view.widgetPointOf(over).toPoint());
   test::settle(600);
   QTest::mouseRelease(&view, Qt::LeftButton, Qt::NoModifier, view.widgetPointOf(over).toPoint());
-  test::settle(20);
-  EXPECT_EQ(sel->parts().size(), 2u);
+  EXPECT_TRUE(test::waitUntil([&] { return sel->parts().size() == 2u; })) << sel->parts().size();
 }
 
 // Every action has a keyboard shortcut, and the help overlay lists them: keys drive the same
@@ -452,8 +456,7 @@ TEST_F(WidgetsGolden, KeyboardShortcutsAndHelpOverlay) {
   QTest::keyClick(focus, Qt::Key_Z, Qt::ControlModifier);
   EXPECT_EQ(sel->activeNode(), before);
   QTest::keyClick(focus, Qt::Key_F1);
-  test::settle(20);
-  EXPECT_TRUE(h_->window.helpOverlay().isVisible());
+  EXPECT_TRUE(test::waitUntil([&] { return h_->window.helpOverlay().isVisible(); }));
   EXPECT_TRUE(matchesGolden(h_->grab(), "operator_help_overlay"));
   QTest::keyClick(&h_->window.helpOverlay(), Qt::Key_Escape);
   EXPECT_FALSE(h_->window.helpOverlay().isVisible());

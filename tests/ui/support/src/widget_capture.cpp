@@ -25,6 +25,17 @@ void settle(int ms) {
   } while (timer.elapsed() < ms);
 }
 
+bool waitUntil(const std::function<bool()>& done, int timeoutMs) {
+  QElapsedTimer timer;
+  timer.start();
+  while (!done()) {
+    if (timer.elapsed() >= timeoutMs) return done();
+    QApplication::processEvents(QEventLoop::AllEvents, 10);
+    QApplication::sendPostedEvents();
+  }
+  return true;
+}
+
 QImage capture(QWidget& widget) {
   settle(0);
   QImage image = widget.grab().toImage().convertToFormat(QImage::Format_RGB32);
