@@ -1,5 +1,5 @@
 cmake_minimum_required(VERSION 3.25)
-# C is enabled because VTK's and PCL's CMake configs look for MPI C.
+# C is enabled because VTK's CMake config looks for MPI C.
 project(pats VERSION 0.1.0 DESCRIPTION "Assisted pick-and-place on Partition Tree Saliency"
         LANGUAGES C CXX)
 

@@ -302,7 +302,7 @@ TEST_F(PatsCli, GraspReportsBrokenCloudsInOneLine) {
                                "0 0 1 0\n");
   const std::pair<const char*, std::string> cases[] = {
       {"zero.pcd", "the 1048576 bytes after the header are all zero (an interrupted copy?)"},
-      {"count.pcd", "COUNT too large?"},
+      {"count.pcd", "field z: COUNT 1073741824 makes a point larger than pats reads"},
       {"big.pcd", "ascii data truncated: 8 bytes cannot hold 100000000 points of 4 values"}};
   for (const auto& [file, why] : cases) {
     const CliResult r = pats({"grasp", "--pcd", path(file), "--label", "2", "--no-plan"});

@@ -195,7 +195,7 @@ TEST(PcdReader, AbsurdCountIsRefusedBeforeAllocating) {
   AddressSpaceCap cap(kSmallAllocationLimit);
   ASSERT_TRUE(cap.active());
   expectPcdError(bytesOf(header("binary", 2, 1, 2, "1 1 1 1073741824") + std::string(64, '\x01')),
-                 "COUNT too large");
+                 "field label: COUNT 1073741824 makes a point larger than pats reads");
 }
 
 // 181 bytes declaring 10000 × 10000 points: refused from the file size, without the 1.6 GB.

@@ -6,12 +6,13 @@
 #include <csignal>
 #include <cstdio>
 #include <filesystem>
-#include <fstream>
 #include <iostream>
 #include <memory>
+#include <sstream>
 #include <string>
 #include <vector>
 
+#include "file_io.hpp"
 #include "finite_range.hpp"
 #include "trial_runner.hpp"
 #include "trial_table.hpp"
@@ -107,13 +108,10 @@ int runTrial(const TrialArgs& a) {
   json["scenes"] = scenes;
   json["seed"] = a.seed;
   json["speed"] = a.speed;
-  {
-    std::ofstream md(options.out / "trial.md");
-    md << "# pats trial (seed " << a.seed << ", speed " << a.speed << ")\n\n" << markdown;
-    std::ofstream js(options.out / "trial.json");
-    js << json.dump(2) << "\n";
-    if (!md || !js) throw std::runtime_error("cannot write the table into " + options.out.string());
-  }
+  std::ostringstream md;
+  md << "# pats trial (seed " << a.seed << ", speed " << a.speed << ")\n\n" << markdown;
+  writeFile(options.out / "trial.md", md.str());  // FileError: one line, exit 2
+  writeFile(options.out / "trial.json", json.dump(2) + "\n");
   if (a.json) {
     std::cout << json.dump() << "\n";
   } else {

@@ -375,8 +375,9 @@ PcdLayout parseHeader(std::span<const std::uint8_t> bytes, const std::string& na
         {fieldNames[i], sizes[i], types[i], counts[i], static_cast<int>(step)});
     step += static_cast<std::size_t>(sizes[i]) * static_cast<std::size_t>(counts[i]);
     if (step > kMaxPcdBytes)
-      fail(name, "a point of " + std::to_string(step) + "+ bytes (COUNT too large?) is more than " +
-                     std::to_string(kMaxPcdBytes) + " bytes");
+      fail(name, "field " + fieldNames[i] + ": COUNT " + std::to_string(counts[i]) +
+                     " makes a point larger than pats reads (" + std::to_string(kMaxPcdBytes) +
+                     " bytes)");
   }
   layout.pointStep = step;
   const std::size_t n = layout.pointCount();
