@@ -12,9 +12,7 @@ namespace pats::common {
 /// \brief One point, in metres, in the cloud's own frame (a camera's `camera_optical`: x right,
 /// y down, z forward). A pixel without a return holds NaN in all three coordinates.
 struct CloudPoint {
-  float x = 0;
-  float y = 0;
-  float z = 0;
+  float x = 0, y = 0, z = 0;
 };
 
 /// \brief An organized cloud: width × height points, row-major (pixel (u, v) is index
@@ -22,8 +20,7 @@ struct CloudPoint {
 /// The struct owns its data; a plain value type (copyable, no internal synchronisation: share
 /// it read-only between threads).
 struct OrganizedCloud {
-  int width = 0;
-  int height = 0;
+  int width = 0, height = 0;
   std::vector<CloudPoint> points;
   std::vector<std::uint32_t> rgb;
   std::vector<std::uint32_t> labels;
