@@ -6,12 +6,14 @@
 #include <csignal>
 #include <cstdio>
 #include <filesystem>
-#include <fstream>
 #include <iostream>
 #include <memory>
+#include <sstream>
 #include <string>
 #include <vector>
 
+#include "file_io.hpp"
+#include "finite_range.hpp"
 #include "trial_runner.hpp"
 #include "trial_table.hpp"
 
@@ -106,13 +108,10 @@ int runTrial(const TrialArgs& a) {
   json["scenes"] = scenes;
   json["seed"] = a.seed;
   json["speed"] = a.speed;
-  {
-    std::ofstream md(options.out / "trial.md");
-    md << "# pats trial (seed " << a.seed << ", speed " << a.speed << ")\n\n" << markdown;
-    std::ofstream js(options.out / "trial.json");
-    js << json.dump(2) << "\n";
-    if (!md || !js) throw std::runtime_error("cannot write the table into " + options.out.string());
-  }
+  std::ostringstream md;
+  md << "# pats trial (seed " << a.seed << ", speed " << a.speed << ")\n\n" << markdown;
+  writeFile(options.out / "trial.md", md.str());  // FileError: one line, exit 2
+  writeFile(options.out / "trial.json", json.dump(2) + "\n");
   if (a.json) {
     std::cout << json.dump() << "\n";
   } else {
@@ -144,7 +143,7 @@ void addTrialCommand(CLI::App& app) {
       ->capture_default_str();
   cmd->add_option("--speed", args->speed, "simulated seconds per wall second (pats-sim --speed)")
       ->capture_default_str()
-      ->check(CLI::Range(0.1, 10.0));
+      ->check(finiteRange(0.1, 10.0));
   cmd->add_option("--seed", args->seed, "seed of the scene's jitter and of the planner")
       ->capture_default_str();
   cmd->add_option("--objects", args->objects, "only these objects (e.g. cup,large_bottle)")
