@@ -4,24 +4,44 @@
 find_package(Qt6 6.4 REQUIRED COMPONENTS Core Gui Widgets)
 find_package(OpenCV REQUIRED COMPONENTS core imgproc)
 
+# Headers are listed too: AUTOMOC finds the Q_OBJECT classes only in files of the target.
 add_library(pats_ui
+  include/pats/ui/control_panel.hpp
+  include/pats/ui/help_overlay.hpp
+  include/pats/ui/image_projection.hpp
+  include/pats/ui/main_window.hpp
+  include/pats/ui/operator_actions.hpp
+  include/pats/ui/operator_controller.hpp
+  include/pats/ui/phase_strip.hpp
+  include/pats/ui/queued_wakeup.hpp
+  include/pats/ui/scene_view.hpp
+  include/pats/ui/station_status.hpp
+  include/pats/ui/status_strip.hpp
+  include/pats/ui/theme.hpp
+  include/pats/ui/tree_browser.hpp
+  include/pats/ui/view_model.hpp
   src/control_panel.cpp
+  src/enter_activation.cpp
+  src/enter_activation.hpp
   src/help_overlay.cpp
   src/image_projection.cpp
+  src/ladder_accessible.cpp
+  src/ladder_accessible.hpp
+  src/ladder_list.cpp
+  src/ladder_list.hpp
   src/main_window.cpp
   src/operator_actions.cpp
   src/operator_controller.cpp
   src/overlay_painter.cpp
+  src/overlay_painter.hpp
   src/phase_strip.cpp
   src/queued_wakeup.cpp
   src/scene_view.cpp
+  src/station_status.cpp
   src/status_strip.cpp
   src/theme.cpp
   src/tree_browser.cpp
   ${PROJECT_SOURCE_DIR}/resources/ui/ui.qrc)
-# AUTOMOC finds the Q_OBJECT classes only in headers that are part of the target.
-file(GLOB pats_ui_headers CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/include/pats/ui/*.hpp)
-target_sources(pats_ui PRIVATE ${pats_ui_headers} src/overlay_painter.hpp)
 add_library(pats::ui ALIAS pats_ui)
 set_target_properties(pats_ui PROPERTIES AUTOMOC ON AUTORCC ON)
 target_include_directories(pats_ui PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include

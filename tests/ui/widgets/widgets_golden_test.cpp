@@ -304,25 +304,6 @@ TEST_F(WidgetsGolden, TheStatusStripNeverWidensTheWindowAndKeepsItsChipsInPlace)
   EXPECT_LE(h_->window.minimumSizeHint().width(), size.width());
 }
 
-// The executor's message ends in "…" where the strip has no room for it (not cut mid-word),
-// with the whole message as its tooltip; a short one is shown whole.
-TEST_F(WidgetsGolden, TheStatusStripElidesALongExecutorMessage) {
-  StatusStrip& strip = h_->window.statusStrip();
-  const std::string longMessage =
-      "approaching the object from above along the gripper's axis, 12 cm to go, then closing";
-  h_->link.push(session::RobotStatus{0, session::Phase::kApproaching, 0.3, false, longMessage, 0});
-  h_->deliver();
-  test::settle(30);
-  const QString shown = strip.messageShown();
-  EXPECT_TRUE(shown.endsWith(QChar(0x2026))) << shown.toStdString();
-  EXPECT_LT(shown.size(), static_cast<qsizetype>(longMessage.size()));
-  EXPECT_EQ(strip.messageToolTip().toStdString(), longMessage);
-  h_->link.push(session::RobotStatus{0, session::Phase::kIdle, 0, false, "ready", 0});
-  h_->deliver();
-  test::settle(30);
-  EXPECT_EQ(strip.messageShown(), "ready");
-}
-
 // A new selection's overlay is built and painted into a layer off the GUI thread: right after
 // the tap it is not current (the view still shows the old state), then it arrives and repaints
 // only draw the layer; after a zoom the view paints it directly until the layer for the new

@@ -7,6 +7,7 @@
 #include <QVBoxLayout>
 #include <cmath>
 
+#include "enter_activation.hpp"
 #include "pats/ui/operator_actions.hpp"
 #include "pats/ui/operator_controller.hpp"
 
@@ -25,7 +26,7 @@ QLabel* sectionTitle(const QString& text) {
 constexpr int kInfoHeight = 74;  ///< two lines of plan, two of reason, under the robot buttons
 constexpr int kTwoLines = 34;
 
-QString seconds(double s) { return QString("%1 s").arg(s, 0, 'f', s < 10 ? 2 : 1); }
+QString seconds(double s) { return ControlPanel::tr("%1 s").arg(s, 0, 'f', s < 10 ? 2 : 1); }
 
 }  // namespace
 
@@ -34,7 +35,10 @@ QToolButton* ControlPanel::button(QAction* action, const char* objectName) {
   b->setDefaultAction(action);
   b->setToolButtonStyle(Qt::ToolButtonTextUnderIcon);
   b->setIconSize(QSize(26, 26));
-  b->setFocusPolicy(Qt::NoFocus);
+  // A tab stop with the focus ring; Enter clicks it. Its description is the action's tooltip,
+  // which says what undo / redo would revert.
+  detail::EnterActivation::install(*b);
+  b->setAccessibleName(action->text());
   b->setSizePolicy(QSizePolicy::Expanding, QSizePolicy::Fixed);
   if (objectName != nullptr) b->setObjectName(objectName);
   buttons_.push_back(b);
@@ -45,9 +49,12 @@ ControlPanel::ControlPanel(OperatorController& controller, OperatorActions& acti
                            QWidget* parent)
     : QFrame(parent), controller_(controller), actions_(actions) {
   setObjectName("panel");
+  setAccessibleName(tr("Controls"));
   auto* layout = new QVBoxLayout(this);
   layout->setContentsMargins(12, 12, 12, 12);
-  layout->setSpacing(8);
+  // Tight enough that the panel leaves the window its pinned 800 px height under the two-row
+  // status strip.
+  layout->setSpacing(6);
 
   auto* stop = button(actions.stop, "stopButton");
   stop->setToolButtonStyle(Qt::ToolButtonTextBesideIcon);
@@ -55,7 +62,6 @@ ControlPanel::ControlPanel(OperatorController& controller, OperatorActions& acti
   layout->addWidget(stop);
 
   auto grid = [&](const QString& title, std::initializer_list<QAction*> list) {
-    layout->addSpacing(4);
     layout->addWidget(sectionTitle(title));
     auto* g = new QGridLayout;
     g->setSpacing(6);
@@ -66,12 +72,11 @@ ControlPanel::ControlPanel(OperatorController& controller, OperatorActions& acti
     }
     layout->addLayout(g);
   };
-  grid("TAP DOES", {actions.select, actions.add, actions.subtract, actions.graspPoint});
-  grid("SELECTION", {actions.up, actions.down, actions.remove, actions.reset, actions.undo,
+  grid(tr("TAP DOES"), {actions.select, actions.add, actions.subtract, actions.graspPoint});
+  grid(tr("SELECTION"), {actions.up, actions.down, actions.remove, actions.reset, actions.undo,
                      actions.redo});
 
-  layout->addSpacing(4);
-  layout->addWidget(sectionTitle("ROBOT"));
+  layout->addWidget(sectionTitle(tr("ROBOT")));
   auto* robot = new QGridLayout;
   robot->setSpacing(6);
   robot->addWidget(button(actions.confirm, "confirmButton"), 0, 0, 1, 4);
@@ -82,12 +87,15 @@ ControlPanel::ControlPanel(OperatorController& controller, OperatorActions& acti
   plan_ = new QLabel;
   plan_->setObjectName("planInfo");
   plan_->setWordWrap(true);
+  plan_->setAccessibleDescription(tr("Planning time and the proposal"));
   reason_ = new QLabel;
   reason_->setObjectName("reason");
   reason_->setWordWrap(true);
+  reason_->setAccessibleDescription(tr("Why the robot refused or failed"));
   message_ = new QLabel;
   message_->setObjectName("hint");
   message_->setWordWrap(true);
+  message_->setAccessibleDescription(tr("The last warning"));
   // Under Confirm, as operators ask: planning time and the failure reason. A fixed area, so
   // the panel (and the window) keeps its size whatever the text.
   auto* info = new QWidget;
@@ -127,19 +135,19 @@ void ControlPanel::refresh() {
   const WorkflowState s = wf.state();
   QString plan, reason;
   if (const auto waiting = controller_.awaitingSeconds()) {
-    plan = "Planning… " + seconds(*waiting);
+    plan = tr("Planning… %1").arg(seconds(*waiting));
   } else if (wf.proposal() && (s == WorkflowState::kGraspProposalShown ||
                                s == WorkflowState::kGraspRejected ||
                                s == WorkflowState::kPlaceProposalShown ||
                                s == WorkflowState::kPlaceRejected)) {
     const auto& p = *wf.proposal();
-    plan = QString("Planned in %1").arg(seconds(p.planningTime));
+    plan = tr("Planned in %1").arg(seconds(p.planningTime));
     if (p.feasible && p.kind == session::RequestKind::kGrasp)
-      plan += QString(" · %1 grasp · opening %2 mm")
-                  .arg(p.graspType == session::GraspType::kSide ? "side" : "top")
+      plan += tr(" · %1 grasp · opening %2 mm")
+                  .arg(p.graspType == session::GraspType::kSide ? tr("side") : tr("top"))
                   .arg(static_cast<int>(std::lround(p.gripperWidth * 1000)));
     if (p.feasible && p.approachLength > 0)
-      plan += QString(" · approach %1 cm").arg(p.approachLength * 100, 0, 'f', 0);
+      plan += tr(" · approach %1 cm").arg(p.approachLength * 100, 0, 'f', 0);
   }
   if (s == WorkflowState::kGraspRejected || s == WorkflowState::kPlaceRejected ||
       s == WorkflowState::kFailed || s == WorkflowState::kStopped)

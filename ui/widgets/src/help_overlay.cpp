@@ -4,6 +4,7 @@
 #include <QEvent>
 #include <QKeyEvent>
 #include <QPainter>
+#include <vector>
 
 #include "pats/ui/operator_actions.hpp"
 
@@ -13,6 +14,8 @@ HelpOverlay::HelpOverlay(const OperatorActions& actions, QWidget& parent)
     : QWidget(&parent), actions_(actions) {
   setObjectName("helpOverlay");
   setFocusPolicy(Qt::StrongFocus);
+  setAccessibleName(tr("Keyboard shortcuts"));
+  setAccessibleDescription(tr("Every action with its keys; any key or a tap closes it"));
   parent.installEventFilter(this);
   hide();
 }
@@ -58,7 +61,19 @@ void HelpOverlay::paintEvent(QPaintEvent*) {
   QPainter p(this);
   p.setRenderHint(QPainter::Antialiasing);
   p.fillRect(rect(), QColor(5, 8, 12, 200));
-  const auto list = actions_.all();
+  // Every action with its shortcuts, then the keys that belong to no action.
+  struct Entry {
+    QString keys, text;
+  };
+  std::vector<Entry> list;
+  for (const QAction* a : actions_.all()) {
+    QStringList keys;
+    for (const auto& k : a->shortcuts()) keys << k.toString(QKeySequence::NativeText);
+    list.push_back({keys.join(" / "), a->text() + " — " + a->property("baseToolTip").toString()});
+  }
+  list.push_back({tr("← ↑ → ↓"), tr("Move the image cursor; Shift: big steps")});
+  list.push_back({tr("Enter"), tr("Tap at the cursor, image focused (else Confirm)")});
+  list.push_back({tr("Tab / Shift+Tab"), tr("Next / previous control; Enter activates it")});
   const int rows = static_cast<int>((list.size() + 1) / 2);
   const int rowH = 34;
   const QSizeF cardSize(std::min(width() - 80, 980), 110 + rows * rowH);
@@ -72,38 +87,35 @@ void HelpOverlay::paintEvent(QPaintEvent*) {
   f.setBold(true);
   p.setFont(f);
   p.setPen(QColor(0xE6EDF3));
-  p.drawText(card.adjusted(28, 18, -28, 0), Qt::AlignLeft | Qt::AlignTop, "Keyboard shortcuts");
+  p.drawText(card.adjusted(28, 18, -28, 0), Qt::AlignLeft | Qt::AlignTop, tr("Keyboard shortcuts"));
   f.setPixelSize(13);
   f.setBold(false);
   p.setFont(f);
   p.setPen(QColor(0x8B98A9));
-  p.drawText(card.adjusted(28, 52, -28, 0), Qt::AlignLeft | Qt::AlignTop,
-             "Everything also works by touch: tap to act, press and hold to preview, pinch to "
-             "zoom, drag to pan. Tap anywhere to close.");
+  p.drawText(card.adjusted(28, 50, -28, 0), Qt::AlignLeft | Qt::AlignTop | Qt::TextWordWrap,
+             tr("Everything also works by touch: tap to act, press and hold to preview, pinch to "
+                "zoom, drag to pan. Space is always STOP. Tap anywhere or press a key to "
+                "close."));
   const double colW = (card.width() - 56) / 2;
   for (int i = 0; i < static_cast<int>(list.size()); ++i) {
-    const QAction* a = list[static_cast<std::size_t>(i)];
+    const Entry& e = list[static_cast<std::size_t>(i)];
     const double x = card.left() + 28 + (i / rows) * colW;
     const double y = card.top() + 90 + (i % rows) * rowH;
-    QStringList keys;
-    for (const auto& k : a->shortcuts()) keys << k.toString(QKeySequence::NativeText);
-    const QString keyText = keys.join(" / ");
     f.setBold(true);
     f.setPixelSize(13);
     p.setFont(f);
     const QFontMetrics fm(f);
-    const QRectF keyRect(x, y, std::max(64, fm.horizontalAdvance(keyText) + 16), 26);
+    const QRectF keyRect(x, y, std::max(64, fm.horizontalAdvance(e.keys) + 16), 26);
     p.setPen(QPen(QColor(0x33414F), 1));
     p.setBrush(QColor(0x232F3E));
     p.drawRoundedRect(keyRect, 6, 6);
     p.setPen(QColor(0xF5B83D));
-    p.drawText(keyRect, Qt::AlignCenter, keyText);
+    p.drawText(keyRect, Qt::AlignCenter, e.keys);
     f.setBold(false);
     p.setFont(f);
     p.setPen(QColor(0xE6EDF3));
     p.drawText(QRectF(keyRect.right() + 12, y, colW - keyRect.width() - 24, 26),
-               Qt::AlignVCenter | Qt::AlignLeft,
-               a->text() + " — " + a->property("baseToolTip").toString());
+               Qt::AlignVCenter | Qt::AlignLeft, e.text);
   }
 }
 

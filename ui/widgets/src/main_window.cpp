@@ -3,6 +3,7 @@
 #include <QAction>
 #include <QHBoxLayout>
 #include <QLabel>
+#include <QToolButton>
 #include <QVBoxLayout>
 
 #include "pats/ui/control_panel.hpp"
@@ -36,7 +37,7 @@ QLabel* columnTitle(const QString& text) {
 MainWindow::MainWindow(OperatorController& controller, QWidget* parent, bool with3d)
     : QWidget(parent), controller_(controller) {
   setObjectName("mainWindow");
-  setWindowTitle("pats operator");
+  setWindowTitle(tr("pats operator"));
   setWindowIcon(applicationIcon());
   resize(kDefaultWidth, kDefaultHeight);
 
@@ -56,8 +57,11 @@ MainWindow::MainWindow(OperatorController& controller, QWidget* parent, bool wit
   sideLayout->setSpacing(8);
 #ifdef PATS_UI_HAS_CLOUD
   if (with3d) {
-  sideLayout->addWidget(columnTitle("3D VIEW"));
+  sideLayout->addWidget(columnTitle(tr("3D VIEW")));
   cloud_ = new CloudView;
+  cloud_->setAccessibleName(tr("3D view"));
+  cloud_->setAccessibleDescription(
+      tr("The cloud preview with the selection, the proposed gripper and the place target"));
   cloud_->setFixedHeight(kCloudHeight);
   // The side panel is small: frame the selection, ghost gripper and place target while there
   // are any (the whole cloud otherwise); "Reset the 3D view" goes back to that framing after
@@ -75,7 +79,7 @@ MainWindow::MainWindow(OperatorController& controller, QWidget* parent, bool wit
   (void)with3d;
   actions_->resetCloudView->setEnabled(false);
 #endif
-  sideLayout->addWidget(columnTitle("SCALES · FINEST TO WHOLE IMAGE"));
+  sideLayout->addWidget(columnTitle(tr("SCALES · FINEST TO WHOLE IMAGE")));
   sideLayout->addWidget(tree_, 1);
 
   auto* middle = new QHBoxLayout;
@@ -98,6 +102,15 @@ MainWindow::MainWindow(OperatorController& controller, QWidget* parent, bool wit
           [this] { scene_->zoomBy(kZoomStep, QPointF(scene_->rect().center())); });
   connect(actions_->zoomOut, &QAction::triggered, this,
           [this] { scene_->zoomBy(1.0 / kZoomStep, QPointF(scene_->rect().center())); });
+  connect(actions_->tapCursor, &QAction::triggered, scene_, &SceneView::tapAtCursor);
+
+  // Tab goes through the window as it reads: the image, the scales, the 3D view, then the
+  // panel from STOP down; the image has the focus first (arrows + Enter select at once).
+  std::vector<QWidget*> chain{scene_, tree_->rows()};
+  if (cloud_ != nullptr) chain.push_back(cloud_);
+  for (QToolButton* b : panel_->buttons()) chain.push_back(b);
+  for (std::size_t i = 1; i < chain.size(); ++i) setTabOrder(chain[i - 1], chain[i]);
+  scene_->setFocus();
 }
 
 MainWindow::~MainWindow() = default;

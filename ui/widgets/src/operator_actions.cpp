@@ -5,6 +5,7 @@
 #include <QWidget>
 
 #include "pats/ui/operator_controller.hpp"
+#include "pats/ui/station_status.hpp"
 #include "pats/ui/theme.hpp"
 
 namespace pats::ui {
@@ -37,35 +38,37 @@ QAction* OperatorActions::make(const char* icon, const QString& text, const QStr
 
 OperatorActions::OperatorActions(OperatorController& controller, QWidget& window)
     : QObject(&window), controller_(controller), window_(window) {
-  select = make("select", "Select", "Tap selects the most salient segment", {Qt::Key_S});
-  add = make("add", "Add", "Tap adds a part to the selection", {Qt::Key_A});
-  subtract = make("subtract", "Subtract", "Tap removes a part from the selection", {Qt::Key_X});
-  graspPoint = make("grasp", "Grasp", "Tap the grasp point: the robot proposes a grasp", {Qt::Key_G});
+  select = make("select", tr("Select"), tr("Tap selects the most salient segment"), {Qt::Key_S});
+  add = make("add", tr("Add"), tr("Tap adds a part to the selection"), {Qt::Key_A});
+  subtract = make("subtract", tr("Subtract"), tr("Tap removes a part from the selection"), {Qt::Key_X});
+  graspPoint = make("grasp", tr("Grasp"), tr("Tap the grasp point: the robot proposes a grasp"), {Qt::Key_G});
   for (QAction* a : {select, add, subtract, graspPoint}) a->setCheckable(true);
   auto* tools = new QActionGroup(this);
   tools->setExclusive(true);
   for (QAction* a : {select, add, subtract, graspPoint}) tools->addAction(a);
-  up = make("up", "Up", "Coarser: the segment's parent in the tree",
+  up = make("up", tr("Up"), tr("Coarser: the segment's parent in the tree"),
             {Qt::Key_PageUp, Qt::Key_Up});
-  down = make("down", "Down", "Finer: the child that holds the tap",
+  down = make("down", tr("Down"), tr("Finer: the child that holds the tap"),
               {Qt::Key_PageDown, Qt::Key_Down});
-  remove = make("delete", "Delete", "Remove the active segment",
+  remove = make("delete", tr("Delete"), tr("Remove the active segment"),
                 {Qt::Key_Delete, Qt::Key_Backspace});
-  undo = make("undo", "Undo", "Undo the last edit", {QKeySequence::Undo});
-  redo = make("redo", "Redo", "Redo the undone edit", {QKeySequence(Qt::CTRL | Qt::Key_Y),
+  undo = make("undo", tr("Undo"), tr("Undo the last edit"), {QKeySequence::Undo});
+  redo = make("redo", tr("Redo"), tr("Redo the undone edit"), {QKeySequence(Qt::CTRL | Qt::Key_Y),
                                        QKeySequence(Qt::CTRL | Qt::SHIFT | Qt::Key_Z)});
-  reset = make("reset", "Reset", "Clear the selection (undoable)", {Qt::Key_R});
-  confirm = make("confirm", "Confirm", "Execute the proposal shown",
+  reset = make("reset", tr("Reset"), tr("Clear the selection (undoable)"), {Qt::Key_R});
+  confirm = make("confirm", tr("Confirm"), tr("Execute the proposal shown"),
                  {Qt::Key_Return, Qt::Key_Enter});
-  back = make("back", "Back", "One step back (cancels a pending request)", {Qt::Key_Escape});
-  republish = make("republish", "Republish", "Send the selection / target again",
+  back = make("back", tr("Back"), tr("One step back (cancels a pending request)"), {Qt::Key_Escape});
+  republish = make("republish", tr("Republish"), tr("Send the selection / target again"),
                    {Qt::Key_P});
-  stop = make("stop", "STOP", "Stop the robot at once", {Qt::Key_Space, Qt::Key_Pause});
-  help = make("help", "Help", "Keyboard shortcuts", {Qt::Key_F1, Qt::Key_H, Qt::Key_Question});
-  fitView = make("fit", "Fit", "Show the whole image", {Qt::Key_0, Qt::Key_F});
-  zoomIn = make("fit", "Zoom in", "Zoom into the image", {Qt::Key_Plus, Qt::Key_Equal});
-  zoomOut = make("fit", "Zoom out", "Zoom out of the image", {Qt::Key_Minus});
-  resetCloudView = make("fit", "3D view", "Reset the 3D view", {Qt::Key_V});
+  stop = make("stop", tr("STOP"), tr("Stop the robot at once"), {Qt::Key_Space, Qt::Key_Pause});
+  help = make("help", tr("Help"), tr("Keyboard shortcuts"), {Qt::Key_F1, Qt::Key_H, Qt::Key_Question});
+  fitView = make("fit", tr("Fit"), tr("Show the whole image"), {Qt::Key_0, Qt::Key_F});
+  zoomIn = make("fit", tr("Zoom in"), tr("Zoom into the image"), {Qt::Key_Plus, Qt::Key_Equal});
+  zoomOut = make("fit", tr("Zoom out"), tr("Zoom out of the image"), {Qt::Key_Minus});
+  resetCloudView = make("fit", tr("3D view"), tr("Reset the 3D view"), {Qt::Key_V});
+  tapCursor = make("select", tr("Tap at cursor"),
+                   tr("Tap the image at the keyboard cursor"), {Qt::Key_T});
   stop->setShortcutContext(Qt::ApplicationShortcut);
 
   connect(select, &QAction::triggered, this, [this] { controller_.setTool(Tool::kSelect); });
@@ -89,7 +92,7 @@ OperatorActions::OperatorActions(OperatorController& controller, QWidget& window
 std::vector<QAction*> OperatorActions::all() const {
   return {select, add,     subtract,  graspPoint, up,     down,    remove,
           undo,   redo,    reset,     confirm,    back,   republish, stop,
-          help,   fitView, zoomIn,    zoomOut,    resetCloudView};
+          help,   fitView, zoomIn,    zoomOut,    resetCloudView, tapCursor};
 }
 
 void OperatorActions::refresh() {
@@ -111,8 +114,7 @@ void OperatorActions::refresh() {
   reset->setEnabled(editable && !selection->parts().empty());
   undo->setEnabled(editable && selection->canUndo());
   redo->setEnabled(editable && selection->canRedo());
-  confirm->setEnabled(s == WorkflowState::kGraspProposalShown ||
-                      s == WorkflowState::kPlaceProposalShown);
+  confirm->setEnabled(confirmOffered(s));
   republish->setEnabled(graspRequestStates(s) || placeRequestStates(s));
   back->setEnabled(controller_.segmenting() ||
                    (s != WorkflowState::kLive && s != WorkflowState::kHolding));

@@ -417,6 +417,12 @@ std::optional<double> OperatorController::shownImageAgeSeconds() const {
   return static_cast<double>(clock_.now() - stamp) * 1e-9;
 }
 
+StationStatus OperatorController::stationStatus() const {
+  std::optional<double> cameraAge;
+  if (live_) cameraAge = static_cast<double>(clock_.now() - live_->stamp) * 1e-9;
+  return ui::stationStatus(state(), workflow_.robotStatus(), health_, cameraAge);
+}
+
 std::optional<double> OperatorController::executionElapsed() const {
   if (!executionStart_) return std::nullopt;
   return secondsBetween(*executionStart_, clock_.now());

@@ -55,6 +55,9 @@ bool placeChain(WorkflowState s) {
 PhaseStrip::PhaseStrip(OperatorController& controller, QWidget* parent)
     : QWidget(parent), controller_(controller) {
   setObjectName("phaseStrip");
+  setAccessibleName(tr("Execution phases"));
+  setAccessibleDescription(tr("Planning, approaching, grasping, lifting, holding; then placing, "
+                              "releasing, retreating, done"));
   setFixedHeight(64);
   connect(&controller_, &OperatorController::changed, this, [this] { update(); });
 }

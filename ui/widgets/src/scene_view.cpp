@@ -1,6 +1,7 @@
 #include "pats/ui/scene_view.hpp"
 
 #include <QGestureEvent>
+#include <QKeyEvent>
 #include <QMouseEvent>
 #include <QPainter>
 #include <QPinchGesture>
@@ -28,6 +29,9 @@ constexpr double kDragThresholdPx = 12.0;  ///< a press that moves further is a 
 constexpr int kHoldMs = 450;               ///< press-and-hold shows the preview
 constexpr double kWheelStep = 1.0015;      ///< zoom per wheel unit (120 units per notch)
 constexpr int kBadgeHeight = 30;
+constexpr int kCursorStep = 4;      ///< image pixels per arrow key press
+constexpr int kCursorBigStep = 32;  ///< with Shift
+const QColor kStaleVeil(11, 15, 20, 110);  ///< dims the greyed image
 // The Panda hand in the TCP frame (z = approach, y = closing axis), metres.
 constexpr double kFingerLength = 0.045;
 constexpr double kPalmToWrist = 0.06;
@@ -85,18 +89,33 @@ void drawChip(QPainter& p, QPointF topLeft, const QString& text, const QColor& d
   p.drawText(QRectF(x, r.top(), r.right() - x - 8, r.height()), Qt::AlignVCenter, text);
 }
 
-QString ageText(double seconds) {
-  if (seconds < 1.0) return QString("%1 ms").arg(std::max(0, static_cast<int>(seconds * 1000)));
-  if (seconds < 60.0) return QString("%1 s").arg(seconds, 0, 'f', 1);
-  return QString("%1 min").arg(static_cast<int>(seconds / 60));
+QString durationText(double seconds) {
+  if (seconds < 1.0)
+    return SceneView::tr("%1 ms").arg(std::max(0, static_cast<int>(seconds * 1000)));
+  if (seconds < 60.0) return SceneView::tr("%1 s").arg(seconds, 0, 'f', 1);
+  return SceneView::tr("%1 min").arg(static_cast<int>(seconds / 60));
+}
+
+/// The arrow keys the cursor takes (alone or with Shift).
+bool cursorKey(const QKeyEvent* k) {
+  const int key = k->key();
+  const auto mods = k->modifiers() & ~(Qt::KeypadModifier | Qt::ShiftModifier);
+  return mods == Qt::NoModifier &&
+         (key == Qt::Key_Left || key == Qt::Key_Right || key == Qt::Key_Up || key == Qt::Key_Down);
+}
+
+bool enterKey(const QKeyEvent* k) {
+  return (k->key() == Qt::Key_Return || k->key() == Qt::Key_Enter) &&
+         (k->modifiers() & ~Qt::KeypadModifier) == Qt::NoModifier;
 }
 
 QString graspSummary(const session::Proposal& p) {
-  QString type = p.kind == session::RequestKind::kPlace ? "Place"
-                 : p.graspType == session::GraspType::kSide ? "Side grasp"
-                                                            : "Top grasp";
+  QString type = p.kind == session::RequestKind::kPlace ? SceneView::tr("Place")
+                 : p.graspType == session::GraspType::kSide ? SceneView::tr("Side grasp")
+                                                            : SceneView::tr("Top grasp");
   if (p.kind == session::RequestKind::kGrasp)
-    type += QString(", opening %1 mm").arg(static_cast<int>(std::lround(p.gripperWidth * 1000)));
+    type += SceneView::tr(", opening %1 mm")
+                .arg(static_cast<int>(std::lround(p.gripperWidth * 1000)));
   return type;
 }
 
@@ -141,10 +160,10 @@ struct SceneView::OverlayJobs {
 namespace {
 
 /// `source` drawn as the view draws it (transform `t`, smooth below 2× zoom, on the view's
-/// background colour), but only its visible part of a `target`-sized widget, into an image
-/// meant to be drawn untransformed at the returned offset.
+/// background colour; desaturated when `grey`), but only its visible part of a `target`-sized
+/// widget, into an image meant to be drawn untransformed at the returned offset.
 std::pair<QImage, QPoint> scaleForView(const QImage& source, const QTransform& t, QSize target,
-                                       qreal dpr, bool smooth, QColor background) {
+                                       qreal dpr, bool smooth, QColor background, bool grey) {
   const QRect visible =
       t.mapRect(QRectF(source.rect())).toAlignedRect().intersected(QRect(QPoint(0, 0), target));
   if (visible.isEmpty()) return {QImage(), QPoint()};
@@ -157,6 +176,10 @@ std::pair<QImage, QPoint> scaleForView(const QImage& source, const QTransform& t
   q.setTransform(t * QTransform::fromTranslate(-visible.x(), -visible.y()));
   q.drawImage(QPointF(0, 0), source);
   q.end();
+  if (grey) {
+    out = out.convertToFormat(QImage::Format_Grayscale8).convertToFormat(QImage::Format_RGB32);
+    out.setDevicePixelRatio(dpr);
+  }
   return {std::move(out), visible.topLeft()};
 }
 
@@ -174,6 +197,8 @@ struct SceneView::Preview {
 SceneView::SceneView(OperatorController& controller, QWidget* parent)
     : QWidget(parent), controller_(controller), jobs_(std::make_unique<OverlayJobs>()) {
   setObjectName("sceneView");
+  setFocusPolicy(Qt::TabFocus);
+  setAccessibleName(tr("Camera image"));
   setMouseTracking(true);
   setAttribute(Qt::WA_AcceptTouchEvents);
   setAttribute(Qt::WA_OpaquePaintEvent);
@@ -188,8 +213,11 @@ SceneView::SceneView(OperatorController& controller, QWidget* parent)
   });
   connect(&controller_, &OperatorController::changed, this, [this] {
     if (!controller_.showsSnapshot()) clearPreview();
+    const QString hintNow = hintText();
+    if (accessibleDescription() != hintNow) setAccessibleDescription(hintNow);
     update();
   });
+  connect(&controller_, &OperatorController::healthChanged, this, &SceneView::onHealthChanged);
   connect(&controller_, &OperatorController::liveFrameChanged, this, [this] {
     if (!controller_.showsSnapshot()) update();
   });
@@ -388,6 +416,15 @@ void SceneView::updatePreview(QPointF widgetPos) {
 
 bool SceneView::event(QEvent* e) {
   if (e->type() == QEvent::Gesture) return gestureEvent(static_cast<QGestureEvent*>(e));
+  if (e->type() == QEvent::ShortcutOverride) {
+    // The arrows move the cursor here (elsewhere Up / Down change the scale); Enter taps,
+    // unless a proposal waits for Confirm (its shortcut keeps Enter).
+    const auto* k = static_cast<QKeyEvent*>(e);
+    if (cursorKey(k) || (enterKey(k) && !controller_.stationStatus().confirmOffered)) {
+      e->accept();
+      return true;
+    }
+  }
   if (e->type() == QEvent::TouchBegin || e->type() == QEvent::TouchUpdate) {
     const auto* touch = static_cast<QTouchEvent*>(e);
     if (touch->points().size() > 1) {  // a second finger: a gesture, never a tap
@@ -414,6 +451,57 @@ bool SceneView::gestureEvent(QGestureEvent* e) {
   }
   e->accept(pinch);
   return true;
+}
+
+// --- keyboard ---
+
+cv::Point SceneView::cursorPixel() const {
+  if (cursor_) return *cursor_;
+  return shown_.isNull() ? cv::Point(0, 0) : cv::Point(shown_.width() / 2, shown_.height() / 2);
+}
+
+void SceneView::tapAtCursor() {
+  if (shown_.isNull()) return;
+  controller_.tap(cursorPixel());
+}
+
+void SceneView::moveCursor(int dx, int dy) {
+  if (shown_.isNull()) return;
+  const cv::Point c = cursorPixel();
+  cursor_ = cv::Point(std::clamp(c.x + dx, 0, shown_.width() - 1),
+                      std::clamp(c.y + dy, 0, shown_.height() - 1));
+  // Where the cursor is shown, the preview says what Enter would select (as a hover does).
+  updatePreview(widgetPointOf(*cursor_));
+  update();
+}
+
+void SceneView::keyPressEvent(QKeyEvent* e) {
+  if (cursorKey(e)) {
+    const int step = (e->modifiers() & Qt::ShiftModifier) ? kCursorBigStep : kCursorStep;
+    switch (e->key()) {
+      case Qt::Key_Left: moveCursor(-step, 0); break;
+      case Qt::Key_Right: moveCursor(step, 0); break;
+      case Qt::Key_Up: moveCursor(0, -step); break;
+      default: moveCursor(0, step); break;
+    }
+    return;
+  }
+  if (enterKey(e)) {
+    if (!e->isAutoRepeat()) tapAtCursor();
+    return;
+  }
+  QWidget::keyPressEvent(e);
+}
+
+void SceneView::focusInEvent(QFocusEvent* e) {
+  QWidget::focusInEvent(e);
+  update();
+}
+
+void SceneView::focusOutEvent(QFocusEvent* e) {
+  QWidget::focusOutEvent(e);
+  clearPreview();
+  update();
 }
 
 void SceneView::mousePressEvent(QMouseEvent* e) {
@@ -455,7 +543,10 @@ void SceneView::mouseReleaseEvent(QMouseEvent* e) {
   dragging_ = holding_ = false;
   if (wasHold && e->source() != Qt::MouseEventNotSynthesized) clearPreview();
   if (!wasTap) return;
-  if (const auto px = imagePixelAt(e->position())) controller_.tap(*px);
+  if (const auto px = imagePixelAt(e->position())) {
+    cursor_ = *px;  // the keyboard goes on from the last tap
+    controller_.tap(*px);
+  }
 }
 
 void SceneView::wheelEvent(QWheelEvent* e) {
@@ -497,6 +588,12 @@ void SceneView::paintEvent(QPaintEvent*) {
       paintStats_.imageDirectMaxMs =
           std::max(paintStats_.imageDirectMaxMs, static_cast<double>(direct.nsecsElapsed()) * 1e-6);
     }
+    if (imageGreyed()) {
+      p.save();
+      p.setTransform(t);
+      p.fillRect(QRectF(shown_.rect()), kStaleVeil);
+      p.restore();
+    }
     paintSelection(p, t);
     paintPreview(p, t);
     paintMarkers(p, t);
@@ -506,7 +603,7 @@ void SceneView::paintEvent(QPaintEvent*) {
     QFont f = font();
     f.setPixelSize(20);
     p.setFont(f);
-    p.drawText(rect(), Qt::AlignCenter, "Waiting for the robot camera…");
+    p.drawText(rect(), Qt::AlignCenter, tr("Waiting for the robot camera…"));
   }
   QFont chipFont = font();
   chipFont.setPixelSize(13);
@@ -514,6 +611,7 @@ void SceneView::paintEvent(QPaintEvent*) {
   p.setFont(chipFont);
   paintBadges(p);
   paintHint(p);
+  if (hasFocus()) paintCursor(p, imageToWidget());
   // A tap's result counts as painted once its selection is (not a stale overlay).
   if (selectionOverlayCurrent()) controller_.notePainted(revision);
   const double ms = static_cast<double>(timer.nsecsElapsed()) * 1e-6;
@@ -525,15 +623,16 @@ void SceneView::paintEvent(QPaintEvent*) {
 
 bool SceneView::drawScaledImage(QPainter& p, const QTransform& t) {
   const qreal dpr = devicePixelRatioF();
+  const bool grey = imageGreyed();
   const bool sameView = scaled_ && scaled_->transform == t && scaled_->size == size() && scaled_->dpr == dpr;
-  if (sameView && scaled_->source.constBits() == shown_.constBits()) {
+  if (sameView && scaled_->source.constBits() == shown_.constBits() && scaled_->grey == grey) {
     ++paintStats_.imageBlits;
     if (!scaled_->image.isNull()) p.drawImage(QPointF(scaled_->offset), scaled_->image);
     return true;
   }
-  requestScaledImage(t, dpr);
-  // A new frame of the same size in the same view: the previous frame's copy is drawn until
-  // the new one is scaled (a few ms later), rather than scaling it in this paint (≈ 10 per s).
+  requestScaledImage(t, dpr, grey);
+  // A new frame of the same size in the same view (or the same one greyed): the previous copy
+  // is drawn until the new one is made (a few ms later), rather than scaling it in this paint.
   if (!sameView || scaled_->source.size() != shown_.size() || scaled_->image.isNull()) return false;
   ++paintStats_.imageBlits;
   ++paintStats_.previousFrameBlits;
@@ -541,7 +640,7 @@ bool SceneView::drawScaledImage(QPainter& p, const QTransform& t) {
   return true;
 }
 
-void SceneView::requestScaledImage(const QTransform& t, qreal dpr) {
+void SceneView::requestScaledImage(const QTransform& t, qreal dpr, bool grey) {
   if (jobs_->frameRunning) {
     jobs_->frameAgain = true;  // asked again when the running one is done
     return;
@@ -552,13 +651,15 @@ void SceneView::requestScaledImage(const QTransform& t, qreal dpr) {
   const QSize target = size();
   const bool smooth = zoom_ < 2.0;
   const QColor background = kViewBackground;
-  jobs_->framePool.start([this, source, t, target, dpr, smooth, background, nice = jobs_->nice] {
+  jobs_->framePool.start([this, source, t, target, dpr, smooth, background, grey,
+                          nice = jobs_->nice] {
     common::lowerCurrentThreadTo(nice);
-    auto [image, offset] = scaleForView(source, t, target, dpr, smooth, background);
+    auto [image, offset] = scaleForView(source, t, target, dpr, smooth, background, grey);
     QMetaObject::invokeMethod(
         this,
-        [this, source, t, target, dpr, image = std::move(image), offset]() mutable {
-          scaled_ = std::make_unique<ScaledImage>(ScaledImage{source, t, target, dpr, std::move(image), offset});
+        [this, source, t, target, dpr, grey, image = std::move(image), offset]() mutable {
+          scaled_ = std::make_unique<ScaledImage>(
+              ScaledImage{source, t, target, dpr, grey, std::move(image), offset});
           jobs_->frameRunning = false;
           if (jobs_->frameAgain || scaled_->source.constBits() == shown_.constBits()) update();
           jobs_->frameAgain = false;
@@ -725,24 +826,55 @@ void SceneView::paintGhostGripper(QPainter& p, const QTransform& t) {
   p.drawPath(icon);
 }
 
-void SceneView::paintBadges(QPainter& p) {
-  const bool frozen = controller_.showsSnapshot();
-  drawChip(p, QPointF(12, 12), frozen ? "SNAPSHOT" : "LIVE",
-           frozen ? kColours.amber : kColours.green);
-  const auto age = controller_.shownImageAgeSeconds();
-  if (age) {
-    const QColor c = frozen       ? kColours.muted
-                     : *age < 0.3 ? kColours.green
-                     : *age < 1.0 ? kColours.amber
-                                  : kColours.red;
-    const QString text = frozen ? "frozen " + ageText(*age) : "frame " + ageText(*age);
-    drawChip(p, QPointF(width() - 12, 12), text, c, kColours.text, true);
-  } else {
-    drawChip(p, QPointF(width() - 12, 12), "no camera", kColours.red, kColours.text, true);
+bool SceneView::imageGreyed() const {
+  if (controller_.showsSnapshot()) return false;  // frozen on purpose, not stale
+  const LinkCondition link = controller_.stationStatus().link;
+  return link == LinkCondition::kLinkLost || link == LinkCondition::kCameraStale;
+}
+
+SceneView::Badge SceneView::badge() const {
+  if (controller_.showsSnapshot()) return {tr("SNAPSHOT"), kColours.amber};
+  switch (controller_.stationStatus().link) {
+    case LinkCondition::kLinkLost: return {tr("LINK LOST"), kColours.red};
+    case LinkCondition::kCameraStale: return {tr("STALE"), kColours.amber};
+    case LinkCondition::kConnecting:
+    case LinkCondition::kLive: break;
   }
+  return {tr("LIVE"), kColours.green};
+}
+
+QString SceneView::ageText() const {
+  const auto age = controller_.shownImageAgeSeconds();
+  if (!age) return tr("no camera");
+  if (controller_.showsSnapshot()) return tr("frozen %1").arg(durationText(*age));
+  if (imageGreyed()) return tr("camera %1 old").arg(durationText(*age));
+  return tr("frame %1").arg(durationText(*age));
+}
+
+void SceneView::onHealthChanged() {
+  // Only a change of the cues repaints (the strip's chips refresh four times a second).
+  const Badge b = badge();
+  const QString key = b.text + '|' + (imageGreyed() ? ageText() : QString()) + '|' + hintText();
+  if (key == cueKey_) return;
+  cueKey_ = key;
+  if (accessibleDescription() != hintText()) setAccessibleDescription(hintText());
+  update();
+}
+
+void SceneView::paintBadges(QPainter& p) {
+  const Badge b = badge();
+  drawChip(p, QPointF(12, 12), b.text, b.colour, imageGreyed() ? b.colour : kColours.text);
+  const auto age = controller_.shownImageAgeSeconds();
+  const QColor c = !age                           ? kColours.red
+                   : controller_.showsSnapshot()  ? kColours.muted
+                   : imageGreyed() || *age >= 1.0 ? kColours.red
+                   : *age < 0.3                   ? kColours.green
+                                                  : kColours.amber;
+  drawChip(p, QPointF(width() - 12, 12), ageText(), c, kColours.text, true);
   const LinkHealth& health = controller_.linkHealth();
   if (!health.executorAlive) {  // centred, unmissable: commands will not reach the robot
-    const QString text = health.everConnected ? "LINK LOST · reconnecting…" : "CONNECTING TO THE ROBOT…";
+    const QString text = health.everConnected ? tr("LINK LOST · reconnecting…")
+                                              : tr("CONNECTING TO THE ROBOT…");
     QFont f = p.font();
     f.setPixelSize(16);
     p.save();
@@ -757,74 +889,89 @@ void SceneView::paintBadges(QPainter& p) {
     p.restore();
   }
   if (zoom_ > 1.0 + 1e-3)
-    drawChip(p, QPointF(12, 12 + kBadgeHeight + 8), QString("zoom ×%1").arg(zoom_, 0, 'f', 1),
+    drawChip(p, QPointF(12, 12 + kBadgeHeight + 8), tr("zoom ×%1").arg(zoom_, 0, 'f', 1),
              QColor());
 }
 
-void SceneView::paintHint(QPainter& p) {
+std::pair<QString, QColor> SceneView::hint() const {
   const auto& wf = controller_.workflow();
   QString text;
   QColor accent = kColours.green;
   const QString reason = QString::fromStdString(wf.reason());
+  const StationStatus station = controller_.stationStatus();
+  if (station.link == LinkCondition::kLinkLost)
+    return {tr("Link to the robot lost — waiting for it; check the robot / network"), kColours.red};
+  const bool liveImage = !controller_.showsSnapshot() && station.activity != StationActivity::kMoving;
+  if (station.link == LinkCondition::kCameraStale && liveImage)
+    return {tr("The camera image is %1 old — waiting for new frames; check the camera")
+                .arg(durationText(controller_.shownImageAgeSeconds().value_or(0))),
+            kColours.amber};
   switch (wf.state()) {
     case WorkflowState::kLive:
-      text = controller_.segmenting() ? "Segmenting the snapshot…" : "Tap an object to select it";
+      text = controller_.segmenting() ? tr("Segmenting the snapshot…") : tr("Tap an object to select it");
       break;
     case WorkflowState::kSelecting:
       text = controller_.tool() == Tool::kGraspPoint
-                 ? "Tap the grasp point on the selection"
-                 : "Refine the selection, or choose Grasp and tap the object";
+                 ? tr("Tap the grasp point on the selection")
+                 : tr("Refine the selection, or choose Grasp and tap the object");
       break;
     case WorkflowState::kGraspPointChosen:
     case WorkflowState::kAwaitingGraspProposal:
-      text = "Waiting for the robot's grasp proposal…";
+      text = tr("Waiting for the robot's grasp proposal…");
       accent = kColours.amber;
       break;
     case WorkflowState::kGraspProposalShown:
-      text = graspSummary(*wf.proposal()) + " — Confirm, or tap another point";
+      text = tr("%1 — Confirm, or tap another point").arg(graspSummary(*wf.proposal()));
       accent = kColours.amber;
       break;
     case WorkflowState::kGraspRejected:
-      text = "Rejected: " + reason + ". Tap another grasp point, or refine.";
+      text = tr("Rejected: %1. Tap another grasp point, or refine.").arg(reason);
       accent = kColours.red;
       break;
     case WorkflowState::kExecuting:
-      text = "The robot is picking the object — STOP preempts";
+      text = tr("The robot is picking the object — STOP preempts");
       accent = kColours.amber;
       break;
     case WorkflowState::kHolding:
-      text = "Holding the object — tap where to place it";
+      text = tr("Holding the object — tap where to place it");
       accent = kColours.blue;
       break;
     case WorkflowState::kPlacePointChosen:
     case WorkflowState::kAwaitingPlaceProposal:
-      text = "Waiting for the robot's place proposal…";
+      text = tr("Waiting for the robot's place proposal…");
       accent = kColours.blue;
       break;
     case WorkflowState::kPlaceProposalShown:
-      text = "Place proposal — Confirm, or tap another target";
+      text = tr("Place proposal — Confirm, or tap another target");
       accent = kColours.blue;
       break;
     case WorkflowState::kPlaceRejected:
-      text = "Rejected: " + reason + ". Tap another target.";
+      text = tr("Rejected: %1. Tap another target.").arg(reason);
       accent = kColours.red;
       break;
     case WorkflowState::kPlacing:
-      text = "The robot is placing the object — STOP preempts";
+      text = tr("The robot is placing the object — STOP preempts");
       accent = kColours.blue;
       break;
     case WorkflowState::kDone:
-      text = "Done — tap an object to start the next pick";
+      text = tr("Done — tap an object to start the next pick");
       break;
     case WorkflowState::kFailed:
-      text = "Failed: " + reason + ". Tap to start over.";
+      text = tr("Failed: %1. Tap to start over.").arg(reason);
       accent = kColours.red;
       break;
     case WorkflowState::kStopped:
-      text = "Stopped — tap to continue";
+      text = tr("Stopped — tap to continue");
       accent = kColours.red;
       break;
   }
+  return {text, accent};
+}
+
+QString SceneView::hintText() const { return hint().first; }
+
+void SceneView::paintHint(QPainter& p) {
+  const auto [text, accent] = hint();
   QFont f = font();
   f.setPixelSize(16);
   f.setBold(true);
@@ -861,6 +1008,26 @@ void SceneView::paintHint(QPainter& p) {
   p.setPen(kColours.text);
   p.drawText(r.adjusted(18, 9, -8, -9), Qt::AlignVCenter | Qt::AlignLeft | Qt::TextWordWrap,
              shown);
+}
+
+void SceneView::paintCursor(QPainter& p, const QTransform& t) {
+  // The keyboard focus: the buttons' white ring around the view, and the pixel cursor.
+  p.setBrush(Qt::NoBrush);
+  p.setPen(QPen(Qt::white, 3));
+  p.drawRoundedRect(QRectF(rect()).adjusted(1.5, 1.5, -1.5, -1.5), 6, 6);
+  if (shown_.isNull()) return;
+  const cv::Point c = cursorPixel();
+  const QPointF w = t.map(QPointF(c.x + 0.5, c.y + 0.5));
+  const std::array<std::pair<QColor, double>, 2> strokes{
+      {{QColor(0, 0, 0, 190), 5.0}, {QColor(Qt::white), 2.0}}};  // a halo, then the line
+  for (const auto& [colour, width] : strokes) {
+    p.setPen(QPen(colour, width, Qt::SolidLine, Qt::RoundCap));
+    p.drawEllipse(w, 11, 11);
+    p.drawLine(w + QPointF(-20, 0), w + QPointF(-5, 0));
+    p.drawLine(w + QPointF(5, 0), w + QPointF(20, 0));
+    p.drawLine(w + QPointF(0, -20), w + QPointF(0, -5));
+    p.drawLine(w + QPointF(0, 5), w + QPointF(0, 20));
+  }
 }
 
 }  // namespace pats::ui

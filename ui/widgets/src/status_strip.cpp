@@ -2,9 +2,10 @@
 
 #include <QHBoxLayout>
 #include <QLabel>
-#include <QPainter>
 #include <QToolButton>
+#include <QVBoxLayout>
 
+#include "enter_activation.hpp"
 #include "pats/ui/operator_controller.hpp"
 #include "pats/ui/theme.hpp"
 
@@ -13,6 +14,10 @@ namespace pats::ui {
 namespace {
 
 constexpr int kProblemMaxWidth = 320;  ///< px, the crashed-child chip (its text elided)
+constexpr int kHealthRowHeight = 28;   ///< px, the chips and the Restart button
+constexpr int kMessageLines = 2;       ///< the executor's message wraps onto this many lines
+constexpr int kRowSpacing = 4;
+constexpr int kMarginX = 10, kMarginY = 6;
 
 QString chipStyle(const char* bg, const char* fg, const char* border) {
   return QString("QLabel { background: %1; color: %2; border: 1px solid %3; border-radius: 8px; "
@@ -24,10 +29,10 @@ QString chipStyle(const char* bg, const char* fg, const char* border) {
 QString normalChipStyle() { return chipStyle("#232F3E", "#C9D4E0", "#33414F"); }
 
 QString ageText(double s) {
-  if (s < 0) return "never";
-  if (s < 1) return QString("%1 ms").arg(static_cast<int>(s * 1000));
-  if (s < 120) return QString("%1 s").arg(s, 0, 'f', 1);
-  return QString("%1 min").arg(static_cast<int>(s / 60));
+  if (s < 0) return StatusStrip::tr("never");
+  if (s < 1) return StatusStrip::tr("%1 ms").arg(static_cast<int>(s * 1000));
+  if (s < 120) return StatusStrip::tr("%1 s").arg(s, 0, 'f', 1);
+  return StatusStrip::tr("%1 min").arg(static_cast<int>(s / 60));
 }
 
 /// Re-polishing a widget parses its style sheet: done only when the sheet really changes (the
@@ -57,93 +62,148 @@ QString typicalTopicText(const std::string& name) {
   return QString::fromStdString(name) + " 100 Hz · 999 ms";
 }
 
+QString phaseText(session::Phase phase) {
+  using session::Phase;
+  switch (phase) {
+    case Phase::kPlanning: return StatusStrip::tr("PLANNING");
+    case Phase::kApproaching: return StatusStrip::tr("APPROACHING");
+    case Phase::kGrasping: return StatusStrip::tr("GRASPING");
+    case Phase::kLifting: return StatusStrip::tr("LIFTING");
+    case Phase::kHolding: return StatusStrip::tr("HOLDING");
+    case Phase::kPlacing: return StatusStrip::tr("PLACING");
+    case Phase::kReleasing: return StatusStrip::tr("RELEASING");
+    case Phase::kRetreating: return StatusStrip::tr("RETREATING");
+    case Phase::kDone: return StatusStrip::tr("DONE");
+    case Phase::kStopped: return StatusStrip::tr("STOPPED");
+    case Phase::kFailed: return StatusStrip::tr("FAILED");
+    case Phase::kIdle: break;
+  }
+  return StatusStrip::tr("MOVING");
+}
+
+/// The state chip's colours: amber asks for the operator, red is an alarm, blue is the robot
+/// at work, green is ready or done.
+QString stateStyle(StationActivity a) {
+  switch (a) {
+    case StationActivity::kLinkLost:
+    case StationActivity::kRejected:
+    case StationActivity::kFailed:
+    case StationActivity::kStopped:
+      return chipStyle("#4A1C1C", "#FFB4B4", "#E5484D");
+    case StationActivity::kConnecting:
+    case StationActivity::kAwaitingConfirmation:
+      return chipStyle("#4A3A12", "#F5B83D", "#F5B83D");
+    case StationActivity::kPlanning:
+    case StationActivity::kMoving:
+    case StationActivity::kHolding:
+      return chipStyle("#16314D", "#8CC8FF", "#4EA8F7");
+    case StationActivity::kReady:
+    case StationActivity::kDone:
+      break;
+  }
+  return chipStyle("#1F3A2B", "#3FD07A", "#2E7D4F");
+}
+
 }  // namespace
 
-/// A one-line label that ends its text with "…" where it does not fit (a QLabel cuts it
-/// mid-word: "approachi").
-class ElidedLabel : public QLabel {
- public:
-  using QLabel::QLabel;
-  QString shown() const {
-    return fontMetrics().elidedText(text(), Qt::ElideRight, contentsRect().width());
+QString StatusStrip::stateText(const StationStatus& status) {
+  switch (status.activity) {
+    case StationActivity::kConnecting: return tr("CONNECTING…");
+    case StationActivity::kLinkLost: return tr("LINK LOST · reconnecting…");
+    case StationActivity::kReady: return tr("READY");
+    case StationActivity::kPlanning: return tr("PLANNING");
+    case StationActivity::kAwaitingConfirmation: return tr("AWAITING CONFIRMATION");
+    case StationActivity::kRejected: return tr("REJECTED");
+    case StationActivity::kMoving: return phaseText(status.phase);
+    case StationActivity::kHolding: return tr("HOLDING");
+    case StationActivity::kDone: return tr("DONE");
+    case StationActivity::kFailed: return tr("FAILED");
+    case StationActivity::kStopped: return tr("STOPPED");
   }
-
- protected:
-  void paintEvent(QPaintEvent*) override {
-    QPainter p(this);
-    p.setPen(palette().color(foregroundRole()));
-    p.drawText(contentsRect(), Qt::AlignLeft | Qt::AlignVCenter, shown());
-  }
-};
+  return {};
+}
 
 StatusStrip::StatusStrip(OperatorController& controller, QWidget* parent)
     : QFrame(parent), controller_(controller) {
   setObjectName("panel");
-  setFixedHeight(52);
-  // The strip never widens the window: when its chips do not fit, the message gives way first,
-  // then the strip is cut at its right end.
+  setAccessibleName(tr("Status"));
+  setAccessibleDescription(tr("Robot state, the executor's message and the link health"));
+  // The strip never widens the window: when its chips do not fit, the strip is cut at its
+  // right end; the message wraps instead.
   setSizePolicy(QSizePolicy::Ignored, QSizePolicy::Fixed);
-  auto* row = new QHBoxLayout(this);
-  row->setContentsMargins(10, 6, 10, 6);
-  row->setSpacing(6);
+  auto* rows = new QVBoxLayout(this);
+  rows->setContentsMargins(kMarginX, kMarginY, kMarginX, kMarginY);
+  rows->setSpacing(kRowSpacing);
+  auto* health = new QHBoxLayout;
+  health->setSpacing(6);
+  auto* task = new QHBoxLayout;
+  task->setSpacing(10);
+  rows->addLayout(health);
+  rows->addLayout(task);
+
   executor_ = new QLabel;
-  message_ = new ElidedLabel;
-  message_->setObjectName("hint");
-  message_->setMinimumWidth(40);
-  message_->setSizePolicy(QSizePolicy::Ignored, QSizePolicy::Preferred);
+  executor_->setAccessibleDescription(tr("Robot state"));
+  message_ = new QLabel;
+  message_->setObjectName("executorMessage");
+  message_->setAccessibleDescription(tr("Executor message"));
+  message_->setWordWrap(true);
+  message_->setAlignment(Qt::AlignLeft | Qt::AlignVCenter);
+  message_->setSizePolicy(QSizePolicy::Ignored, QSizePolicy::Fixed);
+  message_->ensurePolished();
+  message_->setFixedHeight(kMessageLines * message_->fontMetrics().lineSpacing() + 2);
   topics_ = new QHBoxLayout;
   topics_->setSpacing(6);
   roundTrip_ = new QLabel;
-  simBadge_ = new QLabel("SIMULATED ROBOT");
+  roundTrip_->setAccessibleDescription(tr("Command round trip"));
+  simBadge_ = new QLabel(tr("SIMULATED ROBOT"));
   simBadge_->setStyleSheet(chipStyle("#2A2147", "#C9B8FF", "#6B55C7"));
-  simBadge_->setToolTip("The embedded simulator (pats-sim), not a real robot");
+  simBadge_->setToolTip(tr("The embedded simulator (pats-sim), not a real robot"));
   problem_ = new QLabel;
   problem_->setStyleSheet(chipStyle("#4A1C1C", "#FFB4B4", "#E5484D"));
   problem_->setMaximumWidth(kProblemMaxWidth);
+  problem_->setAccessibleDescription(tr("Crashed process"));
   restart_ = new QToolButton;
   restart_->setObjectName("restartButton");
-  restart_->setText("Restart");
+  restart_->setText(tr("Restart"));
   restart_->setIcon(themeIcon("restart"));
   restart_->setToolButtonStyle(Qt::ToolButtonTextBesideIcon);
-  restart_->setFocusPolicy(Qt::NoFocus);
+  restart_->setFixedHeight(kHealthRowHeight);
+  restart_->setAccessibleName(tr("Restart"));
+  restart_->setToolTip(tr("Start the crashed process again"));
+  detail::EnterActivation::install(*restart_);
   connect(restart_, &QToolButton::clicked, this, [this] {
     if (!restartName_.isEmpty()) emit restartRequested(restartName_);
   });
-  row->addWidget(executor_);
-  row->addWidget(message_, 1);
-  row->addLayout(topics_);
-  row->addWidget(roundTrip_);
-  row->addWidget(problem_);
-  row->addWidget(restart_);
-  row->addWidget(simBadge_);
+  health->addWidget(problem_);
+  health->addWidget(restart_);
+  health->addWidget(simBadge_);
+  health->addLayout(topics_);
+  health->addWidget(roundTrip_);
+  health->addStretch(1);
+  task->addWidget(executor_, 0, Qt::AlignVCenter);
+  task->addWidget(message_, 1);
+  setFixedHeight(2 * kMarginY + kHealthRowHeight + kRowSpacing + message_->height());
   connect(&controller_, &OperatorController::healthChanged, this, &StatusStrip::refresh);
   connect(&controller_, &OperatorController::changed, this, &StatusStrip::refresh);
   refresh();
 }
 
 QString StatusStrip::executorText() const { return executor_->text(); }
-QString StatusStrip::messageShown() const { return message_->shown(); }
-QString StatusStrip::messageToolTip() const { return message_->toolTip(); }
 
 void StatusStrip::refresh() {
   const LinkHealth& h = controller_.linkHealth();
-  const auto& status = controller_.workflow().robotStatus();
-  if (!h.executorAlive) {
-    applyText(executor_, h.everConnected ? "EXECUTOR · reconnecting…" : "EXECUTOR · connecting…");
-    applySheet(executor_, chipStyle("#4A3A12", "#F5B83D", "#F5B83D"));
-    applyText(message_, h.everConnected ? "robot silent" : "waiting for the executor");
-    message_->setToolTip(h.everConnected
-                             ? "No status from the robot: commands wait until it is back"
-                             : "Waiting for the robot's executor to answer");
-  } else {
-    const QString phase = status ? QString::fromLatin1(session::toString(status->phase)) : "idle";
-    QString text = "EXECUTOR · " + phase.toUpper();
-    if (status && status->holding) text += " · HOLDING";
-    applyText(executor_, text);
-    applySheet(executor_, chipStyle("#1F3A2B", "#3FD07A", "#2E7D4F"));
-    applyText(message_, status ? QString::fromStdString(status->message) : QString());
-    if (message_->toolTip() != message_->text()) message_->setToolTip(message_->text());
+  const StationStatus station = controller_.stationStatus();
+  applyText(executor_, stateText(station));
+  applySheet(executor_, stateStyle(station.activity));
+  QString message;
+  if (station.activity == StationActivity::kConnecting) {
+    message = tr("Waiting for the robot's executor to answer");
+  } else if (station.activity == StationActivity::kLinkLost) {
+    message = tr("No status from the robot: commands wait until it is back");
+  } else if (const auto& status = controller_.workflow().robotStatus()) {
+    message = QString::fromStdString(status->message);
   }
+  applyText(message_, message);
   // Topic chips: one per topic, kept; text and style change in place.
   while (chips_.size() > h.topics.size()) {
     delete chips_.back();
@@ -163,27 +223,29 @@ void StatusStrip::refresh() {
       reserveWidthFor(chip, typicalTopicText(t.name));
       chip->setProperty("widthFor", QString::fromStdString(t.name));
     }
-    applyText(chip, QString("%1 %2 Hz · %3")
-                      .arg(QString::fromStdString(t.name))
-                      .arg(t.rateHz, 0, 'f', t.rateHz < 10 ? 1 : 0)
-                      .arg(ageText(t.ageSeconds)));
-    applySheet(chip, t.stale ? chipStyle("#161C24", "#4E5A68", "#232C37")
-                           : normalChipStyle());
-    chip->setToolTip(t.stale ? "stale: no recent data on this topic" : "receiving");
+    applyText(chip, tr("%1 %2 Hz · %3")
+                        .arg(QString::fromStdString(t.name))
+                        .arg(t.rateHz, 0, 'f', t.rateHz < 10 ? 1 : 0)
+                        .arg(ageText(t.ageSeconds)));
+    applySheet(chip, t.stale ? chipStyle("#161C24", "#4E5A68", "#232C37") : normalChipStyle());
+    const QString state = t.stale ? tr("stale: no recent data on this topic") : tr("receiving");
+    if (chip->toolTip() != state) chip->setToolTip(state);
   }
-  applyText(roundTrip_, h.roundTripMs ? QString("request→plan %1 ms").arg(*h.roundTripMs, 0, 'f', 0)
-                                    : QString("request→plan –"));
-  roundTrip_->setToolTip("Time from sending the last request to the robot's answer (includes planning)");
+  applyText(roundTrip_, h.roundTripMs ? tr("request→plan %1 ms").arg(*h.roundTripMs, 0, 'f', 0)
+                                      : tr("request→plan –"));
+  if (roundTrip_->toolTip().isEmpty())
+    roundTrip_->setToolTip(
+        tr("Time from sending the last request to the robot's answer (includes planning)"));
   applySheet(roundTrip_, normalChipStyle());
-  if (roundTrip_->minimumWidth() == 0) reserveWidthFor(roundTrip_, "request→plan 9999 ms");
+  if (roundTrip_->minimumWidth() == 0) reserveWidthFor(roundTrip_, tr("request→plan 9999 ms"));
   simBadge_->setVisible(h.simulatedRobot);
   if (!h.children.empty()) {
     const auto& c = h.children.front();
     const QString full = QString::fromStdString(c.name + " " + c.message);
-    // At most kProblemMaxWidth wide (elided; the whole text in the tooltip).
+    // At most kProblemMaxWidth wide (elided; the whole report in its tooltip).
     const int room = kProblemMaxWidth - 16;
     applyText(problem_, problem_->fontMetrics().elidedText(full, Qt::ElideRight, room));
-    problem_->setToolTip(full);
+    if (problem_->toolTip() != full) problem_->setToolTip(full);
     restartName_ = QString::fromStdString(c.name);
     problem_->show();
     restart_->show();

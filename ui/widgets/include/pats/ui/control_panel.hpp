@@ -6,6 +6,7 @@
 /// Confirm. Large touch targets; every button is an OperatorActions action. GUI thread only.
 
 #include <QFrame>
+#include <vector>
 
 class QLabel;
 class QToolButton;
@@ -25,6 +26,8 @@ class ControlPanel : public QFrame {
 
   /// The button of an action (for tests and the scripted demo); nullptr if it has none here.
   QToolButton* buttonFor(const QAction* action) const;
+  /// Every button, from STOP down (the tab order).
+  const std::vector<QToolButton*>& buttons() const { return buttons_; }
   /// Text under Confirm: planning time, or what is awaited.
   QString planText() const;
   /// The rejection / failure reason under Confirm (empty when none).

@@ -40,6 +40,8 @@ class OperatorActions : public QObject {
   QAction* zoomIn = nullptr;
   QAction* zoomOut = nullptr;
   QAction* resetCloudView = nullptr;
+  /// Taps the scene view at its keyboard cursor (MainWindow connects it).
+  QAction* tapCursor = nullptr;
 
   /// All of them, in the order the help overlay lists them.
   std::vector<QAction*> all() const;

@@ -40,6 +40,7 @@
 #include "pats/session/robot_link.hpp"
 #include "pats/session/workflow.hpp"
 #include "pats/ui/queued_wakeup.hpp"
+#include "pats/ui/station_status.hpp"
 #include "pats/ui/view_model.hpp"
 #include "pats/vision/segmenter.hpp"
 
@@ -171,6 +172,10 @@ class OperatorController : public QObject {
   cv::Mat shownImage() const;
   const std::shared_ptr<const session::PreviewCloud>& previewCloud() const { return cloud_; }
   const LinkHealth& linkHealth() const { return health_; }
+  /// What the station is doing and how far its view can be trusted, from the workflow, the
+  /// link health and the live frame's age: the one source of the state chip, the stale / lost
+  /// cues and whether Confirm is offered.
+  StationStatus stationStatus() const;
   /// Elapsed times below are measured on the session clock given to the constructor.
   /// Seconds since the current execution (grasp or place) was confirmed; nullopt when idle.
   std::optional<double> executionElapsed() const;

@@ -4,14 +4,19 @@
 /// the selection (green border around the active segment, translucent fill, subtracted parts in
 /// red), the tap preview, grasp / place markers, the ghost gripper of the proposal, a frame-age
 /// badge and a hint line. Tap to act; hover (mouse) or press-and-hold (touch) previews a tap;
-/// pinch or wheel zooms, drag pans when zoomed. GUI thread only (the selection's overlay is
-/// built and rasterised on a private background thread, see selectionOverlayCurrent).
+/// pinch or wheel zooms, drag pans when zoomed. With the keyboard focus (Tab) a pixel cursor
+/// shows: arrows move it (Shift: big steps), Enter taps there (Confirm keeps Enter while a
+/// proposal is offered; tapAtCursor() taps in every state). A stale camera or a lost link greys
+/// the live image and says so in the badge and the hint (StationStatus). GUI thread only (the
+/// selection's overlay and the scaled camera image are made on private background threads, see
+/// selectionOverlayCurrent).
 
 #include <QElapsedTimer>
 #include <QImage>
 #include <QPainterPath>
 #include <QTimer>
 #include <QWidget>
+#include <utility>
 #include <cstdint>
 #include <memory>
 #include <optional>
@@ -72,12 +77,33 @@ class SceneView : public QWidget {
   const PaintStats& paintStats() const { return paintStats_; }
   void resetPaintStats() { paintStats_ = {}; }
 
+  /// The keyboard's pixel cursor (image pixel; the image centre until moved or tapped).
+  cv::Point cursorPixel() const;
+  /// Taps at the keyboard cursor, as a tap of the pointer there would.
+  void tapAtCursor();
+
+  /// The badge at the top left: what the image is (LIVE, SNAPSHOT, STALE, LINK LOST).
+  struct Badge {
+    QString text;
+    QColor colour;
+  };
+  Badge badge() const;
+  /// The image age chip at the top right ("frame 40 ms", "camera 6.5 s old").
+  QString ageText() const;
+  /// The hint line at the bottom: what to do now.
+  QString hintText() const;
+  /// True while the live image is greyed out (stale camera or lost link).
+  bool imageGreyed() const;
+
   QSize sizeHint() const override { return {720, 540}; }
   QSize minimumSizeHint() const override { return {320, 240}; }
 
  protected:
   bool event(QEvent* e) override;
   void paintEvent(QPaintEvent* e) override;
+  void keyPressEvent(QKeyEvent* e) override;
+  void focusInEvent(QFocusEvent* e) override;
+  void focusOutEvent(QFocusEvent* e) override;
   void mousePressEvent(QMouseEvent* e) override;
   void mouseMoveEvent(QMouseEvent* e) override;
   void mouseReleaseEvent(QMouseEvent* e) override;
@@ -94,7 +120,7 @@ class SceneView : public QWidget {
   bool drawScaledImage(QPainter& p, const QTransform& t);
   /// Starts scaling shown_ for this view on the frame thread (once the running job is done,
   /// if one is); the result replaces scaled_ and repaints.
-  void requestScaledImage(const QTransform& t, qreal dpr);
+  void requestScaledImage(const QTransform& t, qreal dpr, bool grey);
   void refreshProjection();
   void updatePreview(QPointF widgetPos);
   void clearPreview();
@@ -108,6 +134,12 @@ class SceneView : public QWidget {
   void paintGhostGripper(QPainter& p, const QTransform& t);
   void paintBadges(QPainter& p);
   void paintHint(QPainter& p);
+  void paintCursor(QPainter& p, const QTransform& t);
+  /// The hint's text and accent colour.
+  std::pair<QString, QColor> hint() const;
+  void moveCursor(int dx, int dy);
+  /// Repaints when the stale / lost cues change (and, while greyed, as the age grows).
+  void onHealthChanged();
 
   OperatorController& controller_;
   // What is shown, and the caches built from it.
@@ -125,6 +157,7 @@ class SceneView : public QWidget {
     QTransform transform;
     QSize size;
     qreal dpr = 1;
+    bool grey = false;  ///< desaturated (stale camera, lost link)
     QImage image;   ///< the visible part of the image in widget pixels
     QPoint offset;  ///< its top left, widget coordinates
   };
@@ -143,6 +176,8 @@ class SceneView : public QWidget {
   QPointF pressPos_, lastPos_;
   QTimer holdTimer_;
   PaintStats paintStats_;
+  std::optional<cv::Point> cursor_;  ///< keyboard cursor, image pixel
+  QString cueKey_;                   ///< badge + age + hint last painted by onHealthChanged
 };
 
 }  // namespace pats::ui

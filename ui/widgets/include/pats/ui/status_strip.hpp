@@ -1,13 +1,16 @@
 #pragma once
 /// \file
-/// \brief The status strip: executor state and message, link health per topic (rate and
-/// last-seen age; stale topics greyed out; "reconnecting" while the executor is silent), the
-/// command round trip, a simulated-robot badge, and any crashed child process with a Restart
-/// button. GUI thread only.
+/// \brief The status strip, two rows of a fixed height: link health (a crashed child process
+/// with a Restart button, the simulated-robot badge, rate and last-seen age per topic with stale
+/// topics greyed out, the command round trip) above the task row (the state chip, one word or
+/// phrase from StationStatus, and the executor's message word-wrapped over two lines, shown
+/// whole, never elided). The strip never resizes the window. GUI thread only.
 
 #include <QFrame>
-#include <vector>
 #include <QString>
+#include <vector>
+
+#include "pats/ui/station_status.hpp"
 
 class QHBoxLayout;
 class QLabel;
@@ -16,7 +19,6 @@ class QToolButton;
 namespace pats::ui {
 
 class OperatorController;
-class ElidedLabel;
 
 class StatusStrip : public QFrame {
   Q_OBJECT
@@ -24,12 +26,14 @@ class StatusStrip : public QFrame {
  public:
   explicit StatusStrip(OperatorController& controller, QWidget* parent = nullptr);
 
-  /// The executor's part of the strip as shown (for tests).
+  /// The state chip's text for `status` ("AWAITING CONFIRMATION", "APPROACHING", "LINK LOST ·
+  /// reconnecting…"): one thing, no word twice.
+  static QString stateText(const StationStatus& status);
+
+  /// The state chip as shown (for tests).
   QString executorText() const;
-  /// The executor's message as drawn: ending in "…" where the strip has no room for all of it
-  /// (the whole message is then its tooltip).
-  QString messageShown() const;
-  QString messageToolTip() const;
+  /// The label with the executor's message (for tests: its text is the whole message).
+  const QLabel& messageLabel() const { return *message_; }
 
  signals:
   /// The operator asked to restart the child process `name`.
@@ -40,7 +44,7 @@ class StatusStrip : public QFrame {
 
   OperatorController& controller_;
   QLabel* executor_ = nullptr;
-  ElidedLabel* message_ = nullptr;
+  QLabel* message_ = nullptr;
   QHBoxLayout* topics_ = nullptr;
   std::vector<QLabel*> chips_;
   QLabel* roundTrip_ = nullptr;

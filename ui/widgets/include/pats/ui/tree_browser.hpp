@@ -2,7 +2,8 @@
 /// \file
 /// \brief The tree browser: the ladder of scales of the active segment, from the finest segment
 /// under its tap up to the whole image, each row with a thumbnail, its area and its PaTS
-/// saliency; tapping a row jumps the active segment to that scale.
+/// saliency; tapping a row (or Enter on the keyboard's row, Up / Down moving it) jumps the
+/// active segment to that scale. The rows are one accessible list with an item per row.
 ///
 /// The rows are painted by one widget (no widget or layout per row): a new selection costs a
 /// copy of the ladder and a resize, and a paint draws only the rows in view, each thumbnail made
@@ -55,6 +56,8 @@ class TreeBrowser : public QScrollArea {
   void rebuild();
   /// The thumbnail of ladder row `i` (made on first use for this snapshot).
   const QImage& thumbnail(std::size_t i);
+  /// Scrolls so that `inList` (a rectangle of the rows' widget) is in view.
+  void ensureWidgetRowVisible(const QRect& inList);
 
   OperatorController& controller_;
   LadderList* list_ = nullptr;
