@@ -5,7 +5,12 @@
 /// manual clock (so ages and elapsed times in screenshots are fixed), the theme of the app, the
 /// pinned window size, and taps delivered as mouse events on the scene view. Test code only.
 
+#include <gtest/gtest.h>
+
+#include <QApplication>
 #include <QTest>
+#include <QWindow>
+#include <functional>
 #include <memory>
 
 #include "pats/session/testing/fake_robot_link.hpp"
@@ -78,6 +83,44 @@ struct Harness {
   session::testing::ManualClock clock;
   OperatorController controller;
   MainWindow window;
+};
+
+/// Processes events until `done()` holds or `timeoutMs` passed; returns done().
+inline bool settleUntil(const std::function<bool()>& done, int timeoutMs = 5000) {
+  for (int waited = 0; waited < timeoutMs && !done(); waited += 5) test::settle(5);
+  return done();
+}
+
+/// A test over the operator window on the real scene, shown at the pinned size and fed live;
+/// skipped when the shared data is absent.
+class OperatorWindowTest : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    scene_ = realScene();
+    if (scene_ == nullptr) GTEST_SKIP() << "shared data absent: " PATS_SHARED_DATA_DIR;
+    ASSERT_GE(scene_->labelled.objects.size(), 2u);
+    static const bool themed = applyTheme(*qApp);
+    ASSERT_TRUE(themed);
+    h_ = std::make_unique<Harness>(*scene_);
+    h_->feedLive();
+    ASSERT_TRUE(h_->show());
+  }
+  int objectA() const { return scene_->labelled.objects[0]; }
+  /// Makes the window the active one: keys reach its focus widget and window shortcuts only
+  /// then (there is no window manager under Xvfb).
+  void activate() {
+    h_->window.windowHandle()->requestActivate();
+    ASSERT_TRUE(QTest::qWaitForWindowActive(&h_->window));
+  }
+  /// A key press and release on the application's focus widget, as the keyboard would send it.
+  static void press(int key, Qt::KeyboardModifiers mods = Qt::NoModifier) {
+    QWidget* focus = QApplication::focusWidget();
+    ASSERT_NE(focus, nullptr);
+    QTest::keyClick(focus, static_cast<Qt::Key>(key), mods);
+  }
+
+  const RealScene* scene_ = nullptr;
+  std::unique_ptr<Harness> h_;
 };
 
 }  // namespace pats::ui::testing
