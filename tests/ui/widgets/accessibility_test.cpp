@@ -71,7 +71,7 @@ void walk(QAccessibleInterface* iface, Walk& w, int depth = 0) {
 class Accessibility : public OperatorWindowTest {};
 
 TEST_F(Accessibility, EveryControlHasANameAndTheLadderRowsAreAList) {
-  ASSERT_TRUE(h_->controller.selectOn(scene_->snapshot, scene_->objectCentre(objectA())));
+  selectA();
   test::settle(50);
   activate();
   TreeBrowser& tree = h_->window.treeBrowser();

@@ -50,6 +50,21 @@ struct Harness {
                 {"status", 10, 0.05, false}};
     return h;
   }
+  /// The executor silent after it had answered, every topic `seconds` old and the last frame
+  /// as old as they say.
+  void loseLink(double seconds) {
+    LinkHealth lost = healthy();
+    lost.executorAlive = false;
+    lost.roundTripMs.reset();
+    for (auto& t : lost.topics) {
+      t.rateHz = 0;
+      t.ageSeconds = seconds;
+      t.stale = true;
+    }
+    controller.setLinkHealth(lost);
+    clock.advance(static_cast<session::TimeNs>(seconds * 1000) * kMs);
+    window.update();
+  }
   bool show() {
     return test::showExposed(window, {MainWindow::kDefaultWidth, MainWindow::kDefaultHeight});
   }
@@ -106,6 +121,12 @@ class OperatorWindowTest : public ::testing::Test {
     ASSERT_TRUE(h_->show());
   }
   int objectA() const { return scene_->labelled.objects[0]; }
+  int objectB() const { return scene_->labelled.objects[1]; }
+  /// Selects object A with a tap on the (already segmented) snapshot.
+  void selectA() {
+    ASSERT_TRUE(h_->controller.selectOn(scene_->snapshot, scene_->objectCentre(objectA())));
+    ASSERT_EQ(h_->controller.state(), session::WorkflowState::kSelecting);
+  }
   /// Makes the window the active one: keys reach its focus widget and window shortcuts only
   /// then (there is no window manager under Xvfb).
   void activate() {

@@ -82,7 +82,7 @@ TEST_F(Keyboard, SelectsGraspsAndConfirmsWithArrowsAndEnter) {
 }
 
 TEST_F(Keyboard, TabReachesEveryEnabledButtonAndEnterClicksTheFocusedOne) {
-  ASSERT_TRUE(h_->controller.selectOn(scene_->snapshot, scene_->objectCentre(objectA())));
+  selectA();
   test::settle(30);
   activate();
   std::set<QWidget*> reached;
@@ -128,7 +128,7 @@ TEST_F(Keyboard, TabReachesEveryEnabledButtonAndEnterClicksTheFocusedOne) {
 }
 
 TEST_F(Keyboard, TreeRowsTakeUpDownAndEnter) {
-  ASSERT_TRUE(h_->controller.selectOn(scene_->snapshot, scene_->objectCentre(objectA())));
+  selectA();
   test::settle(30);
   activate();
   TreeBrowser& tree = h_->window.treeBrowser();

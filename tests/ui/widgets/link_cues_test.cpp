@@ -47,17 +47,7 @@ TEST_F(LinkCues, LinkLostGreysTheImageAndSaysWhatToDo) {
   EXPECT_EQ(view.badge().text, "LIVE");
   EXPECT_FALSE(view.imageGreyed());
 
-  LinkHealth lost = Harness::healthy();
-  lost.executorAlive = false;
-  lost.roundTripMs.reset();
-  for (auto& t : lost.topics) {
-    t.rateHz = 0;
-    t.ageSeconds = 6.5;
-    t.stale = true;
-  }
-  h_->controller.setLinkHealth(lost);
-  h_->clock.advance(6500 * kMs);
-  h_->window.update();
+  h_->loseLink(6.5);
   EXPECT_TRUE(view.imageGreyed());
   EXPECT_EQ(view.badge().text, "LINK LOST");
   EXPECT_NE(view.badge().colour.rgb() & 0xFFFFFF, kLiveGreen);

@@ -122,7 +122,7 @@ TEST_F(StatusStripWindow, ShowsALongExecutorMessageWholeAt1280x800And1024x600) {
 // The executor still reports "planning" while its proposal is shown: the chip follows the
 // workflow (Confirm is offered), not the executor's phase.
 TEST_F(StatusStripWindow, SaysAwaitingConfirmationWhileConfirmIsOffered) {
-  ASSERT_TRUE(h_->controller.selectOn(scene_->snapshot, scene_->objectCentre(objectA())));
+  selectA();
   h_->window.actions().graspPoint->trigger();
   h_->tapPixel(scene_->objectCentre(objectA()));
   ASSERT_EQ(h_->link.grasps.size(), 1u);

@@ -35,26 +35,8 @@ namespace {
 using session::WorkflowState;
 using test::matchesGolden;
 
-class WidgetsGolden : public ::testing::Test {
+class WidgetsGolden : public OperatorWindowTest {
  protected:
-  void SetUp() override {
-    scene_ = realScene();
-    if (scene_ == nullptr) GTEST_SKIP() << "shared data absent: " PATS_SHARED_DATA_DIR;
-    ASSERT_GE(scene_->labelled.objects.size(), 2u);
-    static const bool themed = applyTheme(*qApp);
-    ASSERT_TRUE(themed);
-    h_ = std::make_unique<Harness>(*scene_);
-    h_->feedLive();
-    ASSERT_TRUE(h_->show());
-  }
-  int objectA() const { return scene_->labelled.objects[0]; }
-  int objectB() const { return scene_->labelled.objects[1]; }
-
-  /// Selects object A with a tap on the (already segmented) snapshot.
-  void selectA() {
-    ASSERT_TRUE(h_->controller.selectOn(scene_->snapshot, scene_->objectCentre(objectA())));
-    ASSERT_EQ(h_->controller.state(), WorkflowState::kSelecting);
-  }
   /// Grasp point tool, tap on A: a request goes out; answers nothing yet.
   void requestGraspOnA() {
     selectA();
@@ -69,9 +51,6 @@ class WidgetsGolden : public ::testing::Test {
     h_->deliver();
     ASSERT_EQ(h_->controller.state(), WorkflowState::kGraspProposalShown);
   }
-
-  const RealScene* scene_ = nullptr;
-  std::unique_ptr<Harness> h_;
 };
 
 TEST_F(WidgetsGolden, LiveView) {
@@ -252,17 +231,7 @@ TEST_F(WidgetsGolden, GraspRejected) {
 }
 
 TEST_F(WidgetsGolden, LinkLost) {
-  LinkHealth lost = Harness::healthy();
-  lost.executorAlive = false;
-  lost.roundTripMs.reset();
-  for (auto& t : lost.topics) {
-    t.rateHz = 0;
-    t.ageSeconds = 6.5;
-    t.stale = true;
-  }
-  h_->controller.setLinkHealth(lost);
-  h_->clock.advance(6500 * kMs);  // the last frame is as old as the topics say
-  h_->window.update();
+  h_->loseLink(6.5);
   EXPECT_TRUE(h_->window.statusStrip().executorText().contains("reconnecting"));
   EXPECT_TRUE(matchesGolden(h_->grab(), "operator_link_lost"));
 }
