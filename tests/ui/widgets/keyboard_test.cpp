@@ -1,6 +1,6 @@
 // Keyboard-only operation of the operator window: the image's pixel cursor (arrows, Shift for
 // big steps, Enter taps in the current mode: select, grasp point; Enter confirms while a
-// proposal is offered), Tab through every control with a visible focus ring and Enter clicking
+// proposal is offered; + zooms about it and the view follows it), Tab through every control with a visible focus ring and Enter clicking
 // the focused button, Space STOP whatever has the focus, the tree browser's rows by Up / Down /
 // Enter without the scale shortcuts firing.
 #include <gtest/gtest.h>
@@ -147,6 +147,25 @@ TEST_F(Keyboard, TreeRowsTakeUpDownAndEnter) {
   press(Qt::Key_Return);
   EXPECT_EQ(sel->activeNode(), ladder[down ? activeRow + 1 : activeRow - 1]);
   EXPECT_EQ(h_->controller.state(), WorkflowState::kSelecting);
+}
+
+// With the image focused, + zooms about the cursor and the view follows the cursor (the
+// keyboard's pan).
+TEST_F(Keyboard, ZoomsAboutTheCursorAndFollowsIt) {
+  activate();
+  SceneView& view = h_->window.sceneView();
+  ASSERT_EQ(QApplication::focusWidget(), &view);
+  moveCursorTo(scene_->objectCentre(objectA()));
+  const QPointF before = view.widgetPointOf(view.cursorPixel());
+  for (int i = 0; i < 3; ++i) press(Qt::Key_Plus);
+  EXPECT_GT(view.zoom(), 1.5);
+  // Horizontally the anchor holds; vertically the letterboxed image cannot pan yet.
+  EXPECT_NEAR(view.widgetPointOf(view.cursorPixel()).x(), before.x(), 1.5);
+  EXPECT_TRUE(QRectF(view.rect()).contains(view.widgetPointOf(view.cursorPixel())));
+  for (int i = 0; i < 25; ++i) press(Qt::Key_Right, Qt::ShiftModifier);
+  const QPointF after = view.widgetPointOf(view.cursorPixel());
+  EXPECT_TRUE(QRectF(view.rect()).contains(after)) << after.x() << ", " << after.y();
+  EXPECT_EQ(h_->controller.state(), WorkflowState::kLive);
 }
 
 }  // namespace

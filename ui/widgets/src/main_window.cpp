@@ -98,10 +98,15 @@ MainWindow::MainWindow(OperatorController& controller, QWidget* parent, bool wit
   help_ = new HelpOverlay(*actions_, *this);
   connect(actions_->help, &QAction::triggered, help_, &HelpOverlay::toggle);
   connect(actions_->fitView, &QAction::triggered, scene_, &SceneView::fitToView);
+  // With the image focused, zoom about the keyboard cursor (the keyboard's way to pan).
+  const auto zoomAnchor = [this] {
+    return scene_->hasFocus() ? scene_->widgetPointOf(scene_->cursorPixel())
+                              : QPointF(scene_->rect().center());
+  };
   connect(actions_->zoomIn, &QAction::triggered, this,
-          [this] { scene_->zoomBy(kZoomStep, QPointF(scene_->rect().center())); });
+          [this, zoomAnchor] { scene_->zoomBy(kZoomStep, zoomAnchor()); });
   connect(actions_->zoomOut, &QAction::triggered, this,
-          [this] { scene_->zoomBy(1.0 / kZoomStep, QPointF(scene_->rect().center())); });
+          [this, zoomAnchor] { scene_->zoomBy(1.0 / kZoomStep, zoomAnchor()); });
   connect(actions_->tapCursor, &QAction::triggered, scene_, &SceneView::tapAtCursor);
 
   // Tab goes through the window as it reads: the image, the scales, the 3D view, then the

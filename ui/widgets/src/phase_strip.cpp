@@ -22,15 +22,15 @@ constexpr std::array<Phase, 5> kPlace = {Phase::kPlanning, Phase::kPlacing, Phas
 
 QString label(Phase p) {
   switch (p) {
-    case Phase::kPlanning: return "Planning";
-    case Phase::kApproaching: return "Approaching";
-    case Phase::kGrasping: return "Grasping";
-    case Phase::kLifting: return "Lifting";
-    case Phase::kHolding: return "Holding";
-    case Phase::kPlacing: return "Placing";
-    case Phase::kReleasing: return "Releasing";
-    case Phase::kRetreating: return "Retreating";
-    case Phase::kDone: return "Done";
+    case Phase::kPlanning: return PhaseStrip::tr("Planning");
+    case Phase::kApproaching: return PhaseStrip::tr("Approaching");
+    case Phase::kGrasping: return PhaseStrip::tr("Grasping");
+    case Phase::kLifting: return PhaseStrip::tr("Lifting");
+    case Phase::kHolding: return PhaseStrip::tr("Holding");
+    case Phase::kPlacing: return PhaseStrip::tr("Placing");
+    case Phase::kReleasing: return PhaseStrip::tr("Releasing");
+    case Phase::kRetreating: return PhaseStrip::tr("Retreating");
+    case Phase::kDone: return PhaseStrip::tr("Done");
     default: return QString::fromLatin1(session::toString(p));
   }
 }
@@ -105,18 +105,18 @@ void PhaseStrip::paintEvent(QPaintEvent*) {
   // The right side: title and elapsed times.
   const double infoWidth = 230;
   const QRectF info(all.right() - infoWidth, all.top(), infoWidth - 14, all.height());
-  QString title = place ? "PLACE" : "PICK";
+  QString title = place ? tr("PLACE") : tr("PICK");
   QString times;
   if (const auto e = controller_.executionElapsed()) {
-    times = QString("elapsed %1 s").arg(*e, 0, 'f', 1);
+    times = tr("elapsed %1 s").arg(*e, 0, 'f', 1);
     if (const auto ph = controller_.phaseElapsed())
-      times += QString(" · phase %1 s").arg(*ph, 0, 'f', 1);
+      times += tr(" · phase %1 s").arg(*ph, 0, 'f', 1);
   } else if (s == WorkflowState::kDone) {
-    times = "placed";
+    times = tr("placed");
   } else if (failed) {
-    times = s == WorkflowState::kStopped ? "stopped" : "failed";
+    times = s == WorkflowState::kStopped ? tr("stopped") : tr("failed");
   } else {
-    times = "starts on Confirm";
+    times = tr("starts on Confirm");
   }
   p.setPen(QColor(0x8B98A9));
   p.drawText(info.adjusted(0, 8, 0, -info.height() / 2), Qt::AlignRight | Qt::AlignVCenter, title);
@@ -159,7 +159,7 @@ void PhaseStrip::paintEvent(QPaintEvent*) {
     p.setPen(text);
     QString t = label(chain[static_cast<std::size_t>(i)]);
     if (done) t = "✓ " + t;
-    if (active && !failed) t += QString("  %1%").arg(static_cast<int>(progress * 100));
+    if (active && !failed) t += tr("  %1%").arg(static_cast<int>(progress * 100));
     p.drawText(chip, Qt::AlignCenter, t);
     if (i + 1 < n) {  // arrow to the next chip
       const double ax = chip.right() + gap / 2;

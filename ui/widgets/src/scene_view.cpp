@@ -31,6 +31,7 @@ constexpr double kWheelStep = 1.0015;      ///< zoom per wheel unit (120 units p
 constexpr int kBadgeHeight = 30;
 constexpr int kCursorStep = 4;      ///< image pixels per arrow key press
 constexpr int kCursorBigStep = 32;  ///< with Shift
+constexpr double kCursorMargin = 48;  ///< px: zoomed in, the view pans to keep the cursor this far in
 const QColor kStaleVeil(11, 15, 20, 110);  ///< dims the greyed image
 // The Panda hand in the TCP frame (z = approach, y = closing axis), metres.
 constexpr double kFingerLength = 0.045;
@@ -405,7 +406,7 @@ void SceneView::updatePreview(QPointF widgetPos) {
     cv::Rect box;
     const cv::Mat1b mask = detail::nodeMask(tree, pv.node, box);
     next->outline = detail::contourPath(mask, box.tl());
-    next->label = QString("%1 · %2 px").arg(QString::fromStdString(pv.description)).arg(
+    next->label = tr("%1 · %2 px").arg(QString::fromStdString(pv.description)).arg(
         static_cast<qlonglong>(pv.area));
   }
   preview_ = std::move(next);
@@ -470,6 +471,15 @@ void SceneView::moveCursor(int dx, int dy) {
   const cv::Point c = cursorPixel();
   cursor_ = cv::Point(std::clamp(c.x + dx, 0, shown_.width() - 1),
                       std::clamp(c.y + dy, 0, shown_.height() - 1));
+  // Zoomed in, the view follows the cursor (the keyboard's pan).
+  const QPointF w = widgetPointOf(*cursor_);
+  const QRectF keep = QRectF(rect()).adjusted(kCursorMargin, kCursorMargin, -kCursorMargin,
+                                               -kCursorMargin);
+  if (zoom_ > 1.0 && !keep.contains(w)) {
+    pan_ += QPointF(std::clamp(w.x(), keep.left(), keep.right()) - w.x(),
+                    std::clamp(w.y(), keep.top(), keep.bottom()) - w.y());
+    clampPan();
+  }
   // Where the cursor is shown, the preview says what Enter would select (as a hover does).
   updatePreview(widgetPointOf(*cursor_));
   update();
