@@ -1,8 +1,8 @@
 // Keyboard-only operation of the operator window: the image's pixel cursor (arrows, Shift for
 // big steps, Enter taps in the current mode: select, grasp point; Enter confirms while a
-// proposal is offered; + zooms about it and the view follows it), Tab through every control with a visible focus ring and Enter clicking
-// the focused button, Space STOP whatever has the focus, the tree browser's rows by Up / Down /
-// Enter without the scale shortcuts firing.
+// proposal is offered; + zooms about the cursor and the view follows it), Tab through every
+// control with a visible focus ring and Enter clicking the focused button, Space STOP whatever
+// has the focus, the tree browser's rows by Up / Down / Enter without the scale shortcuts firing.
 #include <gtest/gtest.h>
 
 #include <QAbstractButton>
