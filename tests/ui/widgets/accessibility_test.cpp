@@ -57,7 +57,8 @@ void walk(QAccessibleInterface* iface, Walk& w, int depth = 0) {
     ++w.controls;
     if (iface->text(QAccessible::Name).trimmed().isEmpty()) w.unnamed.push_back(describe(iface));
     if (iface->text(QAccessible::Description).trimmed().isEmpty())
-      w.undescribed.push_back(describe(iface) + " '" + iface->text(QAccessible::Name).toStdString() + "'");
+      w.undescribed.push_back(describe(iface) + " '" +
+                              iface->text(QAccessible::Name).toStdString() + "'");
     if (iface->role() == QAccessible::ListItem) w.listItems.push_back(iface);
   }
   for (int i = 0; i < iface->childCount(); ++i) {
@@ -113,8 +114,9 @@ TEST_F(Accessibility, EveryControlHasANameAndTheLadderRowsAreAList) {
   }
   EXPECT_EQ(selected, 1);
   EXPECT_EQ(focused, 1) << "the keyboard's row, while the rows have the focus";
-  EXPECT_EQ(list->focusChild(), list->child(static_cast<int>(
-                                    std::find(ladder.begin(), ladder.end(), active) - ladder.begin())));
+  EXPECT_EQ(list->focusChild(),
+            list->child(static_cast<int>(std::find(ladder.begin(), ladder.end(), active) -
+                                         ladder.begin())));
 
   // The press action of a row jumps to its scale, as a tap does.
   QAccessibleInterface* coarser = list->child(list->childCount() - 2);

@@ -34,8 +34,8 @@ class Keyboard : public OperatorWindowTest {
       if (std::abs(dx) < kSmall && std::abs(dy) < kSmall) return;
       const bool horizontal = std::abs(dx) >= kSmall;
       const int d = horizontal ? dx : dy;
-      const int key = horizontal ? (d > 0 ? Qt::Key_Right : Qt::Key_Left)
-                                 : (d > 0 ? Qt::Key_Down : Qt::Key_Up);
+      const int key =
+          horizontal ? (d > 0 ? Qt::Key_Right : Qt::Key_Left) : (d > 0 ? Qt::Key_Down : Qt::Key_Up);
       press(key, std::abs(d) >= kBig ? Qt::ShiftModifier : Qt::NoModifier);
     }
     FAIL() << "the cursor did not reach the target";
@@ -53,8 +53,8 @@ TEST_F(Keyboard, SelectsGraspsAndConfirmsWithArrowsAndEnter) {
   EXPECT_NE(cursor, start);
   EXPECT_EQ(h_->controller.state(), WorkflowState::kLive) << "arrows only move the cursor";
   press(Qt::Key_Return);
-  ASSERT_TRUE(settleUntil([&] { return h_->controller.state() == WorkflowState::kSelecting; },
-                          30000))
+  ASSERT_TRUE(
+      settleUntil([&] { return h_->controller.state() == WorkflowState::kSelecting; }, 30000))
       << h_->controller.lastMessage().toStdString();
   const auto* sel = h_->controller.workflow().selection();
   ASSERT_NE(sel, nullptr);

@@ -20,19 +20,26 @@ namespace {
 using session::Phase;
 using session::WorkflowState;
 
-constexpr WorkflowState kAllStates[] = {
-    WorkflowState::kLive,           WorkflowState::kSelecting,
-    WorkflowState::kGraspPointChosen, WorkflowState::kAwaitingGraspProposal,
-    WorkflowState::kGraspProposalShown, WorkflowState::kGraspRejected,
-    WorkflowState::kExecuting,      WorkflowState::kHolding,
-    WorkflowState::kPlacePointChosen, WorkflowState::kAwaitingPlaceProposal,
-    WorkflowState::kPlaceProposalShown, WorkflowState::kPlaceRejected,
-    WorkflowState::kPlacing,        WorkflowState::kDone,
-    WorkflowState::kFailed,         WorkflowState::kStopped};
-constexpr Phase kAllPhases[] = {Phase::kIdle,      Phase::kPlanning,   Phase::kApproaching,
-                                Phase::kGrasping,  Phase::kLifting,    Phase::kHolding,
-                                Phase::kPlacing,   Phase::kReleasing,  Phase::kRetreating,
-                                Phase::kDone,      Phase::kStopped,    Phase::kFailed};
+constexpr WorkflowState kAllStates[] = {WorkflowState::kLive,
+                                        WorkflowState::kSelecting,
+                                        WorkflowState::kGraspPointChosen,
+                                        WorkflowState::kAwaitingGraspProposal,
+                                        WorkflowState::kGraspProposalShown,
+                                        WorkflowState::kGraspRejected,
+                                        WorkflowState::kExecuting,
+                                        WorkflowState::kHolding,
+                                        WorkflowState::kPlacePointChosen,
+                                        WorkflowState::kAwaitingPlaceProposal,
+                                        WorkflowState::kPlaceProposalShown,
+                                        WorkflowState::kPlaceRejected,
+                                        WorkflowState::kPlacing,
+                                        WorkflowState::kDone,
+                                        WorkflowState::kFailed,
+                                        WorkflowState::kStopped};
+constexpr Phase kAllPhases[] = {Phase::kIdle,     Phase::kPlanning,  Phase::kApproaching,
+                                Phase::kGrasping, Phase::kLifting,   Phase::kHolding,
+                                Phase::kPlacing,  Phase::kReleasing, Phase::kRetreating,
+                                Phase::kDone,     Phase::kStopped,   Phase::kFailed};
 
 /// The words of a chip ("·" and "…" are no words).
 std::vector<QString> words(const QString& text) {

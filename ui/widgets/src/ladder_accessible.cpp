@@ -13,9 +13,7 @@ LadderListAccessible::~LadderListAccessible() {
 
 LadderList* LadderListAccessible::list() const { return static_cast<LadderList*>(widget()); }
 
-int LadderListAccessible::childCount() const {
-  return static_cast<int>(list()->rungs().size());
-}
+int LadderListAccessible::childCount() const { return static_cast<int>(list()->rungs().size()); }
 
 QAccessibleInterface* LadderListAccessible::child(int index) const {
   if (index < 0 || index >= childCount()) return nullptr;
@@ -105,8 +103,8 @@ QStringList LadderRowAccessible::keyBindingsForAction(const QString& actionName)
 }
 
 QAccessibleInterface* ladderAccessibleFactory(const QString& className, QObject* object) {
-  if (className == QLatin1String(LadderList::staticMetaObject.className()) &&
-      object != nullptr && object->isWidgetType())
+  if (className == QLatin1String(LadderList::staticMetaObject.className()) && object != nullptr &&
+      object->isWidgetType())
     return new LadderListAccessible(static_cast<LadderList*>(object));
   return nullptr;
 }

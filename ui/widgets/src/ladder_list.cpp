@@ -93,8 +93,7 @@ void LadderList::mouseMoveEvent(QMouseEvent* event) {
 void LadderList::mouseReleaseEvent(QMouseEvent* event) {
   const int row = pressed_;
   setPressed(-1);
-  if (event->button() != Qt::LeftButton || row < 0 ||
-      rowAt(event->position().toPoint().y()) != row)
+  if (event->button() != Qt::LeftButton || row < 0 || rowAt(event->position().toPoint().y()) != row)
     return;
   setCurrent(row);
   activate(row);
@@ -104,21 +103,32 @@ void LadderList::keyPressEvent(QKeyEvent* event) {
   const int n = static_cast<int>(rungs_.size());
   if (n == 0) return QWidget::keyPressEvent(event);
   switch (event->key()) {
-    case Qt::Key_Up: setCurrent(std::max(0, current_ - 1)); break;
-    case Qt::Key_Down: setCurrent(std::min(n - 1, current_ + 1)); break;
-    case Qt::Key_Home: setCurrent(0); break;
-    case Qt::Key_End: setCurrent(n - 1); break;
+    case Qt::Key_Up:
+      setCurrent(std::max(0, current_ - 1));
+      break;
+    case Qt::Key_Down:
+      setCurrent(std::min(n - 1, current_ + 1));
+      break;
+    case Qt::Key_Home:
+      setCurrent(0);
+      break;
+    case Qt::Key_End:
+      setCurrent(n - 1);
+      break;
     case Qt::Key_Return:
-    case Qt::Key_Enter: activate(current_); break;
-    default: return QWidget::keyPressEvent(event);
+    case Qt::Key_Enter:
+      activate(current_);
+      break;
+    default:
+      return QWidget::keyPressEvent(event);
   }
 }
 
 void LadderList::focusInEvent(QFocusEvent* event) {
   QWidget::focusInEvent(event);
   if (current_ < 0 && !rungs_.empty()) {
-    const auto active = std::find_if(rungs_.begin(), rungs_.end(),
-                                     [](const detail::Rung& r) { return r.active; });
+    const auto active =
+        std::find_if(rungs_.begin(), rungs_.end(), [](const detail::Rung& r) { return r.active; });
     current_ = active == rungs_.end() ? 0 : static_cast<int>(active - rungs_.begin());
   }
   setCurrent(current_);
@@ -145,10 +155,10 @@ bool LadderList::event(QEvent* event) {
       event->ignore();
       return true;
     }
-    QToolTip::showText(help->globalPos(),
-                       rungs_[static_cast<std::size_t>(i)].description() + ". " +
-                           tr("Tap to jump to this scale."),
-                       this, rowRect(i, width()));
+    QToolTip::showText(
+        help->globalPos(),
+        rungs_[static_cast<std::size_t>(i)].description() + ". " + tr("Tap to jump to this scale."),
+        this, rowRect(i, width()));
     return true;
   }
   return QWidget::event(event);
@@ -180,7 +190,8 @@ void LadderList::paintRung(QPainter& p, const QRect& row, const detail::Rung& ru
   p.setPen(rung.active ? QPen(QColor(detail::kSelectionGreen), 2.5) : QPen(QColor(0x2F3B4C), 1));
   p.setBrush(down ? QColor(0x35506B) : rung.active ? QColor(0x1F3A2B) : QColor(0x232F3E));
   p.drawRoundedRect(r, 8, 8);
-  const QRectF thumbRect(r.left() + 6, r.top() + (r.height() - kThumbnailSize) / 2, kThumbnailSize, kThumbnailSize);
+  const QRectF thumbRect(r.left() + 6, r.top() + (r.height() - kThumbnailSize) / 2, kThumbnailSize,
+                         kThumbnailSize);
   p.drawImage(thumbRect, thumb);
   p.setPen(QPen(QColor(0x11161D), 1));
   p.setBrush(Qt::NoBrush);
@@ -217,8 +228,8 @@ void LadderList::paintRung(QPainter& p, const QRect& row, const detail::Rung& ru
   p.setBrush(QColor(0x161C24));
   p.drawRoundedRect(bar, 3.5, 3.5);
   p.setBrush(QColor(detail::kGraspAmber));
-  p.drawRoundedRect(QRectF(bar.topLeft(), QSizeF(bar.width() * rung.saliency, bar.height())),
-                    3.5, 3.5);
+  p.drawRoundedRect(QRectF(bar.topLeft(), QSizeF(bar.width() * rung.saliency, bar.height())), 3.5,
+                    3.5);
   if (current) {  // the keyboard's row: the focus ring of the buttons
     p.setPen(QPen(Qt::white, 3));
     p.setBrush(Qt::NoBrush);

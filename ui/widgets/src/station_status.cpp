@@ -6,8 +6,7 @@ using session::Phase;
 using session::WorkflowState;
 
 bool confirmOffered(WorkflowState state) {
-  return state == WorkflowState::kGraspProposalShown ||
-         state == WorkflowState::kPlaceProposalShown;
+  return state == WorkflowState::kGraspProposalShown || state == WorkflowState::kPlaceProposalShown;
 }
 
 LinkCondition linkCondition(const LinkHealth& health, std::optional<double> cameraAgeSeconds) {
@@ -15,7 +14,8 @@ LinkCondition linkCondition(const LinkHealth& health, std::optional<double> came
     return health.everConnected ? LinkCondition::kLinkLost : LinkCondition::kConnecting;
   for (const TopicHealthView& t : health.topics)
     if (t.name == "camera") return t.stale ? LinkCondition::kCameraStale : LinkCondition::kLive;
-  if (cameraAgeSeconds && *cameraAgeSeconds > kStaleImageSeconds) return LinkCondition::kCameraStale;
+  if (cameraAgeSeconds && *cameraAgeSeconds > kStaleImageSeconds)
+    return LinkCondition::kCameraStale;
   return LinkCondition::kLive;
 }
 

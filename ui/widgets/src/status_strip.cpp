@@ -20,8 +20,9 @@ constexpr int kRowSpacing = 4;
 constexpr int kMarginX = 10, kMarginY = 6;
 
 QString chipStyle(const char* bg, const char* fg, const char* border) {
-  return QString("QLabel { background: %1; color: %2; border: 1px solid %3; border-radius: 8px; "
-                 "padding: 4px 7px; font-size: 12px; }")
+  return QString(
+             "QLabel { background: %1; color: %2; border: 1px solid %3; border-radius: 8px; "
+             "padding: 4px 7px; font-size: 12px; }")
       .arg(bg, fg, border);
 }
 
@@ -65,18 +66,30 @@ QString typicalTopicText(const std::string& name) {
 QString phaseText(session::Phase phase) {
   using session::Phase;
   switch (phase) {
-    case Phase::kPlanning: return StatusStrip::tr("PLANNING");
-    case Phase::kApproaching: return StatusStrip::tr("APPROACHING");
-    case Phase::kGrasping: return StatusStrip::tr("GRASPING");
-    case Phase::kLifting: return StatusStrip::tr("LIFTING");
-    case Phase::kHolding: return StatusStrip::tr("HOLDING");
-    case Phase::kPlacing: return StatusStrip::tr("PLACING");
-    case Phase::kReleasing: return StatusStrip::tr("RELEASING");
-    case Phase::kRetreating: return StatusStrip::tr("RETREATING");
-    case Phase::kDone: return StatusStrip::tr("DONE");
-    case Phase::kStopped: return StatusStrip::tr("STOPPED");
-    case Phase::kFailed: return StatusStrip::tr("FAILED");
-    case Phase::kIdle: break;
+    case Phase::kPlanning:
+      return StatusStrip::tr("PLANNING");
+    case Phase::kApproaching:
+      return StatusStrip::tr("APPROACHING");
+    case Phase::kGrasping:
+      return StatusStrip::tr("GRASPING");
+    case Phase::kLifting:
+      return StatusStrip::tr("LIFTING");
+    case Phase::kHolding:
+      return StatusStrip::tr("HOLDING");
+    case Phase::kPlacing:
+      return StatusStrip::tr("PLACING");
+    case Phase::kReleasing:
+      return StatusStrip::tr("RELEASING");
+    case Phase::kRetreating:
+      return StatusStrip::tr("RETREATING");
+    case Phase::kDone:
+      return StatusStrip::tr("DONE");
+    case Phase::kStopped:
+      return StatusStrip::tr("STOPPED");
+    case Phase::kFailed:
+      return StatusStrip::tr("FAILED");
+    case Phase::kIdle:
+      break;
   }
   return StatusStrip::tr("MOVING");
 }
@@ -108,17 +121,28 @@ QString stateStyle(StationActivity a) {
 
 QString StatusStrip::stateText(const StationStatus& status) {
   switch (status.activity) {
-    case StationActivity::kConnecting: return tr("CONNECTING…");
-    case StationActivity::kLinkLost: return tr("LINK LOST · reconnecting…");
-    case StationActivity::kReady: return tr("READY");
-    case StationActivity::kPlanning: return tr("PLANNING");
-    case StationActivity::kAwaitingConfirmation: return tr("AWAITING CONFIRMATION");
-    case StationActivity::kRejected: return tr("REJECTED");
-    case StationActivity::kMoving: return phaseText(status.phase);
-    case StationActivity::kHolding: return tr("HOLDING");
-    case StationActivity::kDone: return tr("DONE");
-    case StationActivity::kFailed: return tr("FAILED");
-    case StationActivity::kStopped: return tr("STOPPED");
+    case StationActivity::kConnecting:
+      return tr("CONNECTING…");
+    case StationActivity::kLinkLost:
+      return tr("LINK LOST · reconnecting…");
+    case StationActivity::kReady:
+      return tr("READY");
+    case StationActivity::kPlanning:
+      return tr("PLANNING");
+    case StationActivity::kAwaitingConfirmation:
+      return tr("AWAITING CONFIRMATION");
+    case StationActivity::kRejected:
+      return tr("REJECTED");
+    case StationActivity::kMoving:
+      return phaseText(status.phase);
+    case StationActivity::kHolding:
+      return tr("HOLDING");
+    case StationActivity::kDone:
+      return tr("DONE");
+    case StationActivity::kFailed:
+      return tr("FAILED");
+    case StationActivity::kStopped:
+      return tr("STOPPED");
   }
   return {};
 }

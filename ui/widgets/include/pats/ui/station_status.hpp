@@ -31,7 +31,7 @@ enum class StationActivity {
   kPlanning,              ///< a grasp / place request is awaiting its proposal
   kAwaitingConfirmation,  ///< a feasible proposal is shown: Confirm is offered
   kRejected,
-  kMoving,                ///< executing or placing; StationStatus::phase says which phase
+  kMoving,  ///< executing or placing; StationStatus::phase says which phase
   kHolding,
   kDone,
   kFailed,
