@@ -5,7 +5,12 @@
 /// manual clock (so ages and elapsed times in screenshots are fixed), the theme of the app, the
 /// pinned window size, and taps delivered as mouse events on the scene view. Test code only.
 
+#include <gtest/gtest.h>
+
+#include <QApplication>
 #include <QTest>
+#include <QWindow>
+#include <functional>
 #include <memory>
 
 #include "pats/session/testing/fake_robot_link.hpp"
@@ -45,6 +50,21 @@ struct Harness {
                 {"status", 10, 0.05, false}};
     return h;
   }
+  /// The executor silent after it had answered, every topic `seconds` old and the last frame
+  /// as old as they say.
+  void loseLink(double seconds) {
+    LinkHealth lost = healthy();
+    lost.executorAlive = false;
+    lost.roundTripMs.reset();
+    for (auto& t : lost.topics) {
+      t.rateHz = 0;
+      t.ageSeconds = seconds;
+      t.stale = true;
+    }
+    controller.setLinkHealth(lost);
+    clock.advance(static_cast<session::TimeNs>(seconds * 1000) * kMs);
+    window.update();
+  }
   bool show() {
     return test::showExposed(window, {MainWindow::kDefaultWidth, MainWindow::kDefaultHeight});
   }
@@ -78,6 +98,44 @@ struct Harness {
   session::testing::ManualClock clock;
   OperatorController controller;
   MainWindow window;
+};
+
+/// A test over the operator window on the real scene, shown at the pinned size and fed live;
+/// skipped when the shared data is absent.
+class OperatorWindowTest : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    scene_ = realScene();
+    if (scene_ == nullptr) GTEST_SKIP() << "shared data absent: " PATS_SHARED_DATA_DIR;
+    ASSERT_GE(scene_->labelled.objects.size(), 2u);
+    static const bool themed = applyTheme(*qApp);
+    ASSERT_TRUE(themed);
+    h_ = std::make_unique<Harness>(*scene_);
+    h_->feedLive();
+    ASSERT_TRUE(h_->show());
+  }
+  int objectA() const { return scene_->labelled.objects[0]; }
+  int objectB() const { return scene_->labelled.objects[1]; }
+  /// Selects object A with a tap on the (already segmented) snapshot.
+  void selectA() {
+    ASSERT_TRUE(h_->controller.selectOn(scene_->snapshot, scene_->objectCentre(objectA())));
+    ASSERT_EQ(h_->controller.state(), session::WorkflowState::kSelecting);
+  }
+  /// Makes the window the active one: keys reach its focus widget and window shortcuts only
+  /// then (there is no window manager under Xvfb).
+  void activate() {
+    h_->window.windowHandle()->requestActivate();
+    ASSERT_TRUE(QTest::qWaitForWindowActive(&h_->window));
+  }
+  /// A key press and release on the application's focus widget, as the keyboard would send it.
+  static void press(int key, Qt::KeyboardModifiers mods = Qt::NoModifier) {
+    QWidget* focus = QApplication::focusWidget();
+    ASSERT_NE(focus, nullptr);
+    QTest::keyClick(focus, static_cast<Qt::Key>(key), mods);
+  }
+
+  const RealScene* scene_ = nullptr;
+  std::unique_ptr<Harness> h_;
 };
 
 }  // namespace pats::ui::testing

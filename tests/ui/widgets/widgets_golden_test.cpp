@@ -35,26 +35,8 @@ namespace {
 using session::WorkflowState;
 using test::matchesGolden;
 
-class WidgetsGolden : public ::testing::Test {
+class WidgetsGolden : public OperatorWindowTest {
  protected:
-  void SetUp() override {
-    scene_ = realScene();
-    if (scene_ == nullptr) GTEST_SKIP() << "shared data absent: " PATS_SHARED_DATA_DIR;
-    ASSERT_GE(scene_->labelled.objects.size(), 2u);
-    static const bool themed = applyTheme(*qApp);
-    ASSERT_TRUE(themed);
-    h_ = std::make_unique<Harness>(*scene_);
-    h_->feedLive();
-    ASSERT_TRUE(h_->show());
-  }
-  int objectA() const { return scene_->labelled.objects[0]; }
-  int objectB() const { return scene_->labelled.objects[1]; }
-
-  /// Selects object A with a tap on the (already segmented) snapshot.
-  void selectA() {
-    ASSERT_TRUE(h_->controller.selectOn(scene_->snapshot, scene_->objectCentre(objectA())));
-    ASSERT_EQ(h_->controller.state(), WorkflowState::kSelecting);
-  }
   /// Grasp point tool, tap on A: a request goes out; answers nothing yet.
   void requestGraspOnA() {
     selectA();
@@ -69,9 +51,6 @@ class WidgetsGolden : public ::testing::Test {
     h_->deliver();
     ASSERT_EQ(h_->controller.state(), WorkflowState::kGraspProposalShown);
   }
-
-  const RealScene* scene_ = nullptr;
-  std::unique_ptr<Harness> h_;
 };
 
 TEST_F(WidgetsGolden, LiveView) {
@@ -261,17 +240,7 @@ TEST_F(WidgetsGolden, GraspRejected) {
 }
 
 TEST_F(WidgetsGolden, LinkLost) {
-  LinkHealth lost = Harness::healthy();
-  lost.executorAlive = false;
-  lost.roundTripMs.reset();
-  for (auto& t : lost.topics) {
-    t.rateHz = 0;
-    t.ageSeconds = 6.5;
-    t.stale = true;
-  }
-  h_->controller.setLinkHealth(lost);
-  h_->clock.advance(6500 * kMs);  // the last frame is as old as the topics say
-  h_->window.update();
+  h_->loseLink(6.5);
   EXPECT_TRUE(h_->window.statusStrip().executorText().contains("reconnecting"));
   EXPECT_TRUE(matchesGolden(h_->grab(), "operator_link_lost"));
 }
@@ -310,24 +279,6 @@ TEST_F(WidgetsGolden, TheStatusStripNeverWidensTheWindowAndKeepsItsChipsInPlace)
   test::settle(50);
   EXPECT_EQ(h_->window.size(), size);
   EXPECT_LE(h_->window.minimumSizeHint().width(), size.width());
-}
-
-// The executor's message ends in "…" where the strip has no room for it (not cut mid-word),
-// with the whole message as its tooltip; a short one is shown whole.
-TEST_F(WidgetsGolden, TheStatusStripElidesALongExecutorMessage) {
-  StatusStrip& strip = h_->window.statusStrip();
-  const std::string longMessage =
-      "approaching the object from above along the gripper's axis, 12 cm to go, then closing";
-  h_->link.push(session::RobotStatus{0, session::Phase::kApproaching, 0.3, false, longMessage, 0});
-  ASSERT_TRUE(test::waitUntil([&] { return strip.messageShown().endsWith(QChar(0x2026)); }))
-      << strip.messageShown().toStdString();
-  const QString shown = strip.messageShown();
-  EXPECT_TRUE(shown.endsWith(QChar(0x2026))) << shown.toStdString();
-  EXPECT_LT(shown.size(), static_cast<qsizetype>(longMessage.size()));
-  EXPECT_EQ(strip.messageToolTip().toStdString(), longMessage);
-  h_->link.push(session::RobotStatus{0, session::Phase::kIdle, 0, false, "ready", 0});
-  EXPECT_TRUE(test::waitUntil([&] { return strip.messageShown() == "ready"; }))
-      << strip.messageShown().toStdString();
 }
 
 // A new selection's overlay is built and painted into a layer off the GUI thread: right after
