@@ -9,6 +9,7 @@
 #include <opencv2/imgproc.hpp>
 
 #include "commands.hpp"
+#include "file_io.hpp"
 #include "input_files.hpp"
 #include "pats/vision/metrics.hpp"
 
@@ -100,8 +101,12 @@ int runEval(const EvalArgs& a) {
               << "  benchmark max-Fbeta " << scores.maxFBeta() << "  MAE " << scores.meanMae()
               << "\n";
   }
-  if (!a.plot.empty() && !cv::imwrite(a.plot, plotPr(scores))) {
-    errors.push_back(a.plot + ": cannot write the plot");
+  if (!a.plot.empty()) {
+    try {
+      writeImage(a.plot, plotPr(scores));
+    } catch (const FileError& error) {
+      errors.push_back(error.what());
+    }
   }
   return reportErrors(errors, n);
 }

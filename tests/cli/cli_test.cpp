@@ -221,7 +221,8 @@ TEST_F(PatsCli, SaliencyRefusesTwoInputsWithOneStem) {
   EXPECT_NE(over.err.find("would overwrite it"), std::string::npos) << over.err;
 }
 
-// A map, the contact sheet and the clicks CSV written to a full disk: non-zero, one line.
+// A map, the contact sheet, the PR plot and the clicks CSV written to a full disk: non-zero, one
+// line.
 TEST_F(PatsCli, WriteFailuresExitNonZeroWithOneLine) {
   fs::create_directories(dir_ / "maps");
   fs::create_symlink("/dev/full", dir_ / "maps" / "s0.png");
@@ -237,6 +238,13 @@ TEST_F(PatsCli, WriteFailuresExitNonZeroWithOneLine) {
   EXPECT_EQ(folder.code, 2);
   EXPECT_EQ(lineCount(folder.err), 1u) << folder.err;
   EXPECT_NE(folder.err.find("No such file or directory"), std::string::npos) << folder.err;
+  ASSERT_EQ(pats({"saliency", "--out", path("m2"), path("img")}).code, 0);
+  const CliResult plot =
+      pats({"eval", "--gt", path("gt"), "--maps", path("m2"), "--plot", "/dev/full"});
+  EXPECT_NE(plot.code, 0);
+  EXPECT_NE(plot.err.find("pats: /dev/full: cannot write: No space left on device"),
+            std::string::npos)
+      << plot.err;
   if (!hasCommand("clicks")) return;
   const CliResult csv = pats({"clicks", "--images", path("img"), "--gt", path("gt"), "--no-grabcut",
                               "--max-clicks", "2", "--csv", "/dev/full"});

@@ -355,14 +355,33 @@ struct Executor::Impl {
     port.sendProposal(proposal);
   }
 
+  // What both kinds go through before planning: not expired when taken, admitted, the inputs
+  // gathered (which may wait for the snapshot's cloud), still not expired, the request fitting
+  // its cloud. nullopt when the request was answered with a rejection instead.
+  template <class Request>
+  std::optional<Inputs> startPlanning(const Request& job, PlanKind kind) {
+    std::optional<Rejection> refused = checkNotExpired(job.expiry, Clock::now());
+    if (!refused) refused = admit(job.id, kind);
+    std::optional<Inputs> in;
+    if (!refused) {
+      auto gathered = gather(job.snapshotNs);
+      if (auto* why = std::get_if<Rejection>(&gathered)) {
+        refused = *why;
+      } else {
+        in = std::get<Inputs>(std::move(gathered));
+      }
+    }
+    if (!refused) refused = lateCheck(job.id, job.expiry);
+    if (!refused) refused = checkAgainstCloud(job, *in->cloud);
+    if (!refused) return in;
+    finishPlanning(job.id, kind, *refused);
+    return std::nullopt;
+  }
+
   void handle(const GraspRequest& job) {
-    if (auto expired = checkNotExpired(job.expiry, Clock::now())) return finishPlanning(job.id, PlanKind::kGrasp, *expired);
-    if (auto busy = admit(job.id, PlanKind::kGrasp)) return finishPlanning(job.id, PlanKind::kGrasp, *busy);
-    auto gathered = gather(job.snapshotNs);
-    if (auto* why = std::get_if<Rejection>(&gathered)) return finishPlanning(job.id, PlanKind::kGrasp, *why);
-    if (auto late = lateCheck(job.id, job.expiry)) return finishPlanning(job.id, PlanKind::kGrasp, *late);
-    const Inputs& in = std::get<Inputs>(gathered);
-    if (auto bad = checkAgainstCloud(job, *in.cloud)) return finishPlanning(job.id, PlanKind::kGrasp, *bad);
+    const auto inputs = startPlanning(job, PlanKind::kGrasp);
+    if (!inputs) return;
+    const Inputs& in = *inputs;
     const auto t0 = std::chrono::steady_clock::now();
     auto planned = planner.planGrasp(*in.cloud, job.mask, job.pixel, in.baseFromCamera, in.start, in.home);
     const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
@@ -385,13 +404,9 @@ struct Executor::Impl {
   }
 
   void handle(const PlaceRequest& job) {
-    if (auto expired = checkNotExpired(job.expiry, Clock::now())) return finishPlanning(job.id, PlanKind::kPlace, *expired);
-    if (auto busy = admit(job.id, PlanKind::kPlace)) return finishPlanning(job.id, PlanKind::kPlace, *busy);
-    auto gathered = gather(job.snapshotNs);
-    if (auto* why = std::get_if<Rejection>(&gathered)) return finishPlanning(job.id, PlanKind::kPlace, *why);
-    if (auto late = lateCheck(job.id, job.expiry)) return finishPlanning(job.id, PlanKind::kPlace, *late);
-    const Inputs& in = std::get<Inputs>(gathered);
-    if (auto bad = checkAgainstCloud(job, *in.cloud)) return finishPlanning(job.id, PlanKind::kPlace, *bad);
+    const auto inputs = startPlanning(job, PlanKind::kPlace);
+    if (!inputs) return;
+    const Inputs& in = *inputs;
     grasp::HeldObject held_object;
     double held_width = 0.0;
     double release_opening = options.gripper.aperture;
