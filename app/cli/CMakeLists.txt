@@ -16,21 +16,21 @@ target_link_libraries(pats PRIVATE pats::vision CLI11::CLI11 nlohmann_json::nloh
                                    opencv_imgcodecs opencv_imgproc opencv_ximgproc)
 pats_warnings(pats)
 
-# pats clicks (issue 3): present when the session layer is part of the build.
+# pats clicks: present when the session layer is part of the build.
 if(TARGET pats::session)
   target_sources(pats PRIVATE clicks_command.cpp)
   target_link_libraries(pats PRIVATE pats::session)
   target_compile_definitions(pats PRIVATE PATS_HAVE_SESSION)
 endif()
 
-# pats bench-dds (issue 4): present when the comms layer is part of the build.
+# pats bench-dds: present when the comms layer is part of the build.
 if(TARGET pats::comms)
   target_sources(pats PRIVATE bench_dds_command.cpp)
   target_link_libraries(pats PRIVATE pats::comms)
   target_compile_definitions(pats PRIVATE PATS_HAVE_COMMS)
 endif()
 
-# pats grasp (issue 5): present when the grasp and motion layers are part of the build.
+# pats grasp: present when the grasp and motion layers are part of the build.
 if(TARGET pats::grasp AND TARGET pats::motion)
   target_sources(pats PRIVATE grasp_command.cpp)
   target_link_libraries(pats PRIVATE pats::grasp pats::motion)
@@ -38,7 +38,7 @@ if(TARGET pats::grasp AND TARGET pats::motion)
                              PATS_DEFAULT_ROBOTS_DIR="${PATS_SHARED_DATA_DIR}/robots")
 endif()
 
-# pats trial (issue 6): present when the session and comms link layers are built; it runs
+# pats trial: present when the session and comms link layers are built; it runs
 # pats-sim and pats-executor as child processes (found next to pats or on PATH). The harness is
 # a library of its own so that tests/cli can test its parts.
 if(TARGET pats::session AND TARGET pats::comms_link AND TARGET pats::sim_truth)

@@ -1,7 +1,7 @@
 #pragma once
 /// \file
-/// \brief `pats grasp`: grasp geometry + motion planning offline on a stored organized cloud
-/// (issue 5): prints the proposal (type, pose, width, approach, plan) or the rejection's reason.
+/// \brief `pats grasp`: grasp geometry + motion planning offline on a stored organized cloud:
+/// prints the proposal (type, pose, width, approach, plan) or the rejection's reason.
 
 namespace CLI {
 class App;

@@ -18,8 +18,8 @@ inline constexpr int kDdsThreadNice = 5;
 /// domain's threads from that thread and they inherit its nice value; with an existing one they
 /// keep theirs. Where the process's configuration is the loopback one with a realtime receive
 /// thread (root: the embedded children inherit it), the station's own domain is made without
-/// it: a SCHED_FIFO thread is above every nice value, and taking in a preview cloud it kept the
-/// GUI thread off its core for up to 14 ms (ftrace of the demo, 2 cores). The calling thread's
+/// it: a SCHED_FIFO thread is above every nice value, and taking in a preview cloud it would keep
+/// the GUI thread off its core. The calling thread's
 /// priority is untouched. Blocks until made; throws what comms::Participant throws (on the
 /// calling thread).
 std::unique_ptr<comms::Participant> makeNicerParticipant(int domain, int increment = kDdsThreadNice);

@@ -63,7 +63,7 @@ if(TARGET pats_sim_app AND TARGET pats::sim)
       PATS_EXECUTOR_EXE="$<TARGET_FILE:pats_executor_app>")
 endif()
 
-# Planning figures on the mOSD clouds (closing note of issue 5): prints, asserts nothing.
+# Planning figures on the mOSD clouds: prints, asserts nothing.
 add_executable(executor_planning_bench executor_planning_bench.cpp)
 target_link_libraries(executor_planning_bench PRIVATE pats::executor)
 target_compile_definitions(executor_planning_bench PRIVATE PATS_SHARED_DATA_DIR="${PATS_SHARED_DATA_DIR}")

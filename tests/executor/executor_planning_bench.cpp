@@ -2,7 +2,7 @@
 // (../shared/data/rgbd/pcl_mosd): for every labelled object (mask from the labels, pixel = the
 // mask's interior point farthest from its border) it measures
 //   - the grasp geometry (pats::grasp, what the executor runs first) in ms per request on the
-//     640×480 cloud (issue 5 target ≤ 30 ms), and
+//     640×480 cloud (target ≤ 30 ms), and
 //   - the whole TaskPlanner::planGrasp (geometry + collision scene from the cloud + IK + OMPL +
 //     approach / lift + fine re-check + time parameterisation + carry home), seconds per
 //     request (target median ≤ 0.5 s), with the success rate and every rejection's reason.

@@ -20,8 +20,8 @@ namespace fs = std::filesystem;
 
 const fs::path kMosdDir = fs::path(PATS_SHARED_DATA_DIR) / "rgbd" / "pcl_mosd";
 const fs::path kScenesDir = fs::path(PATS_SHARED_DATA_DIR) / "rgbd" / "pcl_test_scenes";
-constexpr double kOnObjectTolerance = 0.01;       // m, issue 5: grasp point within 1 cm of the object
-constexpr double kNormalTolerance = 20.0 * M_PI / 180.0;  // issue 5: normal within 20° of the surface
+constexpr double kOnObjectTolerance = 0.01;       // m: grasp point within 1 cm of the object
+constexpr double kNormalTolerance = 20.0 * M_PI / 180.0;  // normal within 20° of the surface
 constexpr double kLocalNormalRadius = 0.02;       // m, neighbourhood for the reference normal
 
 // Surface variation λ0 / (λ0 + λ1 + λ2) above which the neighbourhood is an edge or a rim, where

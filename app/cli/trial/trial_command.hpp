@@ -1,6 +1,6 @@
 #pragma once
 /// \file
-/// \brief `pats trial`: the Table I trial on the simulated robot (issue 6) — pats-sim and
+/// \brief `pats trial`: the Table I trial on the simulated robot — pats-sim and
 /// pats-executor as child processes, a simulated operator tapping from the simulator's truth,
 /// success judged from physics; Markdown + JSON table and one image per attempt.
 

@@ -90,8 +90,7 @@ struct Executor::Impl {
   std::thread planning_thread, execution_thread, status_thread;
   // Camera clouds are taken from the port and converted on a thread of ours, not on one of the
   // port's: a DDS receive thread may run realtime (SCHED_FIFO), and a 9.8 MB cloud's copies and
-  // conversion held a core for up to 118 ms there, off-limits to every ordinary thread of the
-  // host (ftrace of the operator demo, 2 cores).
+  // conversion there would keep every ordinary thread of the host off that core.
   std::atomic<bool> cloud_intake_running{true};
   std::thread cloud_thread;
 
