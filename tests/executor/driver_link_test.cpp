@@ -74,6 +74,20 @@ TEST_F(DriverLinkTest, ARestartedDriverIsFollowedOnceTheOldOneFellSilent) {
   EXPECT_FALSE(link_.driverConflict().has_value());
 }
 
+TEST_F(DriverLinkTest, AGripperStopIsSentEvenWhenTheArmStopFails) {
+  port_.failTrajectorySends(true);
+  try {
+    link_.stopAll();
+    ADD_FAILURE() << "the failed arm stop was not reported";
+  } catch (const std::runtime_error& error) {
+    EXPECT_STREQ(error.what(), "arm stop not sent: trajectory writer failed");
+  }
+  const auto sent = port_.sent();
+  EXPECT_TRUE(sent.trajectories.empty());
+  ASSERT_EQ(sent.gripperCommands.size(), 1U);
+  EXPECT_EQ(sent.gripperCommands[0].mode, GripperMode::kStop);
+}
+
 TEST_F(DriverLinkTest, StopAllSendsTheEmptyTrajectoryAndAGripperStop) {
   link_.stopAll();
   const auto sent = port_.sent();

@@ -3,12 +3,14 @@
 // it (its calls run the executor's handlers on the test thread) and reads back what the
 // executor sent. Everything it records is guarded by one mutex; waitFor() blocks on it.
 
+#include <atomic>
 #include <chrono>
 #include <condition_variable>
 #include <deque>
 #include <functional>
 #include <memory>
 #include <mutex>
+#include <stdexcept>
 #include <string>
 #include <utility>
 #include <vector>
@@ -72,8 +74,11 @@ class FakeExecutorPort final : public ExecutorPort {
     record([&](Record& r) { r.previews.push_back(stamp_ns); });
   }
   void sendTrajectory(const motion::Trajectory& trajectory, const std::vector<std::string>& joint_names) override {
+    if (fail_trajectories_.load()) throw std::runtime_error("trajectory writer failed");
     record([&](Record& r) { r.trajectories.push_back({trajectory, joint_names}); });
   }
+  /// From now on every trajectory send throws (a broken writer), or no longer does.
+  void failTrajectorySends(bool fail) { fail_trajectories_.store(fail); }
   void sendGripperCommand(const GripperCommand& command) override {
     record([&](Record& r) { r.gripperCommands.push_back(command); });
   }
@@ -125,6 +130,7 @@ class FakeExecutorPort final : public ExecutorPort {
   }
 
   mutable std::mutex mutex_;
+  std::atomic<bool> fail_trajectories_{false};
   std::condition_variable changed_;
   Handlers handlers_;
   bool started_ = false;

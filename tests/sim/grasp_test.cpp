@@ -33,6 +33,7 @@ struct GraspRun {
   std::optional<std::string> held_after_close;
   std::optional<std::string> held_after_lift;
   std::optional<std::string> held_after_stop;
+  GripperState after_stop;  ///< the hand after the arm's and the hand's stop
   double object_rise_m = 0.0;
   TrajectoryResult lift;
 };
@@ -74,9 +75,12 @@ GraspRun graspAndLift(const Eigen::Vector2d& grasp_xy) {
   run.lift = sim->trajectoryResult();
   run.held_after_lift = sim->heldObject();
   run.object_rise_m = sim->object(kObject).base_from_object.translation().z() - start_z;
-  sim->stop();  // a stop must not drop what the hand holds
+  // A STOP (the arm's and the hand's, as the executor sends both) must not drop what it holds.
+  sim->stop();
+  sim->gripperStop();
   sim->advance(kSettle);
   run.held_after_stop = sim->heldObject();
+  run.after_stop = sim->gripperState();
   return run;
 }
 
@@ -90,6 +94,9 @@ TEST(Grasp, AClosedHandOnAnObjectLiftsIt) {
   EXPECT_EQ(run.held_after_lift, std::optional<std::string>(kObject));
   EXPECT_GT(run.object_rise_m, kLift - 0.01);
   EXPECT_EQ(run.held_after_stop, std::optional<std::string>(kObject));
+  // Still squeezing with the grasp's force after the stop, not merely holding its position.
+  EXPECT_TRUE(run.after_stop.grasping);
+  EXPECT_DOUBLE_EQ(run.after_stop.force_limit_n, run.closed.force_limit_n);
 }
 
 TEST(Grasp, AnEmptyCloseDoesNotLift) {

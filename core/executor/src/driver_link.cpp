@@ -2,6 +2,7 @@
 
 #include <unistd.h>
 
+#include <stdexcept>
 
 namespace pats::executor {
 
@@ -50,8 +51,20 @@ void DriverLink::sendTrajectory(const motion::Trajectory& trajectory) {
 }
 
 void DriverLink::stopAll() {
-  port_.sendTrajectory(motion::Trajectory{}, joint_names_);
-  sendGripper(GripperMode::kStop, 0.0, 0.0, 0.0);
+  // The hand is told to stop even when the arm's stop could not be sent; the first failure is
+  // reported after both were tried.
+  std::string failed;
+  try {
+    port_.sendTrajectory(motion::Trajectory{}, joint_names_);
+  } catch (const std::exception& error) {
+    failed = std::string("arm stop not sent: ") + error.what();
+  }
+  try {
+    sendGripper(GripperMode::kStop, 0.0, 0.0, 0.0);
+  } catch (const std::exception& error) {
+    failed += (failed.empty() ? "" : "; ") + std::string("gripper stop not sent: ") + error.what();
+  }
+  if (!failed.empty()) throw std::runtime_error(failed);
 }
 
 std::string DriverLink::sendGripper(GripperMode mode, double width, double speed, double force,

@@ -493,6 +493,11 @@ void Simulator::gripperStop() {
   auto& s = *impl_;
   std::lock_guard<std::mutex> lock(s.mutex);
   const double width = s.gripperWidth();
+  // A grasp whose fingers something holds apart keeps squeezing: a stop must not drop what the
+  // hand holds. Free fingers stop where they are.
+  const bool holding = s.gripper_grasp && width > kEmptyCloseWidth &&
+                       s.gripper_setpoint < width - kEmptyCloseWidth;
+  if (holding) return;
   s.gripper_target = width;
   s.gripper_setpoint = width;
   s.gripper_grasp = false;

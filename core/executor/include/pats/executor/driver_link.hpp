@@ -55,7 +55,8 @@ class DriverLink {
   // ---- commands ----
   /// \brief Sends `trajectory` (from the arm's current position; see toJointTrajectory).
   void sendTrajectory(const motion::Trajectory& trajectory);
-  /// \brief The empty trajectory (stop where you are) and GripperMode::kStop.
+  /// \brief The empty trajectory (stop where you are) and GripperMode::kStop, the second even
+  /// when the first cannot be sent. \throws std::runtime_error naming what was not sent.
   void stopAll();
   /// \brief Sends a gripper command; returns its request id. `expiry_after` from now.
   std::string sendGripper(GripperMode mode, double width, double speed, double force,

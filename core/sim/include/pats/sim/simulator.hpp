@@ -154,7 +154,8 @@ class Simulator {
   /// \brief Closes the fingers at `speed_mps` squeezing with at most `force_n` (0 < f ≤ 140).
   /// \throws SimError for out-of-range or non-finite values.
   void gripperGrasp(double force_n = kGripperDefaultForce, double speed_mps = kGripperDefaultSpeed);
-  /// \brief Stops the fingers where they are and ends a grasp's squeeze; the arm is not affected.
+  /// \brief Stops moving fingers where they are; a grasp that holds something (its fingers
+  /// held apart by it) keeps squeezing. The arm is not affected.
   void gripperStop();
   /// \brief Opening, command and whether something is grasped.
   GripperState gripperState() const;
