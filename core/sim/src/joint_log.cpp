@@ -1,11 +1,13 @@
 #include "pats/sim/joint_log.hpp"
 
+#include <algorithm>
 #include <cerrno>
 #include <cmath>
 #include <cstdio>
 #include <cstring>
 #include <fstream>
 #include <sstream>
+#include <string_view>
 
 #include "pats/sim/sim_error.hpp"
 
@@ -14,8 +16,8 @@ namespace {
 
 constexpr const char* kSimTime = "sim_time_s";
 constexpr const char* kWallTime = "wall_time_s";
-constexpr const char* kCommandedPrefix = "cmd_";
-constexpr const char* kMeasuredPrefix = "pos_";
+constexpr std::string_view kCommandedPrefix = "cmd_";
+constexpr std::string_view kMeasuredPrefix = "pos_";
 // Two times and 14 positions of at most ~20 characters each.
 constexpr std::size_t kLineCapacity = 512;
 
@@ -53,8 +55,9 @@ JointLogWriter::JointLogWriter(const std::filesystem::path& path,
     throw SimError("joint log: cannot create " + path.string() + ": " + std::strerror(errno));
   }
   std::string header = std::string(kSimTime) + "," + kWallTime;
-  for (const auto& name : joint_names) header += std::string(",") + kCommandedPrefix + name;
-  for (const auto& name : joint_names) header += std::string(",") + kMeasuredPrefix + name;
+  for (const std::string_view prefix : {kCommandedPrefix, kMeasuredPrefix}) {
+    for (const auto& name : joint_names) header.append(",").append(prefix).append(name);
+  }
   header += "\n";
   if (std::fputs(header.c_str(), file_) < 0 || std::fflush(file_) != 0) {
     std::fclose(file_);
@@ -116,11 +119,11 @@ JointLog readJointLog(const std::filesystem::path& path) {
       for (std::size_t j = 0; j < joints; ++j) {
         const std::string& cmd = fields[2 + j];
         const std::string& pos = fields[2 + joints + j];
-        if (cmd.rfind(kCommandedPrefix, 0) != 0 || pos.rfind(kMeasuredPrefix, 0) != 0 ||
-            cmd.substr(4) != pos.substr(4)) {
+        const std::string joint = cmd.substr(std::min(cmd.size(), kCommandedPrefix.size()));
+        if (cmd.rfind(kCommandedPrefix, 0) != 0 || pos != std::string(kMeasuredPrefix) + joint) {
           malformed(path, number, "column '" + cmd + "' / '" + pos + "' is not cmd_J / pos_J");
         }
-        log.joint_names.push_back(cmd.substr(4));
+        log.joint_names.push_back(joint);
       }
       continue;
     }

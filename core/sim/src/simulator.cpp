@@ -266,6 +266,13 @@ struct Simulator::Impl {
     }
   }
 
+  // A grasp command whose fingers something between the pads holds apart: the setpoint has run
+  // ahead of them, and they are wider than an empty close.
+  bool graspHeldApart() const {
+    const double width = gripperWidth();
+    return gripper_grasp && width > kEmptyCloseWidth && gripper_setpoint < width - kEmptyCloseWidth;
+  }
+
   void validateArmPositions(const std::vector<double>& positions) const {
     if (positions.size() != kArmJointCount) {
       throw SimError("arm positions: " + std::to_string(positions.size()) + " values for " +
@@ -492,12 +499,10 @@ void Simulator::gripperGrasp(double force_n, double speed_mps) {
 void Simulator::gripperStop() {
   auto& s = *impl_;
   std::lock_guard<std::mutex> lock(s.mutex);
-  const double width = s.gripperWidth();
   // A grasp whose fingers something holds apart keeps squeezing: a stop must not drop what the
   // hand holds. Free fingers stop where they are.
-  const bool holding = s.gripper_grasp && width > kEmptyCloseWidth &&
-                       s.gripper_setpoint < width - kEmptyCloseWidth;
-  if (holding) return;
+  if (s.graspHeldApart()) return;
+  const double width = s.gripperWidth();
   s.gripper_target = width;
   s.gripper_setpoint = width;
   s.gripper_grasp = false;
@@ -514,8 +519,7 @@ GripperState Simulator::gripperState() const {
   const bool still = std::abs(s.gripperWidthSpeed()) < kFingerStillSpeed;
   state.moving = !still || (ramping && std::abs(state.width_m - s.gripper_target) > kEmptyCloseWidth &&
                             std::abs(state.width_m - s.gripper_setpoint) < kEmptyCloseWidth);
-  state.grasping = s.gripper_grasp && still && state.width_m > kEmptyCloseWidth &&
-                   s.gripper_setpoint < state.width_m - kEmptyCloseWidth;
+  state.grasping = still && s.graspHeldApart();
   return state;
 }
 
