@@ -9,5 +9,6 @@ std_msgs/Header header                  # stamp: measurement time
 float64 width                           # current opening (metres)
 bool moving                             # the fingers are moving
 bool grasped                            # an object is held (contact with force)
+float64 force                           # measured grip force (newtons, 0 when open or moving freely)
 string last_request_id                  # the command last_result refers to
 uint8 last_result                       # RESULT_*

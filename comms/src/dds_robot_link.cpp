@@ -6,6 +6,8 @@
 #include <utility>
 #include <vector>
 
+#include <unistd.h>
+
 #include "pats/comms/dds_error.hpp"
 #include "pats/comms/executor_protocol.hpp"
 #include "pats/comms/qos.hpp"
@@ -19,6 +21,16 @@ namespace {
 constexpr std::uint8_t kConfirm = pats_msgs_msg_dds__Command_Constants_ACTION_CONFIRM_;
 constexpr std::uint8_t kCancel = pats_msgs_msg_dds__Command_Constants_ACTION_CANCEL_;
 constexpr std::uint8_t kStop = pats_msgs_msg_dds__Command_Constants_ACTION_STOP_;
+constexpr std::uint8_t kResume = pats_msgs_msg_dds__Command_Constants_ACTION_RESUME_;
+constexpr std::uint8_t kLatchStop = pats_msgs_msg_dds__ExecutorStatus_Constants_LATCH_STOP_;
+// STOPs remembered for their acknowledgement (a station re-sends one every 100 ms until it is).
+constexpr std::size_t kRememberedStops = 64;
+
+std::string defaultStationName() {
+  char host[256] = {};
+  if (::gethostname(host, sizeof host - 1) != 0) host[0] = '\0';
+  return std::string(host[0] ? host : "station") + ":" + std::to_string(::getpid());
+}
 constexpr std::uint8_t kResultNone = pats_msgs_msg_dds__ExecutorStatus_Constants_RESULT_NONE_;
 
 session::TimeNs wallNow() { return session::SystemClock().now(); }
@@ -43,11 +55,15 @@ void sendOrThrow(const char* what, Write&& write) {
 
 }  // namespace
 
-DdsRobotLink::DdsRobotLink(const Participant& participant, const TopicCatalog& topics)
-    : logSink_(logToStderr),
+DdsRobotLink::DdsRobotLink(const Participant& participant, const TopicCatalog& topics,
+                           common::StationId station, std::string station_name)
+    : station_(station),
+      stationName_(station_name.empty() ? defaultStationName() : std::move(station_name)),
+      logSink_(logToStderr),
       graspWriter_(participant, topics.graspRequest(), commandQos()),
       placeWriter_(participant, topics.placeRequest(), commandQos()),
       commandWriter_(participant, topics.command(), commandQos()),
+      heartbeatWriter_(participant, topics.heartbeat(), sensorQos(1)),
       planReader_(participant, topics.plan(), reliableQos(),
                   [this](const msg::Plan& plan, const SampleMeta&) { onPlan(plan); }),
       statusReader_(participant, topics.status(), statusQos(),
@@ -79,7 +95,7 @@ void DdsRobotLink::forget(session::RequestId id) {
 void DdsRobotLink::sendGrasp(const session::GraspRequest& request) {
   const session::TimeNs now = wallNow();
   Message<msg::GraspRequest> sample;
-  sendOrThrow("grasp request", [&] { sample = toGraspRequestMsg(request, now); });
+  sendOrThrow("grasp request", [&] { sample = toGraspRequestMsg(request, now, station_); });
   // Remembered before writing: an executor in this process may answer within write().
   remember(request.id, session::RequestKind::kGrasp, now);
   try {
@@ -95,7 +111,7 @@ void DdsRobotLink::sendGrasp(const session::GraspRequest& request) {
 void DdsRobotLink::sendPlace(const session::PlaceRequest& request) {
   const session::TimeNs now = wallNow();
   Message<msg::PlaceRequest> sample;
-  sendOrThrow("place request", [&] { sample = toPlaceRequestMsg(request, now); });
+  sendOrThrow("place request", [&] { sample = toPlaceRequestMsg(request, now, station_); });
   remember(request.id, session::RequestKind::kPlace, now);
   try {
     sendOrThrow("place request", [&] { placeWriter_.write(*sample); });
@@ -107,19 +123,49 @@ void DdsRobotLink::sendPlace(const session::PlaceRequest& request) {
   ++counters_.placesSent;
 }
 
-void DdsRobotLink::sendCommand(std::uint8_t action, session::RequestId id, const char* what) {
+std::uint64_t DdsRobotLink::sendCommand(std::uint8_t action, session::RequestId id, const char* what) {
   const session::TimeNs now = wallNow();
+  std::uint64_t command_id = 0;
+  {
+    std::lock_guard lock(mutex_);
+    command_id = nextCommandId_++;
+    // Remembered before writing: an executor in this process may acknowledge within write().
+    if (action == kStop) {
+      stopIds_.push_back(command_id);
+      if (stopIds_.size() > kRememberedStops) stopIds_.pop_front();
+    }
+  }
   sendOrThrow(what, [&] {
-    const Message<msg::Command> command = toCommandMsg(action, id, now, now + kCommandTimeToLive);
+    const Message<msg::Command> command = toCommandMsg(action, id, now, kCommandTimeToLive, station_, command_id);
     commandWriter_.write(*command);
   });
   std::lock_guard lock(mutex_);
   ++counters_.commandsSent;
+  return command_id;
 }
 
 void DdsRobotLink::confirm(session::RequestId id) { sendCommand(kConfirm, id, "confirm"); }
 void DdsRobotLink::cancel(session::RequestId id) { sendCommand(kCancel, id, "cancel"); }
 void DdsRobotLink::stop() { sendCommand(kStop, session::kNoRequest, "stop"); }
+void DdsRobotLink::resume() { sendCommand(kResume, session::kNoRequest, "resume"); }
+
+void DdsRobotLink::heartbeat() {
+  std::uint64_t sequence = 0;
+  {
+    std::lock_guard lock(mutex_);
+    sequence = ++heartbeatSequence_;
+  }
+  sendOrThrow("heartbeat", [&] {
+    Message<msg::StationHeartbeat> beat;
+    setHeader(beat->header_, Clock::now(), "");
+    beat->station_id_ = station_;
+    beat->sequence_ = sequence;
+    assignString(beat->station_name_, stationName_);
+    heartbeatWriter_.write(*beat);
+  });
+  std::lock_guard lock(mutex_);
+  ++counters_.heartbeatsSent;
+}
 
 std::optional<session::RobotMessage> DdsRobotLink::poll() {
   std::lock_guard lock(mutex_);
@@ -161,7 +207,7 @@ LinkCounters DdsRobotLink::counters() const {
 void DdsRobotLink::onPlan(const msg::Plan& plan) {
   // Every path ends in one locked section that counts the sample together with its effect, so
   // a reader of counters() sees the message queued once the sample is counted.
-  if (!protocol::requestIdFromWire(viewString(plan.request_id_))) {
+  if (plan.station_id_ != station_ || !protocol::requestIdFromWire(viewString(plan.request_id_))) {
     std::lock_guard lock(mutex_);
     ++counters_.plansReceived;
     ++counters_.foreign;
@@ -199,12 +245,12 @@ void DdsRobotLink::onPlan(const msg::Plan& plan) {
 void DdsRobotLink::onStatus(const msg::ExecutorStatus& status) {
   session::RobotStatus robotStatus;
   try {
-    robotStatus = toRobotStatus(status);
+    robotStatus = toRobotStatus(status, station_);
   } catch (const std::exception& e) {
     drop(std::string("ExecutorStatus: ") + e.what(), &LinkCounters::statusesReceived);
     return;
   }
-  const bool names_result = status.last_result_ != kResultNone;
+  const bool names_result = status.last_result_ != kResultNone && status.last_station_id_ == station_;
   const std::optional<std::uint64_t> id =
       protocol::requestIdFromWire(viewString(status.last_request_id_));
   const std::optional<session::Outcome> outcome = outcomeFromWire(status.last_result_);
@@ -216,6 +262,9 @@ void DdsRobotLink::onStatus(const msg::ExecutorStatus& status) {
   {
     std::lock_guard lock(mutex_);
     ++counters_.statusesReceived;
+    robotStatus.stopAcknowledged =
+        status.latch_ == kLatchStop && status.latch_station_id_ == station_ &&
+        std::find(stopIds_.begin(), stopIds_.end(), status.latch_command_id_) != stopIds_.end();
     inbox_.push_back(robotStatus);
     if (names_result && !id) ++counters_.foreign;  // another client's request
     const auto it = (names_result && id) ? requests_.find(*id) : requests_.end();

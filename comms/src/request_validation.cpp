@@ -14,41 +14,40 @@ constexpr std::uint8_t kRejectInvalid = pats_msgs_msg_dds__Plan_Constants_REJECT
 constexpr std::uint8_t kActionConfirm = pats_msgs_msg_dds__Command_Constants_ACTION_CONFIRM_;
 constexpr std::uint8_t kActionCancel = pats_msgs_msg_dds__Command_Constants_ACTION_CANCEL_;
 constexpr std::uint8_t kActionStop = pats_msgs_msg_dds__Command_Constants_ACTION_STOP_;
+constexpr std::uint8_t kActionResume = pats_msgs_msg_dds__Command_Constants_ACTION_RESUME_;
 
-std::string formatLateness(const msg::Time& expiry, Clock::time_point now) {
-  if (isZero(expiry)) return "request has no expiry time";
-  const auto late =
-      std::chrono::duration_cast<std::chrono::milliseconds>(now - toTimePoint(expiry));
-  return "request expired " + std::to_string(late.count()) + " ms ago";
-}
-
-std::optional<Rejection> checkCommon(std::string_view request_id, const msg::Time& expiry,
-                                     Clock::time_point now) {
-  if (isExpired(expiry, now)) return Rejection{kRejectExpired, formatLateness(expiry, now)};
+std::optional<Rejection> checkCommon(std::uint64_t station_id, std::string_view request_id,
+                                     const msg::Duration& time_to_live) {
+  if (auto r = checkTimeToLive(time_to_live)) return r;
+  if (station_id == 0) return Rejection{kRejectInvalid, "station id is 0 (no station sends that)"};
   if (request_id.empty()) return Rejection{kRejectInvalid, "request id is empty"};
   return std::nullopt;
 }
+
 }  // namespace
 
 bool isExpired(const msg::Time& expiry, Clock::time_point now) {
   return isZero(expiry) || now > toTimePoint(expiry);
 }
-bool isExpired(const msg::GraspRequest& request, Clock::time_point now) {
-  return isExpired(request.expiry_, now);
-}
-bool isExpired(const msg::PlaceRequest& request, Clock::time_point now) {
-  return isExpired(request.expiry_, now);
-}
-bool isExpired(const msg::Command& command, Clock::time_point now) {
-  return command.action_ != kActionStop && isExpired(command.expiry_, now);
-}
+
 bool isExpired(const msg::GripperCommand& command, Clock::time_point now) {
   return isExpired(command.expiry_, now);
 }
 
-std::optional<Rejection> checkGraspRequest(const msg::GraspRequest& request,
-                                           Clock::time_point now) {
-  if (auto r = checkCommon(viewString(request.request_id_), request.expiry_, now)) return r;
+std::optional<Rejection> checkTimeToLive(const msg::Duration& time_to_live) {
+  const auto ttl = toDuration(time_to_live);
+  if (ttl.count() == 0) return Rejection{kRejectExpired, "request has no time-to-live"};
+  if (ttl.count() < 0) {
+    return Rejection{kRejectExpired,
+                     "request expired " +
+                         std::to_string(-std::chrono::duration_cast<std::chrono::milliseconds>(ttl).count()) +
+                         " ms before it was sent"};
+  }
+  return std::nullopt;
+}
+
+std::optional<Rejection> checkGraspRequest(const msg::GraspRequest& request) {
+  if (auto r = checkCommon(request.station_id_, viewString(request.request_id_), request.time_to_live_)) return r;
   const msg::Image& mask = request.mask_;
   if (viewString(mask.encoding_) != encoding::kMono8) {
     return Rejection{kRejectInvalid, "mask encoding is '" +
@@ -73,17 +72,16 @@ std::optional<Rejection> checkGraspRequest(const msg::GraspRequest& request,
   return std::nullopt;
 }
 
-std::optional<Rejection> checkPlaceRequest(const msg::PlaceRequest& request,
-                                           Clock::time_point now) {
-  return checkCommon(viewString(request.request_id_), request.expiry_, now);
+std::optional<Rejection> checkPlaceRequest(const msg::PlaceRequest& request) {
+  return checkCommon(request.station_id_, viewString(request.request_id_), request.time_to_live_);
 }
 
-std::optional<Rejection> checkCommand(const msg::Command& command, Clock::time_point now) {
-  if (command.action_ == kActionStop) return std::nullopt;
+std::optional<Rejection> checkCommand(const msg::Command& command) {
+  if (command.action_ == kActionStop || command.action_ == kActionResume) return std::nullopt;
   if (command.action_ != kActionConfirm && command.action_ != kActionCancel) {
     return Rejection{kRejectInvalid, "unknown command action " + std::to_string(command.action_)};
   }
-  return checkCommon(viewString(command.request_id_), command.expiry_, now);
+  return checkCommon(command.station_id_, viewString(command.request_id_), command.time_to_live_);
 }
 
 Message<msg::Plan> makeRejection(std::string_view request_id, std::uint8_t kind,

@@ -48,6 +48,43 @@ constexpr std::array<PhaseName, 12> kPhases{{
     {session::Phase::kFailed, protocol::kFailedPhase},
 }};
 
+struct LatchCode {
+  session::Latch latch;
+  std::uint8_t wire;
+};
+constexpr std::array<LatchCode, 4> kLatches{{
+    {session::Latch::kNone, pats_msgs_msg_dds__ExecutorStatus_Constants_LATCH_NONE_},
+    {session::Latch::kStop, pats_msgs_msg_dds__ExecutorStatus_Constants_LATCH_STOP_},
+    {session::Latch::kStationLost, pats_msgs_msg_dds__ExecutorStatus_Constants_LATCH_STATION_LOST_},
+    {session::Latch::kFault, pats_msgs_msg_dds__ExecutorStatus_Constants_LATCH_FAULT_},
+}};
+
+std::optional<session::Latch> latchFromWire(std::uint8_t wire) {
+  for (const LatchCode& code : kLatches) {
+    if (code.wire == wire) return code.latch;
+  }
+  return std::nullopt;
+}
+
+std::uint8_t latchToWire(session::Latch latch) {
+  for (const LatchCode& code : kLatches) {
+    if (code.latch == latch) return code.wire;
+  }
+  return pats_msgs_msg_dds__ExecutorStatus_Constants_LATCH_NONE_;
+}
+
+// The time-to-live on the wire of a request expiring at `expiry`, sent at `sent` (both on the
+// station's clock): negative for one already expired, which the receiver refuses.
+msg::Duration timeToLive(session::TimeNs expiry, session::TimeNs sent) {
+  return toDurationMsg(std::chrono::nanoseconds(expiry - sent));
+}
+
+// The receiver's deadline of a request stamped `sent` with `ttl` (the robot side's reading in
+// the station's terms, for test peers; the executor counts from its own receipt).
+session::TimeNs expiryAfter(const msg::Time& sent, const msg::Duration& ttl) {
+  return timeNsFromMsg(sent) + toDuration(ttl).count();
+}
+
 struct OutcomeCode {
   session::Outcome outcome;
   std::uint8_t wire;
@@ -151,7 +188,7 @@ std::uint8_t outcomeToWire(session::Outcome outcome) {
 }
 
 Message<msg::GraspRequest> toGraspRequestMsg(const session::GraspRequest& request,
-                                             session::TimeNs sent) {
+                                             session::TimeNs sent, common::StationId station) {
   if (request.mask.empty()) throw MessageError("grasp request has an empty mask");
   if (request.pixel.x < 0 || request.pixel.y < 0 ||
       request.pixel.x >= request.mask.cols || request.pixel.y >= request.mask.rows) {
@@ -162,8 +199,9 @@ Message<msg::GraspRequest> toGraspRequestMsg(const session::GraspRequest& reques
   }
   Message<msg::GraspRequest> out;
   setHeader(out->header_, timePoint(sent), protocol::kCameraOpticalFrame);
+  out->station_id_ = station;
   assignString(out->request_id_, wireId(request.id, "grasp request"));
-  out->expiry_ = timeNsToMsg(request.expiry);
+  out->time_to_live_ = timeToLive(request.expiry, sent);
   out->snapshot_stamp_ = timeNsToMsg(request.snapshotStamp);
   out->pixel_u_ = static_cast<std::uint32_t>(request.pixel.x);
   out->pixel_v_ = static_cast<std::uint32_t>(request.pixel.y);
@@ -178,7 +216,7 @@ session::GraspRequest fromGraspRequestMsg(const msg::GraspRequest& request) {
   session::GraspRequest out;
   out.id = requireId(viewString(request.request_id_), "grasp");
   out.snapshotStamp = timeNsFromMsg(request.snapshot_stamp_);
-  out.expiry = timeNsFromMsg(request.expiry_);
+  out.expiry = expiryAfter(request.header_.stamp_, request.time_to_live_);
   out.pixel = cv::Point(static_cast<int>(request.pixel_u_), static_cast<int>(request.pixel_v_));
   if (viewString(request.mask_.encoding_) != encoding::kMono8) {
     throw MessageError("grasp request mask is not mono8");
@@ -188,14 +226,15 @@ session::GraspRequest fromGraspRequestMsg(const msg::GraspRequest& request) {
 }
 
 Message<msg::PlaceRequest> toPlaceRequestMsg(const session::PlaceRequest& request,
-                                             session::TimeNs sent) {
+                                             session::TimeNs sent, common::StationId station) {
   Message<msg::PlaceRequest> out;
   setHeader(out->header_, timePoint(sent), protocol::kCameraOpticalFrame);
+  out->station_id_ = station;
   assignString(out->request_id_, wireId(request.id, "place request"));
   assignString(out->grasp_request_id_, request.graspId == session::kNoRequest
                                            ? std::string()
                                            : protocol::requestIdToWire(request.graspId));
-  out->expiry_ = timeNsToMsg(request.expiry);
+  out->time_to_live_ = timeToLive(request.expiry, sent);
   out->snapshot_stamp_ = timeNsToMsg(request.snapshotStamp);
   out->pixel_u_ = pixelCoordinate(request.pixel.x, "place");
   out->pixel_v_ = pixelCoordinate(request.pixel.y, "place");
@@ -208,23 +247,27 @@ session::PlaceRequest fromPlaceRequestMsg(const msg::PlaceRequest& request) {
   const std::string_view grasp = viewString(request.grasp_request_id_);
   out.graspId = grasp.empty() ? session::kNoRequest : requireId(grasp, "grasp");
   out.snapshotStamp = timeNsFromMsg(request.snapshot_stamp_);
-  out.expiry = timeNsFromMsg(request.expiry_);
+  out.expiry = expiryAfter(request.header_.stamp_, request.time_to_live_);
   out.pixel = cv::Point(static_cast<int>(request.pixel_u_), static_cast<int>(request.pixel_v_));
   return out;
 }
 
 Message<msg::Command> toCommandMsg(std::uint8_t action, session::RequestId id,
-                                   session::TimeNs sent, session::TimeNs expiry) {
+                                   session::TimeNs sent, session::TimeNs time_to_live,
+                                   common::StationId station, std::uint64_t command_id) {
   Message<msg::Command> out;
   setHeader(out->header_, timePoint(sent), "");
+  out->station_id_ = station;
+  out->command_id_ = command_id;
   out->action_ = action;
-  if (action == kActionStop) return out;  // no id, no expiry: STOP always acts
+  // No id, no time-to-live: STOP always acts, RESUME is about no request.
+  if (action == kActionStop || action == pats_msgs_msg_dds__Command_Constants_ACTION_RESUME_) return out;
   if (action != pats_msgs_msg_dds__Command_Constants_ACTION_CONFIRM_ &&
       action != pats_msgs_msg_dds__Command_Constants_ACTION_CANCEL_) {
     throw MessageError("unknown command action " + std::to_string(action));
   }
   assignString(out->request_id_, wireId(id, "command"));
-  out->expiry_ = timeNsToMsg(expiry);
+  out->time_to_live_ = toDurationMsg(std::chrono::nanoseconds(time_to_live));
   return out;
 }
 
@@ -264,9 +307,11 @@ session::Proposal toProposal(const msg::Plan& plan) {
   return p;
 }
 
-Message<msg::Plan> toPlanMsg(const session::Proposal& proposal, session::TimeNs stamp) {
+Message<msg::Plan> toPlanMsg(const session::Proposal& proposal, session::TimeNs stamp,
+                             common::StationId station) {
   Message<msg::Plan> out;
   setHeader(out->header_, timePoint(stamp), protocol::kBaseFrame);
+  out->station_id_ = station;
   assignString(out->request_id_, wireId(proposal.requestId, "Plan"));
   out->kind_ = proposal.kind == session::RequestKind::kGrasp ? kKindGrasp : kKindPlace;
   out->accepted_ = proposal.feasible;
@@ -285,10 +330,18 @@ Message<msg::Plan> toPlanMsg(const session::Proposal& proposal, session::TimeNs 
   return out;
 }
 
-session::RobotStatus toRobotStatus(const msg::ExecutorStatus& status) {
+session::RobotStatus toRobotStatus(const msg::ExecutorStatus& status, common::StationId station) {
   session::RobotStatus out;
-  out.requestId =
-      protocol::requestIdFromWire(viewString(status.current_request_id_)).value_or(session::kNoRequest);
+  const bool ours = status.owner_station_id_ == station;
+  out.requestId = ours ? protocol::requestIdFromWire(viewString(status.current_request_id_))
+                             .value_or(session::kNoRequest)
+                       : session::kNoRequest;
+  out.busyForAnotherStation = status.owner_station_id_ != common::kNoStation && !ours;
+  const std::optional<session::Latch> latch = latchFromWire(status.latch_);
+  if (!latch) throw MessageError("ExecutorStatus latch " + std::to_string(status.latch_) + " is unknown");
+  out.latch = *latch;
+  out.latchedByThisStation = out.latch != session::Latch::kNone && status.latch_station_id_ == station;
+  out.queueLength = status.queue_length_;
   const std::string_view phase = viewString(status.phase_);
   const std::optional<session::Phase> parsed = phaseFromWire(phase);
   if (!parsed) throw MessageError("ExecutorStatus phase '" + std::string(phase) + "' is unknown");
@@ -308,7 +361,8 @@ session::RobotStatus toRobotStatus(const msg::ExecutorStatus& status) {
 }
 
 Message<msg::ExecutorStatus> toStatusMsg(const session::RobotStatus& status,
-                                         const std::optional<session::RobotResult>& last) {
+                                         const std::optional<session::RobotResult>& last,
+                                         common::StationId station) {
   using session::Phase;
   Message<msg::ExecutorStatus> out;
   setHeader(out->header_, timePoint(status.stamp), "");
@@ -341,9 +395,14 @@ Message<msg::ExecutorStatus> toStatusMsg(const session::RobotStatus& status,
   assignString(out->current_request_id_, status.requestId == session::kNoRequest
                                              ? std::string()
                                              : protocol::requestIdToWire(status.requestId));
+  if (status.requestId != session::kNoRequest) out->owner_station_id_ = station;
   out->holding_ = status.holding;
+  out->latch_ = latchToWire(status.latch);
+  if (status.latchedByThisStation) out->latch_station_id_ = station;
+  out->queue_length_ = status.queueLength;
   assignString(out->message_, status.message);
   if (last) {
+    out->last_station_id_ = station;
     assignString(out->last_request_id_, wireId(last->requestId, "result"));
     out->last_result_ = outcomeToWire(last->outcome);
   }

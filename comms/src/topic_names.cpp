@@ -89,5 +89,7 @@ std::string TopicCatalog::placeRequest() const { return ddsTopicName("place_requ
 std::string TopicCatalog::plan() const { return ddsTopicName("plan", robot_ns_); }
 std::string TopicCatalog::command() const { return ddsTopicName("command", robot_ns_); }
 std::string TopicCatalog::status() const { return ddsTopicName("status", robot_ns_); }
+std::string TopicCatalog::heartbeat() const { return ddsTopicName("heartbeat", robot_ns_); }
+std::string TopicCatalog::driverStatus() const { return ddsTopicName("/pats_driver/status"); }
 
 }  // namespace pats::comms

@@ -65,16 +65,18 @@ int graspExecutor(dds_domainid_t domain, int count) {
     auto request = requests.take(std::chrono::seconds(30));
     if (!request) return 2;
     const std::string id(pc::viewString((*request)->request_id_));
-    const auto rejection = pc::checkGraspRequest(**request, pc::Clock::now());
+    const auto rejection = pc::checkGraspRequest(**request);
     if (rejection) {
       auto plan = pc::makeRejection(id, pats_msgs_msg_dds__Plan_Constants_KIND_GRASP_, *rejection,
                                     pc::Clock::now(), "base");
+      plan->station_id_ = (*request)->station_id_;
       plans.write(*plan);
       say("rejected " + id + " " + rejection->reason);
     } else {
       pc::Message<pc::msg::Plan> plan;
       pc::setHeader(plan->header_, pc::Clock::now(), "base");
       pc::assignString(plan->request_id_, id);
+      plan->station_id_ = (*request)->station_id_;
       plan->accepted_ = true;
       plan->pose_.orientation_.w_ = 1.0;
       plans.write(*plan);
@@ -104,10 +106,14 @@ class ScriptedExecutor {
     const auto end = std::chrono::steady_clock::now() + std::chrono::minutes(5);
     auto next_status = std::chrono::steady_clock::now();
     while (std::chrono::steady_clock::now() < end) {
-      for (auto& r : grasps_.takeAll()) onRequest(pc::viewString(r->request_id_), kKindGrasp,
-                                                  pc::checkGraspRequest(*r, pc::Clock::now()));
-      for (auto& r : places_.takeAll()) onRequest(pc::viewString(r->request_id_), kKindPlace,
-                                                  pc::checkPlaceRequest(*r, pc::Clock::now()));
+      for (auto& r : grasps_.takeAll()) {
+        station_ = r->station_id_;
+        onRequest(pc::viewString(r->request_id_), kKindGrasp, pc::checkGraspRequest(*r));
+      }
+      for (auto& r : places_.takeAll()) {
+        station_ = r->station_id_;
+        onRequest(pc::viewString(r->request_id_), kKindPlace, pc::checkPlaceRequest(*r));
+      }
       for (auto& c : commands_.takeAll()) onCommand(*c);
       if (std::chrono::steady_clock::now() >= next_status) {
         republish();
@@ -135,8 +141,9 @@ class ScriptedExecutor {
                  const std::optional<pc::Rejection>& rejection) {
     const std::string id(id_view);
     if (rejection) {
-      plans_.write(*pc::makeRejection(id, kind, *rejection, pc::Clock::now(),
-                                      pc::protocol::kBaseFrame));
+      auto plan = pc::makeRejection(id, kind, *rejection, pc::Clock::now(), pc::protocol::kBaseFrame);
+      plan->station_id_ = station_;
+      plans_.write(*plan);
       finish(id, pats_msgs_msg_dds__ExecutorStatus_Constants_RESULT_REJECTED_, rejection->reason);
       return;
     }
@@ -144,9 +151,10 @@ class ScriptedExecutor {
     pc::Message<pc::msg::Plan> plan;
     pc::setHeader(plan->header_, pc::Clock::now(), pc::protocol::kBaseFrame);
     pc::assignString(plan->request_id_, id);
+    plan->station_id_ = station_;
     plan->kind_ = kind;
     plan->accepted_ = true;
-    plan->expiry_ = pc::toTimeMsg(pc::Clock::now() + std::chrono::seconds(20));
+    plan->confirm_within_ = pc::toDurationMsg(std::chrono::seconds(20));
     plan->pose_.position_ = {0.5, 0.0, kind == kKindGrasp ? 0.1 : 0.2};
     plan->pose_.orientation_ = {1.0, 0.0, 0.0, 0.0};  // tool z pointing down
     plan->approach_type_ = pats_msgs_msg_dds__Plan_Constants_APPROACH_TOP_;
@@ -161,7 +169,18 @@ class ScriptedExecutor {
 
   void onCommand(const pc::msg::Command& c) {
     const std::string id(pc::viewString(c.request_id_));
+    if (c.action_ == pats_msgs_msg_dds__Command_Constants_ACTION_RESUME_) {
+      latch_ = pats_msgs_msg_dds__ExecutorStatus_Constants_LATCH_NONE_;
+      latch_station_ = 0;
+      latch_command_ = 0;
+      say("resumed");
+      republish();
+      return;
+    }
     if (c.action_ == pats_msgs_msg_dds__Command_Constants_ACTION_STOP_) {
+      latch_ = pats_msgs_msg_dds__ExecutorStatus_Constants_LATCH_STOP_;
+      latch_station_ = c.station_id_;
+      latch_command_ = c.command_id_;
       say("stopped");
       const std::string current = pending_;
       pending_.clear();
@@ -169,7 +188,7 @@ class ScriptedExecutor {
               current, pats_msgs_msg_dds__ExecutorStatus_Constants_RESULT_STOPPED_);
       return;
     }
-    if (pc::checkCommand(c, pc::Clock::now()) || id != pending_) return;
+    if (pc::checkCommand(c) || id != pending_ || c.station_id_ != station_) return;
     if (c.action_ == pats_msgs_msg_dds__Command_Constants_ACTION_CANCEL_) {
       say("cancelled");
       pending_.clear();
@@ -229,10 +248,15 @@ class ScriptedExecutor {
     s->state_ = state_;
     pc::assignString(s->phase_, phase_);
     s->progress_ = progress_;
+    if (!current_.empty()) s->owner_station_id_ = station_;
     pc::assignString(s->current_request_id_, current_);
     s->holding_ = holding_;
+    if (!last_id_.empty()) s->last_station_id_ = station_;
     s->last_result_ = last_result_;
     pc::assignString(s->last_request_id_, last_id_);
+    s->latch_ = latch_;
+    s->latch_station_id_ = latch_station_;
+    s->latch_command_id_ = latch_command_;
     pc::assignString(s->message_, message_);
     status_.write(*s);
   }
@@ -245,6 +269,10 @@ class ScriptedExecutor {
   pc::Writer<pc::msg::Plan> plans_;
   pc::Writer<pc::msg::ExecutorStatus> status_;
   std::string pending_;
+  std::uint64_t station_ = 0;  // the station of the last request (this peer serves one at a time)
+  std::uint8_t latch_ = 0;
+  std::uint64_t latch_station_ = 0;
+  std::uint64_t latch_command_ = 0;
   std::uint8_t pending_kind_ = kKindGrasp;
   bool holding_ = false;
   std::uint8_t state_ = kIdle;

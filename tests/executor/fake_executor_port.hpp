@@ -19,9 +19,13 @@
 
 namespace pats::executor::testing {
 
+/// The station id the tests' requests and commands carry unless they name another.
+inline constexpr StationId kTestStation = 0x7e57;
+
 class FakeExecutorPort final : public ExecutorPort {
  public:
   struct SentRejection {
+    StationId station = common::kNoStation;
     std::string requestId;
     PlanKind kind = PlanKind::kGrasp;
     Rejection why;
@@ -29,6 +33,7 @@ class FakeExecutorPort final : public ExecutorPort {
   struct SentTrajectory {
     motion::Trajectory trajectory;
     std::vector<std::string> jointNames;
+    Clock::time_point start;  ///< what the trajectory's times count from
   };
   /// What the executor has sent so far.
   struct Record {
@@ -64,8 +69,9 @@ class FakeExecutorPort final : public ExecutorPort {
   void sendProposal(const Proposal& proposal) override {
     record([&](Record& r) { r.proposals.push_back(proposal); });
   }
-  void sendRejection(const std::string& request_id, PlanKind kind, const Rejection& why) override {
-    record([&](Record& r) { r.rejections.push_back({request_id, kind, why}); });
+  void sendRejection(StationId station, const std::string& request_id, PlanKind kind,
+                     const Rejection& why) override {
+    record([&](Record& r) { r.rejections.push_back({station, request_id, kind, why}); });
   }
   void sendStatus(const StatusValue& status) override {
     record([&](Record& r) { r.statuses.push_back(status); });
@@ -73,9 +79,10 @@ class FakeExecutorPort final : public ExecutorPort {
   void sendCloudPreview(const PreviewCloud&, std::int64_t stamp_ns) override {
     record([&](Record& r) { r.previews.push_back(stamp_ns); });
   }
-  void sendTrajectory(const motion::Trajectory& trajectory, const std::vector<std::string>& joint_names) override {
+  void sendTrajectory(const motion::Trajectory& trajectory, const std::vector<std::string>& joint_names,
+                      Clock::time_point start) override {
     if (fail_trajectories_.load()) throw std::runtime_error("trajectory writer failed");
-    record([&](Record& r) { r.trajectories.push_back({trajectory, joint_names}); });
+    record([&](Record& r) { r.trajectories.push_back({trajectory, joint_names, start}); });
   }
   /// From now on every trajectory send throws (a broken writer), or no longer does.
   void failTrajectorySends(bool fail) { fail_trajectories_.store(fail); }
@@ -97,8 +104,24 @@ class FakeExecutorPort final : public ExecutorPort {
   }
   void grasp(GraspRequest request) { handlers().graspRequest(std::move(request)); }
   void place(PlaceRequest request) { handlers().placeRequest(std::move(request)); }
-  void command(CommandAction action, const std::string& id, std::optional<Rejection> invalid = std::nullopt) {
-    handlers().command(Command{id, action, std::move(invalid)});
+  /// A command of station `station` (the tests' one station by default), numbered in order.
+  void command(CommandAction action, const std::string& id, std::optional<Rejection> invalid = std::nullopt,
+               StationId station = kTestStation) {
+    Command c;
+    c.station = station;
+    c.commandId = ++next_command_id_;
+    c.requestId = id;
+    c.expiry = Clock::now() + std::chrono::seconds(5);
+    c.action = action;
+    c.invalid = std::move(invalid);
+    handlers().command(std::move(c));
+  }
+  void heartbeat(StationId station = kTestStation) {
+    StationBeat beat;
+    beat.station = station;
+    beat.sequence = ++next_beat_;
+    beat.name = "test station";
+    handlers().heartbeat(beat);
   }
   void cameraPose(const std::string& frame, const Eigen::Isometry3d& pose) { handlers().cameraPose(frame, pose); }
   void jointState(const JointStateReading& reading, PublisherId from = 1) { handlers().jointState(reading, from); }
@@ -130,6 +153,8 @@ class FakeExecutorPort final : public ExecutorPort {
   }
 
   mutable std::mutex mutex_;
+  std::atomic<std::uint64_t> next_command_id_{0};
+  std::atomic<std::uint64_t> next_beat_{0};
   std::atomic<bool> fail_trajectories_{false};
   std::condition_variable changed_;
   Handlers handlers_;

@@ -50,6 +50,9 @@ void DdsExecutorPort::start(Handlers handlers) {
   command_reader_ = std::make_unique<Reader<msg::Command>>(
       participant_, topics_.command(), commandQos(),
       [this](const msg::Command& m, const SampleMeta&) { handlers_.command(takeCommand(m, Clock::now())); });
+  heartbeat_reader_ = std::make_unique<Reader<msg::StationHeartbeat>>(
+      participant_, topics_.heartbeat(), sensorQos(1),
+      [this](const msg::StationHeartbeat& m, const SampleMeta&) { handlers_.heartbeat(takeHeartbeat(m)); });
 }
 
 void DdsExecutorPort::stop() {
@@ -60,6 +63,7 @@ void DdsExecutorPort::stop() {
   grasp_reader_.reset();
   place_reader_.reset();
   command_reader_.reset();
+  heartbeat_reader_.reset();
 }
 
 void DdsExecutorPort::onTf(const msg::TFMessage& message) {
@@ -84,9 +88,9 @@ void DdsExecutorPort::sendProposal(const executor::Proposal& proposal) {
   plan_writer_.write(*toPlanMsg(proposal, Clock::now()));
 }
 
-void DdsExecutorPort::sendRejection(const std::string& request_id, executor::PlanKind kind,
-                                    const executor::Rejection& why) {
-  plan_writer_.write(*toRejectionMsg(request_id, kind, why, Clock::now()));
+void DdsExecutorPort::sendRejection(executor::StationId station, const std::string& request_id,
+                                    executor::PlanKind kind, const executor::Rejection& why) {
+  plan_writer_.write(*toRejectionMsg(station, request_id, kind, why, Clock::now()));
 }
 
 void DdsExecutorPort::sendStatus(const executor::StatusValue& status) {
@@ -101,12 +105,11 @@ void DdsExecutorPort::sendCloudPreview(const executor::PreviewCloud& preview, st
 }
 
 void DdsExecutorPort::sendTrajectory(const motion::Trajectory& trajectory,
-                                     const std::vector<std::string>& joint_names) {
-  const auto now = Clock::now();
+                                     const std::vector<std::string>& joint_names, Clock::time_point start) {
   if (trajectory.positions.empty()) {
-    trajectory_writer_.write(*stopTrajectory(now, protocol::kBaseFrame));
+    trajectory_writer_.write(*stopTrajectory(start, protocol::kBaseFrame));
   } else {
-    trajectory_writer_.write(*toJointTrajectory(trajectory, joint_names, now, protocol::kBaseFrame));
+    trajectory_writer_.write(*toJointTrajectory(trajectory, joint_names, start, protocol::kBaseFrame));
   }
 }
 

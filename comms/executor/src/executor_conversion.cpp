@@ -40,6 +40,12 @@ grasp::Mask copyMask(const msg::Image& image) {
   return mask;
 }
 
+// The receiver's deadline of a time-to-live received at `now` (docs/interfaces.md §2); a TTL
+// that is zero or negative gives a deadline already past (checkTimeToLive refuses it).
+Clock::time_point deadline(const msg::Duration& time_to_live, Clock::time_point now) {
+  return now + std::chrono::duration_cast<Clock::duration>(toDuration(time_to_live));
+}
+
 void assignVector(dds_sequence_double& seq, const Eigen::VectorXd& v) {
   assignSequence(seq, std::span<const double>(v.data(), static_cast<std::size_t>(v.size())));
 }
@@ -69,6 +75,11 @@ std::uint8_t toWire(ex::RejectCode code) {
     case ex::RejectCode::kNoPath: return pats_msgs_msg_dds__Plan_Constants_REJECT_NO_PATH_;
     case ex::RejectCode::kBusy: return pats_msgs_msg_dds__Plan_Constants_REJECT_BUSY_;
     case ex::RejectCode::kQueueFull: return pats_msgs_msg_dds__Plan_Constants_REJECT_QUEUE_FULL_;
+    case ex::RejectCode::kWrongStation: return pats_msgs_msg_dds__Plan_Constants_REJECT_WRONG_STATION_;
+    case ex::RejectCode::kLatched: return pats_msgs_msg_dds__Plan_Constants_REJECT_LATCHED_;
+    case ex::RejectCode::kStaleState: return pats_msgs_msg_dds__Plan_Constants_REJECT_STALE_STATE_;
+    case ex::RejectCode::kHandFull: return pats_msgs_msg_dds__Plan_Constants_REJECT_HAND_FULL_;
+    case ex::RejectCode::kHandEmpty: return pats_msgs_msg_dds__Plan_Constants_REJECT_HAND_EMPTY_;
   }
   return pats_msgs_msg_dds__Plan_Constants_REJECT_INVALID_;
 }
@@ -76,7 +87,10 @@ std::uint8_t toWire(ex::RejectCode code) {
 ex::RejectCode rejectCodeFromWire(std::uint8_t code) {
   for (const ex::RejectCode c : {ex::RejectCode::kNone, ex::RejectCode::kExpired, ex::RejectCode::kUnknownRequest,
                                  ex::RejectCode::kNoSnapshot, ex::RejectCode::kInvalid, ex::RejectCode::kNoGrasp,
-                                 ex::RejectCode::kNoPath, ex::RejectCode::kBusy, ex::RejectCode::kQueueFull}) {
+                                 ex::RejectCode::kNoPath, ex::RejectCode::kBusy, ex::RejectCode::kQueueFull,
+                                 ex::RejectCode::kWrongStation, ex::RejectCode::kLatched,
+                                 ex::RejectCode::kStaleState, ex::RejectCode::kHandFull,
+                                 ex::RejectCode::kHandEmpty}) {
     if (toWire(c) == code) return c;
   }
   return ex::RejectCode::kInvalid;
@@ -109,6 +123,16 @@ std::uint8_t toWire(ex::Result result) {
     case ex::Result::kStopped: return pats_msgs_msg_dds__ExecutorStatus_Constants_RESULT_STOPPED_;
   }
   return pats_msgs_msg_dds__ExecutorStatus_Constants_RESULT_NONE_;
+}
+
+std::uint8_t toWire(ex::Latch latch) {
+  switch (latch) {
+    case ex::Latch::kNone: return pats_msgs_msg_dds__ExecutorStatus_Constants_LATCH_NONE_;
+    case ex::Latch::kStop: return pats_msgs_msg_dds__ExecutorStatus_Constants_LATCH_STOP_;
+    case ex::Latch::kStationLost: return pats_msgs_msg_dds__ExecutorStatus_Constants_LATCH_STATION_LOST_;
+    case ex::Latch::kFault: return pats_msgs_msg_dds__ExecutorStatus_Constants_LATCH_FAULT_;
+  }
+  return pats_msgs_msg_dds__ExecutorStatus_Constants_LATCH_FAULT_;
 }
 
 std::uint8_t toWire(ex::GripperMode mode) {
@@ -151,11 +175,12 @@ ex::GripperResult gripperResultFromWire(std::uint8_t result) {
 
 ex::GraspRequest takeGraspRequest(const msg::GraspRequest& request, Clock::time_point now) {
   ex::GraspRequest out;
+  out.station = request.station_id_;
   out.id = std::string(viewString(request.request_id_));
-  out.expiry = toTimePoint(request.expiry_);
+  out.expiry = deadline(request.time_to_live_, now);
   out.snapshotNs = stampNanoseconds(request.snapshot_stamp_);
   out.pixel = grasp::Pixel{static_cast<int>(request.pixel_u_), static_cast<int>(request.pixel_v_)};
-  out.invalid = fromWire(checkGraspRequest(request, now));
+  out.invalid = fromWire(checkGraspRequest(request));
   if (!out.invalid) {
     try {
       out.mask = copyMask(request.mask_);
@@ -168,26 +193,40 @@ ex::GraspRequest takeGraspRequest(const msg::GraspRequest& request, Clock::time_
 
 ex::PlaceRequest takePlaceRequest(const msg::PlaceRequest& request, Clock::time_point now) {
   ex::PlaceRequest out;
+  out.station = request.station_id_;
   out.id = std::string(viewString(request.request_id_));
   out.graspRequestId = std::string(viewString(request.grasp_request_id_));
-  out.expiry = toTimePoint(request.expiry_);
+  out.expiry = deadline(request.time_to_live_, now);
   out.snapshotNs = stampNanoseconds(request.snapshot_stamp_);
   out.pixel = grasp::Pixel{static_cast<int>(request.pixel_u_), static_cast<int>(request.pixel_v_)};
-  out.invalid = fromWire(checkPlaceRequest(request, now));
+  out.invalid = fromWire(checkPlaceRequest(request));
   return out;
 }
 
 ex::Command takeCommand(const msg::Command& command, Clock::time_point now) {
   ex::Command out;
+  out.station = command.station_id_;
+  out.commandId = command.command_id_;
   out.requestId = std::string(viewString(command.request_id_));
+  out.expiry = deadline(command.time_to_live_, now);
   if (command.action_ == pats_msgs_msg_dds__Command_Constants_ACTION_STOP_) {
     out.action = ex::CommandAction::kStop;
+  } else if (command.action_ == pats_msgs_msg_dds__Command_Constants_ACTION_RESUME_) {
+    out.action = ex::CommandAction::kResume;
   } else if (command.action_ == pats_msgs_msg_dds__Command_Constants_ACTION_CONFIRM_) {
     out.action = ex::CommandAction::kConfirm;
   } else {
     out.action = ex::CommandAction::kCancel;
   }
-  out.invalid = fromWire(checkCommand(command, now));
+  out.invalid = fromWire(checkCommand(command));
+  return out;
+}
+
+ex::StationBeat takeHeartbeat(const msg::StationHeartbeat& beat) {
+  ex::StationBeat out;
+  out.station = beat.station_id_;
+  out.sequence = beat.sequence_;
+  out.name = std::string(viewString(beat.station_name_));
   return out;
 }
 
@@ -245,6 +284,7 @@ ex::GripperReading toGripperReading(const msg::GripperState& message) {
   reading.width = message.width_;
   reading.moving = message.moving_;
   reading.grasped = message.grasped_;
+  reading.force = message.force_;
   reading.lastRequestId = std::string(viewString(message.last_request_id_));
   reading.lastResult = gripperResultFromWire(message.last_result_);
   return reading;
@@ -308,11 +348,12 @@ Message<msg::GripperCommand> toGripperCommandMsg(const ex::GripperCommand& comma
 Message<msg::Plan> toPlanMsg(const ex::Proposal& proposal, Clock::time_point now) {
   Message<msg::Plan> plan;
   setHeader(plan->header_, now, protocol::kBaseFrame);
+  plan->station_id_ = proposal.station;
   assignString(plan->request_id_, proposal.requestId);
   plan->kind_ = toWire(proposal.kind);
   plan->accepted_ = true;
   plan->reject_code_ = pats_msgs_msg_dds__Plan_Constants_REJECT_NONE_;
-  plan->expiry_ = toTimeMsg(proposal.expiry);
+  plan->confirm_within_ = toDurationMsg(std::max(proposal.expiry - now, Clock::duration::zero()));
   plan->pose_ = toPoseMsg(proposal.pose);
   plan->approach_type_ = toWire(proposal.approachType);
   plan->width_ = proposal.width;
@@ -322,10 +363,12 @@ Message<msg::Plan> toPlanMsg(const ex::Proposal& proposal, Clock::time_point now
   return plan;
 }
 
-Message<msg::Plan> toRejectionMsg(std::string_view request_id, ex::PlanKind kind, const ex::Rejection& why,
-                                  Clock::time_point now) {
-  return makeRejection(request_id, toWire(kind), Rejection{toWire(why.code), why.reason}, now,
-                       protocol::kBaseFrame);
+Message<msg::Plan> toRejectionMsg(ex::StationId station, std::string_view request_id, ex::PlanKind kind,
+                                  const ex::Rejection& why, Clock::time_point now) {
+  Message<msg::Plan> plan =
+      makeRejection(request_id, toWire(kind), Rejection{toWire(why.code), why.reason}, now, protocol::kBaseFrame);
+  plan->station_id_ = station;
+  return plan;
 }
 
 Message<msg::ExecutorStatus> toStatusMsg(const ex::StatusValue& status, Clock::time_point now) {
@@ -334,10 +377,16 @@ Message<msg::ExecutorStatus> toStatusMsg(const ex::StatusValue& status, Clock::t
   message->state_ = toWire(status.state);
   assignString(message->phase_, toWire(status.phase));
   message->progress_ = status.progress;
+  message->owner_station_id_ = status.ownerStation;
   assignString(message->current_request_id_, status.currentRequestId);
   message->holding_ = status.holding;
+  message->last_station_id_ = status.lastStation;
   message->last_result_ = toWire(status.lastResult);
   assignString(message->last_request_id_, status.lastRequestId);
+  message->latch_ = toWire(status.latch);
+  message->latch_station_id_ = status.latchStation;
+  message->latch_command_id_ = status.latchCommand;
+  message->queue_length_ = status.queueLength;
   assignString(message->message_, status.message);
   return message;
 }

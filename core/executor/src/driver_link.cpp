@@ -47,7 +47,7 @@ void DriverLink::onGripperState(const GripperReading& reading, PublisherId from)
 }
 
 void DriverLink::sendTrajectory(const motion::Trajectory& trajectory) {
-  port_.sendTrajectory(trajectory, joint_names_);
+  port_.sendTrajectory(trajectory, joint_names_, Clock::now());
 }
 
 void DriverLink::stopAll() {
@@ -55,7 +55,7 @@ void DriverLink::stopAll() {
   // reported after both were tried.
   std::string failed;
   try {
-    port_.sendTrajectory(motion::Trajectory{}, joint_names_);
+    port_.sendTrajectory(motion::Trajectory{}, joint_names_, Clock::now());
   } catch (const std::exception& error) {
     failed = std::string("arm stop not sent: ") + error.what();
   }

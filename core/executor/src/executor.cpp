@@ -286,7 +286,7 @@ struct Executor::Impl {
   void finishPlanning(const std::string& id, PlanKind kind, const Rejection& why) {
     log("request " + id + " rejected: " + why.reason);
     try {
-      port.sendRejection(id, kind, why);
+      port.sendRejection(common::kNoStation, id, kind, why);
     } catch (const std::exception& error) {
       log(std::string("plan not sent: ") + error.what());
     }

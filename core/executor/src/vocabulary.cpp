@@ -17,6 +17,11 @@ const char* toString(RejectCode code) {
     case RejectCode::kNoPath: return "no path";
     case RejectCode::kBusy: return "busy";
     case RejectCode::kQueueFull: return "queue full";
+    case RejectCode::kWrongStation: return "wrong station";
+    case RejectCode::kLatched: return "latched";
+    case RejectCode::kStaleState: return "stale state";
+    case RejectCode::kHandFull: return "hand full";
+    case RejectCode::kHandEmpty: return "hand empty";
   }
   return "?";
 }
@@ -68,6 +73,17 @@ const char* toString(CommandAction action) {
     case CommandAction::kConfirm: return "confirm";
     case CommandAction::kCancel: return "cancel";
     case CommandAction::kStop: return "stop";
+    case CommandAction::kResume: return "resume";
+  }
+  return "?";
+}
+
+const char* toString(Latch latch) {
+  switch (latch) {
+    case Latch::kNone: return "none";
+    case Latch::kStop: return "stop";
+    case Latch::kStationLost: return "station lost";
+    case Latch::kFault: return "fault";
   }
   return "?";
 }

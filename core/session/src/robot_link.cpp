@@ -70,4 +70,18 @@ const char* toString(Outcome outcome) {
   return "unknown";
 }
 
+const char* toString(Latch latch) {
+  switch (latch) {
+    case Latch::kNone:
+      return "none";
+    case Latch::kStop:
+      return "stop";
+    case Latch::kStationLost:
+      return "station lost";
+    case Latch::kFault:
+      return "fault";
+  }
+  return "unknown";
+}
+
 }  // namespace pats::session

@@ -5,10 +5,17 @@
 ///
 /// Topics and QoS (comms/qos.hpp):
 /// - out: `/pats/grasp_request`, `/pats/place_request`, `/pats/command` — commandQos()
-///   (reliable, keep all);
+///   (reliable, keep all); `/pats/heartbeat` — sensorQos(1) (best effort: a late beat is worth
+///   nothing);
 /// - in: `/pats/plan` — reliableQos(); `/pats/status` — statusQos() (reliable, transient local,
 ///   keep last 1, liveliness lease: a late joiner gets the last status, executorAlive() notices
 ///   a dead executor within the lease).
+///
+/// Station identity (docs/interfaces.md §1): every request and command carries this link's
+/// station id (random, drawn once per link); plans and results for another station id are
+/// ignored (LinkCounters::foreign), and the status names this station's request only when it
+/// owns it. So a restarted station never takes an earlier process's answer, and two stations on
+/// one robot never take each other's.
 ///
 /// Mapping (session_conversion.hpp holds the field-by-field conversions):
 /// - Request ids: session ids ↔ wire strings with protocol::requestIdToWire / FromWire. Plans
@@ -16,11 +23,13 @@
 ///   LinkCounters::foreign); a status naming a foreign current request is delivered with
 ///   requestId = kNoRequest (it still tells the robot's phase and whether it holds something).
 /// - GraspRequest → pats_msgs/GraspRequest: header stamp = send time (system clock),
-///   frame_id = protocol::kCameraOpticalFrame; expiry and snapshot_stamp as builtin Time from
-///   TimeNs; the mask as a mono8 Image of the snapshot size. PlaceRequest likewise, with
-///   grasp_request_id.
-/// - confirm / cancel → pats_msgs/Command CONFIRM / CANCEL with an expiry kCommandTimeToLive
-///   after sending; stop → STOP with no id and no expiry (STOP never expires).
+///   frame_id = protocol::kCameraOpticalFrame; time_to_live = expiry − send time (station
+///   clock), snapshot_stamp as builtin Time; the mask as a mono8 Image of the snapshot size.
+///   PlaceRequest likewise, with grasp_request_id.
+/// - confirm / cancel → pats_msgs/Command CONFIRM / CANCEL with time_to_live
+///   kCommandTimeToLive; stop → STOP, resume → RESUME, with no id and no time-to-live; every
+///   command numbered by a per-link sequence (command_id). A status whose latch names one of
+///   this link's STOPs (latch_station_id, latch_command_id) reads stopAcknowledged.
 /// - Plan → session::Proposal: kind, feasible = accepted, reason, grasp type from
 ///   approach_type, width, pose, approach, approach_distance; planningTime = plan header stamp −
 ///   the time the request was sent, in s (0 for a request this link did not send, never < 0).
@@ -50,6 +59,7 @@
 #include <string>
 #include <unordered_map>
 
+#include "pats/common/station_id.hpp"
 #include "pats/comms/messages.hpp"
 #include "pats/comms/participant.hpp"
 #include "pats/comms/reader.hpp"
@@ -63,7 +73,8 @@ namespace pats::comms {
 struct LinkCounters {
   std::uint64_t graspsSent = 0;
   std::uint64_t placesSent = 0;
-  std::uint64_t commandsSent = 0;    ///< confirm, cancel and stop
+  std::uint64_t commandsSent = 0;    ///< confirm, cancel, stop and resume
+  std::uint64_t heartbeatsSent = 0;
   std::uint64_t plansReceived = 0;   ///< every Plan sample taken (queued, foreign or dropped)
   std::uint64_t statusesReceived = 0;  ///< every ExecutorStatus sample taken
   std::uint64_t foreign = 0;         ///< plans / results of another client's requests, ignored
@@ -85,7 +96,10 @@ class DdsRobotLink final : public session::RobotLink {
   /// Creates the writers and readers on `participant` with the names of `topics`.
   /// `participant` and `topics` are borrowed and must outlive the link.
   /// \throws DdsError if an entity cannot be created.
-  DdsRobotLink(const Participant& participant, const TopicCatalog& topics);
+  /// `station` names this station on the wire (a fresh random id by default); `station_name`
+  /// is for people (default host:pid).
+  DdsRobotLink(const Participant& participant, const TopicCatalog& topics,
+               common::StationId station = common::newStationId(), std::string station_name = {});
   ~DdsRobotLink() override;
   DdsRobotLink(const DdsRobotLink&) = delete;
   DdsRobotLink& operator=(const DdsRobotLink&) = delete;
@@ -97,6 +111,9 @@ class DdsRobotLink final : public session::RobotLink {
   void confirm(session::RequestId id) override;
   void cancel(session::RequestId id) override;
   void stop() override;
+  void resume() override;
+  void heartbeat() override;
+  common::StationId stationId() const noexcept { return station_; }
   /// Next queued Proposal / RobotStatus / RobotResult in arrival order (thread-safe).
   std::optional<session::RobotMessage> poll() override;
   /// Called on Cyclone's threads after each queued message. Replacing it waits for a call in
@@ -128,14 +145,21 @@ class DdsRobotLink final : public session::RobotLink {
 
   void remember(session::RequestId id, session::RequestKind kind, session::TimeNs sentAt);
   void forget(session::RequestId id);
-  void sendCommand(std::uint8_t action, session::RequestId id, const char* what);
+  /// Sends the command, returns its command id.
+  std::uint64_t sendCommand(std::uint8_t action, session::RequestId id, const char* what);
   void onPlan(const msg::Plan& plan);
   void onStatus(const msg::ExecutorStatus& status);
   /// Counts a malformed sample (and the `received` counter of its topic), logs the reason.
   void drop(std::string reason, std::uint64_t LinkCounters::*received);
   void wake();
 
+  const common::StationId station_;
+  const std::string stationName_;
+
   mutable std::mutex mutex_;  ///< guards everything below up to the wakeup
+  std::uint64_t nextCommandId_ = 1;
+  std::uint64_t heartbeatSequence_ = 0;
+  std::deque<std::uint64_t> stopIds_;  ///< the last STOPs sent (their command ids)
   std::deque<session::RobotMessage> inbox_;
   std::unordered_map<session::RequestId, SentRequest> requests_;
   std::deque<session::RequestId> requestOrder_;
@@ -151,6 +175,7 @@ class DdsRobotLink final : public session::RobotLink {
   Writer<msg::GraspRequest> graspWriter_;
   Writer<msg::PlaceRequest> placeWriter_;
   Writer<msg::Command> commandWriter_;
+  Writer<msg::StationHeartbeat> heartbeatWriter_;
   Reader<msg::Plan> planReader_;
   Reader<msg::ExecutorStatus> statusReader_;
 };

@@ -48,6 +48,8 @@ using Command = pats_msgs_msg_dds__Command_;
 using ExecutorStatus = pats_msgs_msg_dds__ExecutorStatus_;
 using GripperCommand = pats_msgs_msg_dds__GripperCommand_;
 using GripperState = pats_msgs_msg_dds__GripperState_;
+using StationHeartbeat = pats_msgs_msg_dds__StationHeartbeat_;
+using DriverStatus = pats_msgs_msg_dds__DriverStatus_;
 }  // namespace msg
 
 /// \brief Compile-time facts about a message type: its idlc descriptor and ROS type name.
@@ -114,6 +116,10 @@ PATS_COMMS_MESSAGE_TRAITS(GripperCommand, pats_msgs_msg_dds__GripperCommand_,
                           "pats_msgs/msg/GripperCommand");
 PATS_COMMS_MESSAGE_TRAITS(GripperState, pats_msgs_msg_dds__GripperState_,
                           "pats_msgs/msg/GripperState");
+PATS_COMMS_MESSAGE_TRAITS(StationHeartbeat, pats_msgs_msg_dds__StationHeartbeat_,
+                          "pats_msgs/msg/StationHeartbeat");
+PATS_COMMS_MESSAGE_TRAITS(DriverStatus, pats_msgs_msg_dds__DriverStatus_,
+                          "pats_msgs/msg/DriverStatus");
 
 #undef PATS_COMMS_MESSAGE_TRAITS
 

@@ -48,6 +48,9 @@ class TopicCatalog {
   std::string plan() const;            ///< pats_msgs/Plan, <robot>/plan
   std::string command() const;         ///< pats_msgs/Command, <robot>/command
   std::string status() const;          ///< pats_msgs/ExecutorStatus, <robot>/status
+  std::string heartbeat() const;       ///< pats_msgs/StationHeartbeat, <robot>/heartbeat
+  /// pats_msgs/DriverStatus, /pats_driver/status: what the driver made of the last trajectory.
+  std::string driverStatus() const;
 
   const std::string& robotNamespace() const noexcept { return robot_ns_; }
   const std::string& driverNamespace() const noexcept { return driver_ns_; }

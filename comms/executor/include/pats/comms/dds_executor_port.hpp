@@ -46,12 +46,12 @@ class DdsExecutorPort final : public executor::ExecutorPort {
   void stop() override;
   std::shared_ptr<const executor::CameraCloud> takeCloud(std::chrono::milliseconds timeout) override;
   void sendProposal(const executor::Proposal& proposal) override;
-  void sendRejection(const std::string& request_id, executor::PlanKind kind,
+  void sendRejection(executor::StationId station, const std::string& request_id, executor::PlanKind kind,
                      const executor::Rejection& why) override;
   void sendStatus(const executor::StatusValue& status) override;
   void sendCloudPreview(const executor::PreviewCloud& preview, std::int64_t stamp_ns) override;
   void sendTrajectory(const motion::Trajectory& trajectory,
-                      const std::vector<std::string>& joint_names) override;
+                      const std::vector<std::string>& joint_names, Clock::time_point start) override;
   void sendGripperCommand(const executor::GripperCommand& command) override;
 
  private:
@@ -77,6 +77,7 @@ class DdsExecutorPort final : public executor::ExecutorPort {
   std::unique_ptr<Reader<msg::GraspRequest>> grasp_reader_;
   std::unique_ptr<Reader<msg::PlaceRequest>> place_reader_;
   std::unique_ptr<Reader<msg::Command>> command_reader_;
+  std::unique_ptr<Reader<msg::StationHeartbeat>> heartbeat_reader_;
 };
 
 }  // namespace pats::comms

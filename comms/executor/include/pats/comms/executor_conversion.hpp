@@ -38,6 +38,7 @@ std::uint8_t toWire(executor::RejectCode code);
 std::uint8_t toWire(executor::ExecutorState state);
 std::uint8_t toWire(executor::Result result);
 std::uint8_t toWire(executor::GripperMode mode);
+std::uint8_t toWire(executor::Latch latch);
 /// \brief The ExecutorStatus.phase string (protocol::k*Phase); empty for kNone.
 std::string_view toWire(executor::Phase phase);
 /// \brief A Plan REJECT_* code; an unknown one reads as kInvalid.
@@ -55,6 +56,8 @@ executor::PlaceRequest takePlaceRequest(const msg::PlaceRequest& request, Clock:
 /// \brief Copies and checks a command (checkCommand); an unknown action reads as an invalid
 /// kCancel.
 executor::Command takeCommand(const msg::Command& command, Clock::time_point now);
+/// \brief A station's heartbeat as the executor keeps it.
+executor::StationBeat takeHeartbeat(const msg::StationHeartbeat& beat);
 
 // ---- in: camera and driver ----
 /// \brief Nanoseconds since the Unix epoch of a builtin_interfaces/Time (exact, no rounding).
@@ -95,9 +98,10 @@ Message<msg::GripperCommand> toGripperCommandMsg(const executor::GripperCommand&
                                                  Clock::time_point now);
 /// \brief An accepted Plan (frame "base") of `proposal`, stamped `now`.
 Message<msg::Plan> toPlanMsg(const executor::Proposal& proposal, Clock::time_point now);
-/// \brief A Plan rejecting `request_id` (frame "base"), stamped `now`.
-Message<msg::Plan> toRejectionMsg(std::string_view request_id, executor::PlanKind kind,
-                                  const executor::Rejection& why, Clock::time_point now);
+/// \brief A Plan rejecting `request_id` of `station` (frame "base"), stamped `now`.
+Message<msg::Plan> toRejectionMsg(executor::StationId station, std::string_view request_id,
+                                  executor::PlanKind kind, const executor::Rejection& why,
+                                  Clock::time_point now);
 /// \brief An ExecutorStatus sample (frame "base") of `status`, stamped `now`.
 Message<msg::ExecutorStatus> toStatusMsg(const executor::StatusValue& status, Clock::time_point now);
 

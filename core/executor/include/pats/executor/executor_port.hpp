@@ -49,8 +49,16 @@ struct GripperReading {
   double width = 0.0;  ///< m
   bool moving = false;
   bool grasped = false;
+  double force = 0.0;  ///< N, measured grip force
   std::string lastRequestId;
   GripperResult lastResult = GripperResult::kNone;
+};
+
+/// \brief One beat of a station's deadman (docs/interfaces.md §3.3).
+struct StationBeat {
+  StationId station = common::kNoStation;
+  std::uint64_t sequence = 0;
+  std::string name;  ///< for people
 };
 
 /// \brief A command to the hand (metres, m/s, newtons), valid until `expiry`.
@@ -70,6 +78,8 @@ class ExecutorPort {
     std::function<void(GraspRequest)> graspRequest;
     std::function<void(PlaceRequest)> placeRequest;
     std::function<void(Command)> command;
+    /// A station's heartbeat, on receipt (the executor times the lease on its own clock).
+    std::function<void(const StationBeat&)> heartbeat;
     /// base ← `frame` (a camera frame), each time the port learns one.
     std::function<void(const std::string& frame, const Eigen::Isometry3d& base_from_frame)> cameraPose;
     std::function<void(const JointStateReading&, PublisherId)> jointState;
@@ -89,16 +99,18 @@ class ExecutorPort {
 
   /// \brief An accepted plan for the operator.
   virtual void sendProposal(const Proposal& proposal) = 0;
-  /// \brief The answer to a request that gets no plan.
-  virtual void sendRejection(const std::string& request_id, PlanKind kind, const Rejection& why) = 0;
+  /// \brief The answer to `station`'s request that gets no plan.
+  virtual void sendRejection(StationId station, const std::string& request_id, PlanKind kind,
+                             const Rejection& why) = 0;
   virtual void sendStatus(const StatusValue& status) = 0;
   /// \brief The decimated cloud for the operator's 3D view, in `base`, of the camera cloud
   /// stamped `stamp_ns`.
   virtual void sendCloudPreview(const PreviewCloud& preview, std::int64_t stamp_ns) = 0;
-  /// \brief A timed trajectory for the arm, columns in the order of `joint_names`, from where
-  /// the arm is; an empty trajectory stops the arm where it is.
+  /// \brief A timed trajectory for the arm, columns in the order of `joint_names`, its times
+  /// counted from `start` (the driver skips points already past and replaces what it was
+  /// following, docs/interfaces.md §5); an empty trajectory stops the arm where it is.
   virtual void sendTrajectory(const motion::Trajectory& trajectory,
-                              const std::vector<std::string>& joint_names) = 0;
+                              const std::vector<std::string>& joint_names, Clock::time_point start) = 0;
   virtual void sendGripperCommand(const GripperCommand& command) = 0;
 };
 

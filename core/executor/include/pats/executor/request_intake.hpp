@@ -28,6 +28,7 @@ namespace pats::executor {
 /// \brief Grasp the object of `mask` at `pixel` of the snapshot stamped `snapshotNs`.
 /// `invalid` holds the rejection found when it was read (the rest may then be incomplete).
 struct GraspRequest {
+  StationId station = common::kNoStation;
   std::string id;
   Clock::time_point expiry;
   std::int64_t snapshotNs = 0;
@@ -38,6 +39,7 @@ struct GraspRequest {
 
 /// \brief Put the held object down on the surface under `pixel` of the snapshot `snapshotNs`.
 struct PlaceRequest {
+  StationId station = common::kNoStation;
   std::string id;
   std::string graspRequestId;
   Clock::time_point expiry;
@@ -49,7 +51,10 @@ struct PlaceRequest {
 /// \brief Confirm, cancel or stop a request. `invalid` holds why it was refused where it was
 /// read (expired, empty id, unknown action — `action` is then kCancel); a STOP is never invalid.
 struct Command {
+  StationId station = common::kNoStation;
+  std::uint64_t commandId = 0;
   std::string requestId;
+  Clock::time_point expiry;  ///< CONFIRM / CANCEL: on the executor's clock, from receipt
   CommandAction action = CommandAction::kCancel;
   std::optional<Rejection> invalid;
 };
@@ -71,6 +76,7 @@ std::optional<Rejection> checkAgainstCloud(const PlaceRequest& request, const Ca
 /// \brief An accepted plan: what it proposes (frame `base`, metres) and the timed motion to the
 /// pre-grasp / pre-place (`transit`, joints named `jointNames`), valid until `expiry`.
 struct Proposal {
+  StationId station = common::kNoStation;
   std::string requestId;
   PlanKind kind = PlanKind::kGrasp;
   Clock::time_point expiry;

@@ -14,6 +14,7 @@
 ///   request being planned or executed is not disturbed (a confirm for a stale id must not
 ///   change what the arm is doing).
 
+#include <cstdint>
 #include <functional>
 #include <mutex>
 #include <string>
@@ -28,10 +29,16 @@ struct StatusValue {
   ExecutorState state = ExecutorState::kIdle;
   Phase phase = Phase::kNone;
   float progress = 0.0F;   ///< 0..1
+  StationId ownerStation = common::kNoStation;  ///< of the current request
   std::string currentRequestId;
   bool holding = false;
+  StationId lastStation = common::kNoStation;  ///< of the last result
   Result lastResult = Result::kNone;
   std::string lastRequestId;
+  Latch latch = Latch::kNone;
+  StationId latchStation = common::kNoStation;  ///< who stopped it, or the station lost
+  std::uint64_t latchCommand = 0;               ///< the STOP that latched it
+  std::uint32_t queueLength = 0;
   std::string message;
 };
 

@@ -12,9 +12,12 @@
 #include <string>
 #include <string_view>
 
+#include "pats/common/station_id.hpp"
+
 namespace pats::executor {
 
 using Clock = std::chrono::system_clock;
+using common::StationId;
 
 /// The robot base frame: every pose, trajectory and preview the executor sends is in it.
 inline constexpr std::string_view kBaseFrame = "base";
@@ -37,8 +40,13 @@ enum class RejectCode {
   kInvalid,         ///< malformed request: empty id, bad mask, pixel outside the image, ...
   kNoGrasp,         ///< no feasible grasp / place pose for the selection
   kNoPath,          ///< motion planning failed
-  kBusy,            ///< the arm is busy with another request, or the hand is full
+  kBusy,            ///< the arm is executing another request
   kQueueFull,       ///< admission: as many requests wait as the executor takes
+  kWrongStation,    ///< the request belongs to another station
+  kLatched,         ///< stopped (a STOP or a lost station): Resume first
+  kStaleState,      ///< the newest joint state is too old to plan from
+  kHandFull,        ///< a grasp while the hand holds an object
+  kHandEmpty,       ///< a place with nothing in the hand
 };
 const char* toString(RejectCode code);
 
@@ -75,7 +83,12 @@ enum class Phase {
 /// Lower-case name ("approaching"); empty for kNone.
 const char* toString(Phase phase);
 
-enum class CommandAction { kConfirm, kCancel, kStop };
+enum class CommandAction { kConfirm, kCancel, kStop, kResume };
+
+/// Why the executor refuses motion until a Resume (none, a STOP, the confirming station lost
+/// during a motion, a fault of its own).
+enum class Latch { kNone, kStop, kStationLost, kFault };
+const char* toString(Latch latch);
 const char* toString(CommandAction action);
 
 enum class GripperMode {

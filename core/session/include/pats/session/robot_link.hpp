@@ -86,14 +86,29 @@ enum class Phase {
 };
 const char* toString(Phase phase);
 
-/// Periodic executor status.
+/// Why the robot refuses to move until a Resume: nothing, a STOP, a station lost during a
+/// motion, or a fault of the executor's own.
+enum class Latch { kNone, kStop, kStationLost, kFault };
+const char* toString(Latch latch);
+
+/// Periodic executor status, as this station reads it.
 struct RobotStatus {
-  RequestId requestId = kNoRequest;  ///< the request being worked on; kNoRequest when idle
+  /// This station's request being worked on; kNoRequest when idle or when the robot works for
+  /// another station.
+  RequestId requestId = kNoRequest;
   Phase phase = Phase::kIdle;
   double progress = 0;  ///< 0 … 1 within the phase
   bool holding = false; ///< the gripper holds an object
   std::string message;
   TimeNs stamp = 0;
+  Latch latch = Latch::kNone;
+  /// The latch names this station: its STOP, or this station lost.
+  bool latchedByThisStation = false;
+  /// The latch is one of the STOPs this station sent: the STOP is acknowledged.
+  bool stopAcknowledged = false;
+  /// The robot plans or executes another station's request.
+  bool busyForAnotherStation = false;
+  std::uint32_t queueLength = 0;  ///< requests waiting to be planned, all stations
 };
 
 enum class Outcome { kSucceeded, kFailed, kCancelled, kStopped, kRejected };
@@ -129,8 +144,14 @@ class RobotLink {
   virtual void confirm(RequestId id) = 0;
   /// Abandon request `id` (before or during execution).
   virtual void cancel(RequestId id) = 0;
-  /// Preempt everything at once.
+  /// Preempt everything at once; the robot latches until resume(). Sent again by the caller
+  /// until a status with stopAcknowledged arrives.
   virtual void stop() = 0;
+  /// Release the latch of a STOP or of a lost station (a deliberate operator action).
+  virtual void resume() = 0;
+  /// One beat of the station's deadman: called by the GUI thread's event loop at the heartbeat
+  /// rate (≥ 10 Hz), so a frozen GUI stops beating. Throws LinkError like the others.
+  virtual void heartbeat() = 0;
   /// Next received message in arrival order; nullopt when none is pending. Must be safe to call
   /// while the transport's threads deliver.
   virtual std::optional<RobotMessage> poll() = 0;

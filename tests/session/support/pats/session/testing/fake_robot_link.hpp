@@ -39,6 +39,14 @@ class FakeRobotLink final : public RobotLink {
     check();
     ++stops;
   }
+  void resume() override {
+    check();
+    ++resumes;
+  }
+  void heartbeat() override {
+    check();
+    ++heartbeats;
+  }
   std::optional<RobotMessage> poll() override {
     std::lock_guard<std::mutex> lock(mutex_);
     if (inbox_.empty()) return std::nullopt;
@@ -71,6 +79,8 @@ class FakeRobotLink final : public RobotLink {
   std::vector<RequestId> confirms;
   std::vector<RequestId> cancels;
   int stops = 0;
+  int resumes = 0;
+  int heartbeats = 0;
   bool failSends = false;
 
  private:
