@@ -6,6 +6,7 @@
 #include <cmath>
 #include <csignal>
 #include <cstdio>
+#include <cstdlib>
 #include <exception>
 #include <mutex>
 #include <optional>
@@ -13,6 +14,8 @@
 #include <string>
 #include <thread>
 #include <vector>
+
+#include <unistd.h>
 
 #include "pats/comms/dds_environment.hpp"
 #include "pats/comms/dds_executor_port.hpp"
@@ -37,6 +40,25 @@ std::vector<double> parseNumbers(const std::string& text) {
     if (used != item.size()) throw std::invalid_argument("'" + item + "' is not a number");
   }
   return values;
+}
+
+// Where the held object is kept: systemd's StateDirectory, else the user's runtime folder, else
+// /tmp; one file per domain and namespace (two robots on one host keep theirs apart).
+std::string defaultHeldStateFile(int domain, const std::string& robot_namespace) {
+  std::string dir;
+  for (const char* name : {"STATE_DIRECTORY", "XDG_RUNTIME_DIR"}) {
+    if (const char* value = std::getenv(name); value != nullptr && *value != '\0') {
+      dir = value;
+      break;
+    }
+  }
+  if (dir.empty()) dir = "/tmp";
+  const auto colon = dir.find(':');  // STATE_DIRECTORY may list several
+  if (colon != std::string::npos) dir.resize(colon);
+  std::string ns = robot_namespace;
+  std::replace(ns.begin(), ns.end(), '/', '_');
+  return dir + "/pats-executor-held-object-domain" + std::to_string(domain) + ns + "-uid" +
+         std::to_string(::getuid()) + ".txt";
 }
 
 }  // namespace
@@ -74,12 +96,21 @@ int main(int argc, char** argv) {
       ->default_str("0.32,0.32,0.45");
   app.add_option("--home", home, "q1,...,qn: home configuration (rad; default: where the arm starts)");
   app.add_option("--seed", options.planner.seed, "planner seed (non-zero: deterministic plans)");
+  int lease_ms = static_cast<int>(options.stationLease.count());
+  app.add_option("--station-lease", lease_ms,
+                 "ms without a heartbeat after which the station that confirmed a motion is lost")
+      ->capture_default_str()
+      ->check(CLI::Range(20, 250));
+  app.add_option("--held-state", options.heldStateFile,
+                 "file that keeps what the hand holds across a restart (default: under $STATE_DIRECTORY, "
+                 "$XDG_RUNTIME_DIR or /tmp, per domain; 'none': not kept)");
   app.add_flag("--verbose", verbose, "print what the executor does on stderr");
   app.add_flag("--loopback", loopback,
                "use pats' loopback-only DDS configuration unless CYCLONEDDS_URI is set");
   CLI11_PARSE(app, argc, argv);
 
   try {
+    options.stationLease = std::chrono::milliseconds(lease_ms);
     if (!camera_pose.empty()) {
       const auto v = parseNumbers(camera_pose);
       if (v.size() != kPoseValues) throw std::invalid_argument("--camera-pose needs 7 numbers");
@@ -117,6 +148,11 @@ int main(int argc, char** argv) {
     const auto warning = pats::comms::receiveBufferWarning(pats::comms::socketReceiveBufferLimit());
     if (ownLoopbackConfig && warning) std::fprintf(stderr, "pats-executor: warning: %s\n", warning->c_str());
     const pats::comms::Participant participant(pats::comms::resolveDomainId(domain));
+    if (options.heldStateFile.empty()) {
+      options.heldStateFile = defaultHeldStateFile(participant.domainId(), robot_namespace);
+    } else if (options.heldStateFile == "none") {
+      options.heldStateFile.clear();
+    }
     const pats::comms::TopicCatalog topics(robot_namespace);
     std::signal(SIGINT, onSignal);
     std::signal(SIGTERM, onSignal);

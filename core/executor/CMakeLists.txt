@@ -11,7 +11,9 @@ add_library(pats_executor STATIC
     src/cloud_ring.cpp
     src/driver_link.cpp
     src/execution_steps.cpp
+    src/motion_stream.cpp
     src/executor.cpp
+    src/held_object_file.cpp
     src/request_intake.cpp
     src/request_lifecycle.cpp
     src/status_board.cpp

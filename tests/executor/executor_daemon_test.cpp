@@ -36,6 +36,7 @@ using namespace std::chrono_literals;
 using comms::Clock;
 using common::ChildProcess;
 
+constexpr std::uint64_t kStation = 0x5ea7;
 constexpr int kDomain = 72;  // private to this test, outside the operator's 100-199 and the trial's 200-229
 constexpr std::uint32_t kW = 64;
 constexpr std::uint32_t kH = 48;
@@ -130,8 +131,9 @@ class ExecutorDaemon : public ::testing::Test {
                  std::string_view encoding, std::uint32_t u, std::uint32_t v) {
     comms::Message<comms::msg::GraspRequest> r;
     comms::setHeader(r->header_, Clock::now(), "");
+    r->station_id_ = kStation;
     comms::assignString(r->request_id_, id);
-    r->expiry_ = comms::toTimeMsg(Clock::now() + 30s);
+    r->time_to_live_ = comms::toDurationMsg(30s);
     r->snapshot_stamp_ = snapshot;
     r->pixel_u_ = u;
     r->pixel_v_ = v;
@@ -268,9 +270,11 @@ TEST_F(ExecutorDaemon, TakesTheCameraPoseFromTfStaticAndAnswersBadInputWithReaso
   // A cancel of a request nobody knows: refused in the status, and the daemon is still there.
   comms::Message<comms::msg::Command> cancel;
   comms::setHeader(cancel->header_, Clock::now(), "");
+  cancel->station_id_ = kStation;
+  cancel->command_id_ = 1;
   comms::assignString(cancel->request_id_, "77");
   cancel->action_ = pats_msgs_msg_dds__Command_Constants_ACTION_CANCEL_;
-  cancel->expiry_ = comms::toTimeMsg(Clock::now() + 10s);
+  cancel->time_to_live_ = comms::toDurationMsg(10s);
   commands_->write(*cancel);
   bool refused = false;
   const auto until = std::chrono::steady_clock::now() + 10s;

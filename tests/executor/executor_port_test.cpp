@@ -7,6 +7,7 @@
 #include <chrono>
 #include <memory>
 #include <string>
+#include <thread>
 #include <vector>
 
 #include "fake_executor_port.hpp"
@@ -41,6 +42,7 @@ JointStateReading pandaAtZero() {
 
 GraspRequest graspOf(const std::string& id, int mask_w, int mask_h, std::int64_t snapshot = kStamp) {
   GraspRequest r;
+  r.station = testing::kTestStation;
   r.id = id;
   r.expiry = Clock::now() + 30s;
   r.snapshotNs = snapshot;
@@ -63,12 +65,19 @@ bool statusSays(const Record& r, const std::string& id, Result result) {
   return !r.statuses.empty() && r.statuses.back().lastRequestId == id && r.statuses.back().lastResult == result;
 }
 
+ExecutorOptions fakeOptions() {
+  ExecutorOptions options;
+  options.robotsDir = std::string(PATS_SHARED_DATA_DIR) + "/robots";
+  options.cameraPose = Eigen::Isometry3d::Identity();
+  // The test's driver speaks once; the freshness of joint states has a test of its own.
+  options.maxJointStateAge = std::chrono::hours(1);
+  options.heldStateFile.clear();
+  return options;
+}
+
 class ExecutorOverFakePort : public ::testing::Test {
  protected:
-  ExecutorOverFakePort() {
-    ExecutorOptions options;
-    options.robotsDir = std::string(PATS_SHARED_DATA_DIR) + "/robots";
-    options.cameraPose = Eigen::Isometry3d::Identity();
+  explicit ExecutorOverFakePort(ExecutorOptions options = fakeOptions()) {
     executor_ = std::make_unique<Executor>(port_, options);
     port_.jointState(pandaAtZero());
     port_.pushCloud(cloudAt(kStamp));
@@ -107,8 +116,9 @@ TEST_F(ExecutorOverFakePort, AnUnknownSnapshotHasNoCloud) {
   EXPECT_EQ(rejectionOf(port_.sent(), "3")->code, RejectCode::kNoSnapshot);
 }
 
-TEST_F(ExecutorOverFakePort, APlaceWithAnEmptyHandIsInvalid) {
+TEST_F(ExecutorOverFakePort, APlaceWithAnEmptyHandIsRefusedHandEmpty) {
   PlaceRequest place;
+  place.station = testing::kTestStation;
   place.id = "4";
   place.expiry = Clock::now() + 30s;
   place.snapshotNs = kStamp;
@@ -117,7 +127,7 @@ TEST_F(ExecutorOverFakePort, APlaceWithAnEmptyHandIsInvalid) {
   ASSERT_TRUE(port_.waitFor([](const Record& r) { return rejectionOf(r, "4") != nullptr; }));
   const Record sent = port_.sent();
   const Rejection* why = rejectionOf(sent, "4");
-  EXPECT_EQ(why->code, RejectCode::kInvalid);
+  EXPECT_EQ(why->code, RejectCode::kHandEmpty);
   EXPECT_EQ(why->reason, "the hand holds nothing to place: grasp an object first");
 }
 
@@ -142,9 +152,21 @@ TEST_F(ExecutorOverFakePort, StopSendsTheArmAndTheHandAStopAtOnce) {
   EXPECT_TRUE(sent.trajectories[0].trajectory.positions.empty());
   ASSERT_EQ(sent.gripperCommands.size(), 1U);
   EXPECT_EQ(sent.gripperCommands[0].mode, GripperMode::kStop);
+  // ... and latches, echoing the STOP (its station and command id) in the status at once.
   ASSERT_FALSE(sent.statuses.empty());
   EXPECT_EQ(sent.statuses.back().state, ExecutorState::kStopped);
-  EXPECT_EQ(sent.statuses.back().lastResult, Result::kStopped);
+  EXPECT_EQ(sent.statuses.back().latch, Latch::kStop);
+  EXPECT_EQ(sent.statuses.back().latchStation, testing::kTestStation);
+  EXPECT_EQ(sent.statuses.back().latchCommand, 1U);
+  // Latched: a request is refused at once until a RESUME.
+  port_.grasp(graspOf("during", kW, kH));
+  ASSERT_NE(rejectionOf(port_.sent(), "during"), nullptr);
+  EXPECT_EQ(rejectionOf(port_.sent(), "during")->code, RejectCode::kLatched);
+  port_.command(CommandAction::kResume, "");
+  EXPECT_EQ(port_.sent().statuses.back().latch, Latch::kNone);
+  port_.grasp(graspOf("after", 4, 4));
+  ASSERT_TRUE(port_.waitFor([](const Record& r) { return rejectionOf(r, "after") != nullptr; }));
+  EXPECT_EQ(rejectionOf(port_.sent(), "after")->code, RejectCode::kInvalid) << "planned again: a mask of the wrong size";
 }
 
 TEST_F(ExecutorOverFakePort, DestructionStopsThePortsDelivery) {
@@ -158,30 +180,61 @@ GraspRequest slowGrasp(const std::string& id) { return graspOf(id, kW, kH, kStam
 
 std::size_t answered(const Record& r) { return r.rejections.size() + r.proposals.size(); }
 
-TEST_F(ExecutorOverFakePort, AFloodOfRequestsIsBoundedAndAStopEndsWhatWaits) {
+std::size_t refusedFull(const Record& r) {
+  std::size_t full = 0;
+  for (const auto& x : r.rejections) full += x.why.code == RejectCode::kQueueFull ? 1 : 0;
+  return full;
+}
+
+TEST_F(ExecutorOverFakePort, AFloodFromOneStationIsBoundedPerStation) {
   constexpr int kFlood = 20;
   for (int i = 1; i <= kFlood; ++i) port_.grasp(slowGrasp(std::to_string(i)));
-  // Beyond the 8 waiting (and the one being planned) every request is refused at once.
+  // Beyond its 4 waiting (and the one being planned) every request of the station is refused at once.
+  const Record sent = port_.sent();
+  EXPECT_GE(refusedFull(sent), static_cast<std::size_t>(kFlood - 5));
+  EXPECT_LE(refusedFull(sent), static_cast<std::size_t>(kFlood - 4));
+  const Rejection* refused = rejectionOf(sent, std::to_string(kFlood));
+  ASSERT_NE(refused, nullptr);
+  EXPECT_EQ(refused->code, RejectCode::kQueueFull);
+  EXPECT_EQ(refused->reason, "4 requests of this station are waiting to be planned; send it again later");
+  // Another station still gets a place in the queue.
+  GraspRequest other = slowGrasp("other");
+  other.station = 0x0b;
+  port_.grasp(other);
+  EXPECT_EQ(rejectionOf(port_.sent(), "other"), nullptr);
+}
+
+TEST_F(ExecutorOverFakePort, AFloodOfRequestsIsBoundedAndAStopEndsWhatWaits) {
+  constexpr int kStations = 5;
+  constexpr int kEach = 4;
+  constexpr int kFlood = kStations * kEach;
+  for (int i = 0; i < kFlood; ++i) {
+    GraspRequest r = slowGrasp(std::to_string(i + 1));
+    r.station = 0x100 + static_cast<StationId>(i % kStations);
+    port_.grasp(r);
+  }
+  // Beyond the 8 waiting in all (and the one being planned) every request is refused at once.
   Record sent = port_.sent();
-  std::size_t full = 0;
-  for (const auto& x : sent.rejections) full += x.why.code == RejectCode::kQueueFull ? 1 : 0;
-  EXPECT_GE(full, static_cast<std::size_t>(kFlood - 9));
-  EXPECT_LE(full, static_cast<std::size_t>(kFlood - 8));
+  EXPECT_GE(refusedFull(sent), static_cast<std::size_t>(kFlood - 9));
+  EXPECT_LE(refusedFull(sent), static_cast<std::size_t>(kFlood - 8));
   const Rejection* refused = rejectionOf(sent, std::to_string(kFlood));
   ASSERT_NE(refused, nullptr);
   EXPECT_EQ(refused->code, RejectCode::kQueueFull);
   EXPECT_EQ(refused->reason, "8 requests are waiting to be planned; send it again later");
-  // STOP: nothing that waited is planned.
+  EXPECT_GE(sent.statuses.back().queueLength, 7U);
+  // STOP: nothing that waited is planned, and the queue is empty.
   port_.command(CommandAction::kStop, "");
   ASSERT_TRUE(port_.waitFor([](const Record& r) { return answered(r) == kFlood; }));
   sent = port_.sent();
   std::size_t stopped = 0;
   for (const auto& x : sent.rejections) {
-    stopped += x.why.reason == "stopped by the operator before it was planned" ? 1 : 0;
+    stopped += x.why.code == RejectCode::kLatched && x.why.reason == "stopped by the operator before it was planned";
   }
   EXPECT_GE(stopped, 7U);
   EXPECT_TRUE(sent.proposals.empty());
-  // Once the queue has drained, a new request is taken again.
+  EXPECT_EQ(sent.statuses.back().queueLength, 0U);
+  // Released, a new request is taken again.
+  port_.command(CommandAction::kResume, "");
   port_.grasp(graspOf("next", 4, 4));
   ASSERT_TRUE(port_.waitFor([](const Record& r) { return rejectionOf(r, "next") != nullptr; }));
   EXPECT_EQ(rejectionOf(port_.sent(), "next")->code, RejectCode::kInvalid);
@@ -207,7 +260,27 @@ TEST_F(ExecutorOverFakePort, AnExpiryFurtherAheadThanTheLimitIsRefused) {
   const Rejection* why = rejectionOf(sent, "far");  // answered where it was read
   ASSERT_NE(why, nullptr);
   EXPECT_EQ(why->code, RejectCode::kInvalid);
-  EXPECT_EQ(why->reason, "its expiry is more than 120 s ahead (a station clock far off?)");
+  EXPECT_EQ(why->reason, "its time-to-live is more than 120 s");
+}
+
+class ExecutorWithFreshStates : public ExecutorOverFakePort {
+ protected:
+  ExecutorWithFreshStates() : ExecutorOverFakePort(freshOptions()) {}
+  static ExecutorOptions freshOptions() {
+    ExecutorOptions options = fakeOptions();
+    options.maxJointStateAge = std::chrono::milliseconds(100);
+    return options;
+  }
+};
+
+TEST_F(ExecutorWithFreshStates, AJointStateOlderThanTheLimitIsNotPlannedFrom) {
+  port_.jointState(pandaAtZero());
+  std::this_thread::sleep_for(200ms);  // the fault: the driver falls silent, its last state ages
+  port_.grasp(graspOf("stale", kW, kH));
+  ASSERT_TRUE(port_.waitFor([](const Record& r) { return rejectionOf(r, "stale") != nullptr; }));
+  const Rejection* why = rejectionOf(port_.sent(), "stale");
+  EXPECT_EQ(why->code, RejectCode::kStaleState);
+  EXPECT_NE(why->reason.find("ms old (more than 100 ms)"), std::string::npos) << why->reason;
 }
 
 }  // namespace

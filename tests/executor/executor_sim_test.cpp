@@ -24,6 +24,7 @@
 #include <thread>
 #include <vector>
 
+#include "beating_station.hpp"
 #include "pats/common/child_process.hpp"
 #include "pats/comms/dds_environment.hpp"
 #include "pats/comms/executor_protocol.hpp"
@@ -63,6 +64,8 @@ constexpr std::uint8_t kResultRejected = pats_msgs_msg_dds__ExecutorStatus_Const
 
 // Objects tried in this order: the ones nearest the arm's base (y ≈ 0) first. Each is tapped on
 // its front face (a top grasp inside the cabinet leaves no room for the wrist under the shelf).
+constexpr std::uint64_t kStation = 0x5ea7;
+
 const std::vector<std::string> kCandidates = {"dark_cylinder", "green_cylinder", "rubber_cylinder"};
 
 struct Target {
@@ -163,8 +166,9 @@ class ExecutorOnSim : public ::testing::Test {
                  Clock::time_point expiry) {
     comms::Message<comms::msg::GraspRequest> r;
     comms::setHeader(r->header_, Clock::now(), "");
+    r->station_id_ = kStation;
     comms::assignString(r->request_id_, id);
-    r->expiry_ = comms::toTimeMsg(expiry);
+    r->time_to_live_ = comms::toDurationMsg(expiry - Clock::now());
     r->snapshot_stamp_ = snapshot;
     r->pixel_u_ = static_cast<std::uint32_t>(t.u);
     r->pixel_v_ = static_cast<std::uint32_t>(t.v);
@@ -178,9 +182,11 @@ class ExecutorOnSim : public ::testing::Test {
   void sendCommand(const std::string& id, std::uint8_t action) {
     comms::Message<comms::msg::Command> c;
     comms::setHeader(c->header_, Clock::now(), "");
+    c->station_id_ = kStation;
+    c->command_id_ = ++next_command_;
     comms::assignString(c->request_id_, id);
     c->action_ = action;
-    c->expiry_ = comms::toTimeMsg(Clock::now() + 10s);
+    c->time_to_live_ = comms::toDurationMsg(10s);
     command_writer_->write(*c);
   }
 
@@ -229,6 +235,8 @@ class ExecutorOnSim : public ::testing::Test {
   std::unique_ptr<comms::Writer<comms::msg::GraspRequest>> grasp_writer_;
   std::unique_ptr<comms::Writer<comms::msg::PlaceRequest>> place_writer_;
   std::unique_ptr<comms::Writer<comms::msg::Command>> command_writer_;
+  std::unique_ptr<testing::BeatingStation> station_;
+  std::uint64_t next_command_ = 0;
 };
 
 TEST_F(ExecutorOnSim, RejectsStopsGraspsAndPlacesAnObjectOfTheSimulatedScene) {
@@ -250,6 +258,7 @@ TEST_F(ExecutorOnSim, RejectsStopsGraspsAndPlacesAnObjectOfTheSimulatedScene) {
       *participant_, topics.placeRequest(), comms::commandQos());
   command_writer_ =
       std::make_unique<comms::Writer<comms::msg::Command>>(*participant_, topics.command(), comms::commandQos());
+  station_ = std::make_unique<testing::BeatingStation>(*participant_, topics, kStation);
 
   // The executor says "ready" once it has joint states, a cloud and the camera pose.
   const auto ready = statusUntil(
@@ -330,6 +339,17 @@ TEST_F(ExecutorOnSim, RejectsStopsGraspsAndPlacesAnObjectOfTheSimulatedScene) {
   std::this_thread::sleep_for(1s);
   EXPECT_LT(maxDifference(after_stop, arm()), 0.01) << "the arm kept moving after STOP";
 
+  // The STOP latched the executor: planning again needs a deliberate RESUME first.
+  EXPECT_EQ((*stopped)->latch_, pats_msgs_msg_dds__ExecutorStatus_Constants_LATCH_STOP_);
+  EXPECT_EQ((*stopped)->latch_station_id_, kStation);
+  sendCommand("", pats_msgs_msg_dds__Command_Constants_ACTION_RESUME_);
+  ASSERT_TRUE(statusUntil(
+                  [](const comms::msg::ExecutorStatus& s) {
+                    return s.latch_ == pats_msgs_msg_dds__ExecutorStatus_Constants_LATCH_NONE_;
+                  },
+                  10s)
+                  .has_value());
+
   // 4. Plan again from where the arm stopped, confirm, and let it run to the end.
   id = std::to_string(next_id++);
   sendGrasp(id, *target, snapshotStamp(), Clock::now() + 60s);
@@ -378,7 +398,7 @@ TEST_F(ExecutorOnSim, RejectsStopsGraspsAndPlacesAnObjectOfTheSimulatedScene) {
   auto busy = planFor(id);
   ASSERT_TRUE(busy.has_value());
   EXPECT_FALSE((*busy)->accepted_);
-  EXPECT_EQ((*busy)->reject_code_, pats_msgs_msg_dds__Plan_Constants_REJECT_BUSY_);
+  EXPECT_EQ((*busy)->reject_code_, pats_msgs_msg_dds__Plan_Constants_REJECT_HAND_FULL_);
 
   // 6. Place it on a free spot of the table (tapped in the camera image), and let go.
   ASSERT_TRUE(table_spot_.has_value());
@@ -392,7 +412,8 @@ TEST_F(ExecutorOnSim, RejectsStopsGraspsAndPlacesAnObjectOfTheSimulatedScene) {
     comms::setHeader(r->header_, Clock::now(), "");
     comms::assignString(r->request_id_, id);
     comms::assignString(r->grasp_request_id_, grasp_id);
-    r->expiry_ = comms::toTimeMsg(Clock::now() + 60s);
+    r->station_id_ = kStation;
+    r->time_to_live_ = comms::toDurationMsg(60s);
     r->snapshot_stamp_ = snapshotStamp();
     r->pixel_u_ = static_cast<std::uint32_t>(tap_u);
     r->pixel_v_ = static_cast<std::uint32_t>(tap_v);

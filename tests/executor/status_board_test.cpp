@@ -8,6 +8,9 @@
 namespace pats::executor {
 namespace {
 
+constexpr StationId kStation = 0x51;
+RequestRef ref(std::string id) { return RequestRef{kStation, std::move(id)}; }
+
 struct Recorder {
   std::vector<StatusValue> seen;
   StatusBoard board{[this](const StatusValue& v) { seen.push_back(v); }};
@@ -15,19 +18,19 @@ struct Recorder {
 
 TEST(StatusBoard, AGraspGoesThroughThePhasesAndEndsHolding) {
   Recorder r;
-  r.board.planning("1");
+  r.board.planning(ref("1"));
   EXPECT_EQ(r.seen.back().state, ExecutorState::kPlanning);
   EXPECT_EQ(r.seen.back().phase, Phase::kPlanning);
   EXPECT_EQ(r.seen.back().currentRequestId, "1");
-  r.board.proposed("1", "plan ready");
+  r.board.proposed(ref("1"), "plan ready");
   EXPECT_EQ(r.seen.back().state, ExecutorState::kAwaitingConfirmation);
-  r.board.executing("1", Phase::kApproaching, 0.1F);
-  r.board.progress("1", 0.3F);
-  r.board.progress("other", 0.9F);  // not current: ignored
+  r.board.executing(ref("1"), Phase::kApproaching, 0.1F);
+  r.board.progress(ref("1"), 0.3F);
+  r.board.progress(ref("other"), 0.9F);  // not current: ignored
   EXPECT_FLOAT_EQ(r.seen.back().progress, 0.3F);
-  r.board.executing("1", Phase::kGrasping, 0.5F);
-  r.board.executing("1", Phase::kLifting, 0.8F);
-  r.board.finished("1", Result::kSucceeded, "holding", true);
+  r.board.executing(ref("1"), Phase::kGrasping, 0.5F);
+  r.board.executing(ref("1"), Phase::kLifting, 0.8F);
+  r.board.finished(ref("1"), Result::kSucceeded, "holding", true);
   const StatusValue& end = r.seen.back();
   EXPECT_EQ(end.state, ExecutorState::kIdle);
   EXPECT_EQ(end.phase, Phase::kHolding);
@@ -45,18 +48,18 @@ TEST(StatusBoard, AGraspGoesThroughThePhasesAndEndsHolding) {
 
 TEST(StatusBoard, StopFailureAndRejectionEndings) {
   Recorder r;
-  r.board.executing("2", Phase::kPlacing, 0.2F);
-  r.board.finished("2", Result::kStopped, "stopped", true);
+  r.board.executing(ref("2"), Phase::kPlacing, 0.2F);
+  r.board.finished(ref("2"), Result::kStopped, "stopped", true);
   EXPECT_EQ(r.seen.back().state, ExecutorState::kStopped);
   EXPECT_EQ(r.seen.back().phase, Phase::kStopped);
-  r.board.executing("3", Phase::kGrasping, 0.5F);
-  r.board.finished("3", Result::kFailed, "nothing between the fingers", false);
+  r.board.executing(ref("3"), Phase::kGrasping, 0.5F);
+  r.board.finished(ref("3"), Result::kFailed, "nothing between the fingers", false);
   EXPECT_EQ(r.seen.back().phase, Phase::kFailed);
   EXPECT_EQ(r.seen.back().state, ExecutorState::kIdle);
   EXPECT_EQ(r.seen.back().message, "nothing between the fingers");
   // A refused confirm for another id leaves a running request alone.
-  r.board.executing("4", Phase::kLifting, 0.7F);
-  r.board.rejected("99", "no plan for 99");
+  r.board.executing(ref("4"), Phase::kLifting, 0.7F);
+  r.board.rejected(ref("99"), "no plan for 99");
   EXPECT_EQ(r.seen.back().state, ExecutorState::kExecuting);
   EXPECT_EQ(r.seen.back().currentRequestId, "4");
   EXPECT_EQ(r.seen.back().lastRequestId, "99");

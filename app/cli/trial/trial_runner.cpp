@@ -7,6 +7,8 @@
 
 #include <algorithm>
 #include <chrono>
+#include <condition_variable>
+#include <mutex>
 #include <cmath>
 #include <csignal>
 #include <cstdio>
@@ -42,6 +44,7 @@ using session::WorkflowState;
 using SteadyClock = std::chrono::steady_clock;
 
 constexpr auto kPoll = std::chrono::milliseconds(10);
+constexpr auto kHeartbeatPeriod = std::chrono::milliseconds(50);  // 20 Hz
 constexpr auto kTruthTimeout = std::chrono::seconds(60);
 constexpr auto kFrameTimeout = std::chrono::seconds(30);
 constexpr auto kStopGrace = std::chrono::seconds(10);
@@ -98,6 +101,9 @@ class SceneRun {
  public:
   SceneRun(std::string scene, const TrialOptions& options)
       : scene_(std::move(scene)), options_(options), dir_(options.out / scene_) {}
+  ~SceneRun() { stopHeartbeat(); }
+  SceneRun(const SceneRun&) = delete;
+  SceneRun& operator=(const SceneRun&) = delete;
 
   std::vector<ObjectResult> run() {
     fs::create_directories(dir_);
@@ -153,6 +159,7 @@ class SceneRun {
     feeds_ = std::make_unique<comms::OperatorFeeds>(*participant_, *topics_);
     link_ = std::make_unique<comms::DdsRobotLink>(*participant_, *topics_);
     link_->setLogSink([this](const std::string& line) { say("link: " + line); });
+    startHeartbeat();
     session::WorkflowOptions workflow_options;
     workflow_options.requestTimeToLive = kRequestTimeToLive;
     workflow_ = std::make_unique<session::Workflow>(*link_, clock_, workflow_options);
@@ -186,7 +193,34 @@ class SceneRun {
     }
   }
 
+  // The simulated operator's deadman: a beat every 50 ms on a thread of its own (this harness
+  // has no event loop; its waits for truth files and frames would otherwise starve the beat).
+  void startHeartbeat() {
+    beating_ = true;
+    beat_thread_ = std::thread([this] {
+      std::unique_lock<std::mutex> lock(beat_mutex_);
+      while (beating_) {
+        try {
+          link_->heartbeat();
+        } catch (const std::exception& error) {
+          say(std::string("heartbeat: ") + error.what());
+        }
+        beat_wake_.wait_for(lock, kHeartbeatPeriod, [this] { return !beating_; });
+      }
+    });
+  }
+
+  void stopHeartbeat() {
+    {
+      const std::lock_guard<std::mutex> lock(beat_mutex_);
+      beating_ = false;
+    }
+    beat_wake_.notify_all();
+    if (beat_thread_.joinable()) beat_thread_.join();
+  }
+
   void stop() {
+    stopHeartbeat();
     workflow_.reset();
     link_.reset();
     feeds_.reset();
@@ -596,6 +630,10 @@ class SceneRun {
   fs::path truth_path_;
   std::uint64_t next_truth_ = 0;
   int executor_restarts_ = 0;
+  std::mutex beat_mutex_;
+  std::condition_variable beat_wake_;
+  bool beating_ = false;
+  std::thread beat_thread_;
   std::vector<std::string> notes_;  ///< added to the next try's notes
   SceneTruthFile initial_;
   comms::Clock::time_point truth_written_{};

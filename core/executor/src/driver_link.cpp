@@ -4,10 +4,14 @@
 
 #include <stdexcept>
 
+#include "pats/executor/motion_stream.hpp"
+
 namespace pats::executor {
 
-DriverLink::DriverLink(ExecutorPort& port, std::vector<std::string> joint_names)
+DriverLink::DriverLink(ExecutorPort& port, std::vector<std::string> joint_names,
+                       Eigen::VectorXd max_deceleration)
     : joint_names_(std::move(joint_names)),
+      max_deceleration_(std::move(max_deceleration)),
       port_(port),
       gripper_id_prefix_("executor-" + std::to_string(getpid()) + "-") {}
 
@@ -33,6 +37,7 @@ void DriverLink::onJointState(const JointStateReading& reading, PublisherId from
     if (!admit(joint_source_, from, "/joint_states")) return;
     if (!first_arm_) first_arm_ = *state;
     arm_ = std::move(state);
+    arm_at_ = std::chrono::steady_clock::now();
   }
   changed_.notify_all();
 }
@@ -46,8 +51,11 @@ void DriverLink::onGripperState(const GripperReading& reading, PublisherId from)
   changed_.notify_all();
 }
 
-void DriverLink::sendTrajectory(const motion::Trajectory& trajectory) {
-  port_.sendTrajectory(trajectory, joint_names_, Clock::now());
+void DriverLink::sendTrajectory(const motion::Trajectory& trajectory, Clock::time_point start) {
+  const std::lock_guard<std::mutex> lock(sent_mutex_);
+  port_.sendTrajectory(trajectory, joint_names_, start);
+  last_sent_ = trajectory;
+  last_sent_start_ = start;
 }
 
 void DriverLink::stopAll() {
@@ -55,7 +63,18 @@ void DriverLink::stopAll() {
   // reported after both were tried.
   std::string failed;
   try {
-    port_.sendTrajectory(motion::Trajectory{}, joint_names_, Clock::now());
+    const std::lock_guard<std::mutex> lock(sent_mutex_);
+    const auto now = Clock::now();
+    const double t = std::chrono::duration<double>(now - last_sent_start_).count();
+    motion::Trajectory stop;  // empty: hold where you are
+    if (!last_sent_.positions.empty() && max_deceleration_.size() == static_cast<Eigen::Index>(joint_names_.size()) &&
+        t < last_sent_.duration()) {
+      const MotionSample state = sampleMotion(last_sent_, std::max(t, 0.0));
+      stop = stopTail(state.position, state.velocity, max_deceleration_);
+    }
+    port_.sendTrajectory(stop, joint_names_, now);
+    last_sent_ = stop;
+    last_sent_start_ = now;
   } catch (const std::exception& error) {
     failed = std::string("arm stop not sent: ") + error.what();
   }
@@ -88,6 +107,12 @@ std::string DriverLink::sendGripper(GripperMode mode, double width, double speed
 std::optional<ArmState> DriverLink::arm() const {
   const std::lock_guard<std::mutex> lock(mutex_);
   return arm_;
+}
+
+std::optional<std::chrono::milliseconds> DriverLink::armAge() const {
+  const std::lock_guard<std::mutex> lock(mutex_);
+  if (!arm_) return std::nullopt;
+  return std::chrono::duration_cast<std::chrono::milliseconds>(std::chrono::steady_clock::now() - arm_at_);
 }
 
 std::optional<GripperReading> DriverLink::gripper() const {
@@ -142,6 +167,15 @@ WaitResult DriverLink::waitForGripper(const std::string& id, std::chrono::millis
       return WaitResult::kDone;
     }
     if (changed_.wait_until(lock, deadline) == std::cv_status::timeout) return WaitResult::kTimeout;
+  }
+}
+
+bool DriverLink::waitForAbort(std::chrono::milliseconds duration, const std::function<bool()>& abort) {
+  const auto deadline = std::chrono::steady_clock::now() + duration;
+  std::unique_lock<std::mutex> lock(mutex_);
+  for (;;) {
+    if (abort && abort()) return true;
+    if (changed_.wait_until(lock, deadline) == std::cv_status::timeout) return abort && abort();
   }
 }
 

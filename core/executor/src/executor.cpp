@@ -1,5 +1,6 @@
 #include "pats/executor/executor.hpp"
 
+#include <algorithm>
 #include <atomic>
 #include <condition_variable>
 #include <cstdio>
@@ -12,6 +13,7 @@
 #include <variant>
 
 #include "pats/executor/driver_link.hpp"
+#include "pats/executor/held_object_file.hpp"
 #include "pats/executor/request_intake.hpp"
 #include "pats/executor/request_lifecycle.hpp"
 #include "pats/executor/status_board.hpp"
@@ -28,6 +30,17 @@ constexpr auto kProgressTick = std::chrono::milliseconds(200);
 constexpr auto kSnapshotCloudWait = std::chrono::milliseconds(500);
 // The cloud intake thread re-checks its stop flag this often.
 constexpr auto kCloudPoll = std::chrono::milliseconds(100);
+// The deadman checks the confirming station's heartbeat this often.
+constexpr auto kDeadmanTick = std::chrono::milliseconds(10);
+// A chunk's start lies this far ahead of its sending, so the driver gets it before it begins.
+constexpr double kChunkLead = 0.02;
+// The gripper state counts as holding after a restart at this fraction of the grasp force.
+constexpr double kHoldingForceFraction = 0.5;
+// ... and an opening above this (m): a hand closed on nothing is nearly shut.
+constexpr double kEmptyCloseWidth = 0.004;
+// The TCP's height above a held object's bottom assumed when its shape is unknown (m): high, so
+// a place releases it above the surface rather than pressing it into it.
+constexpr double kUnknownHeldHeight = 0.15;
 
 Rejection rejection(RejectCode code, std::string reason) { return Rejection{code, std::move(reason)}; }
 
@@ -53,10 +66,21 @@ TaskPlannerOptions plannerOptions(const ExecutorOptions& options) {
   if (options.robot != "panda") out.fingerJoint.clear();
   return out;
 }
+
+Eigen::VectorXd accelerationLimits(const motion::ArmModel& model) {
+  Eigen::VectorXd a(model.dof());
+  for (int j = 0; j < model.dof(); ++j) a[j] = model.limits()[static_cast<std::size_t>(j)].maxAcceleration;
+  return a;
+}
+
+template <class Request>
+RequestRef refOf(const Request& r) {
+  return RequestRef{r.station, r.id};
+}
 }  // namespace
 
 struct Executor::Impl {
-  enum class Abort { kNone, kStop, kCancel };
+  enum class Abort { kNone, kStop, kCancel, kStationLost };
 
   ExecutorPort& port;
   ExecutorOptions options;
@@ -69,6 +93,14 @@ struct Executor::Impl {
   // Camera poses from the port: camera frame → base_from_frame.
   std::mutex tf_mutex;
   std::map<std::string, Eigen::Isometry3d> camera_poses;
+
+  // Heartbeats: station → when its last beat arrived (steady clock) and its name.
+  struct Beat {
+    std::chrono::steady_clock::time_point at;
+    std::string name;
+  };
+  std::mutex beat_mutex;
+  std::map<StationId, Beat> beats;
 
   // Planning queue.
   std::mutex job_mutex;
@@ -86,8 +118,12 @@ struct Executor::Impl {
   RequestLifecycle lifecycle;
   std::atomic<Abort> abort{Abort::kNone};
 
+  // The station whose loss aborted the motion (for the message), under state_mutex.
+  StationId lost_station = common::kNoStation;
+  bool hold_checked = false;  // the start-up check of the gripper state (status thread)
+
   std::atomic<bool> running{true};
-  std::thread planning_thread, execution_thread, status_thread;
+  std::thread planning_thread, execution_thread, status_thread, deadman_thread;
   // Camera clouds are taken from the port and converted on a thread of ours, not on one of the
   // port's: a DDS receive thread may run realtime (SCHED_FIFO), and a 9.8 MB cloud's copies and
   // conversion there would keep every ordinary thread of the host off that core.
@@ -99,7 +135,7 @@ struct Executor::Impl {
         options(std::move(opts)),
         model(motion::ArmModel::load(robotConfig(options.robot, options.robotsDir))),
         planner(model, plannerOptions(options)),
-        driver(port, planner.jointNames()),
+        driver(port, planner.jointNames(), options.stream.decelerationScale * accelerationLimits(*model)),
         ring(options.ring),
         board([this](const StatusValue& v) { publishStatus(v); }),
         lifecycle(board, options.planStartTolerance) {
@@ -108,6 +144,7 @@ struct Executor::Impl {
     handlers.graspRequest = [this](GraspRequest r) { enqueue(std::move(r)); };
     handlers.placeRequest = [this](PlaceRequest r) { enqueue(std::move(r)); };
     handlers.command = [this](Command c) { onCommand(c); };
+    handlers.heartbeat = [this](const StationBeat& beat) { onHeartbeat(beat); };
     handlers.cameraPose = [this](const std::string& frame, const Eigen::Isometry3d& pose) {
       const std::lock_guard<std::mutex> lock(tf_mutex);
       camera_poses[frame] = pose;
@@ -119,6 +156,7 @@ struct Executor::Impl {
     planning_thread = std::thread([this] { planningLoop(); });
     execution_thread = std::thread([this] { executionLoop(); });
     status_thread = std::thread([this] { statusLoop(); });
+    deadman_thread = std::thread([this] { deadmanLoop(); });
   }
 
   ~Impl() {
@@ -142,6 +180,7 @@ struct Executor::Impl {
     planning_thread.join();
     execution_thread.join();
     status_thread.join();
+    deadman_thread.join();
   }
 
   void log(const std::string& line) const {
@@ -172,49 +211,84 @@ struct Executor::Impl {
     return std::holds_alternative<GraspRequest>(job) ? PlanKind::kGrasp : PlanKind::kPlace;
   }
 
-  // Admission, on the port's thread: a malformed request is answered at once, and the queue is
-  // bounded (memory and latency of a flood), so only well-formed requests within their
-  // time-to-live wait for the planning thread.
+  // Admission, on the port's thread: a malformed request is answered at once, a latched
+  // executor refuses at once, and the queue is bounded in all and per station (memory and
+  // latency of a flood), so only well-formed requests within their time-to-live wait for the
+  // planning thread.
   void enqueue(Job job) {
-    const auto [id, expiry, invalid] = std::visit(
-        [](const auto& j) { return std::make_tuple(j.id, j.expiry, j.invalid); }, job);
+    const auto [request, expiry, invalid] = std::visit(
+        [](const auto& j) { return std::make_tuple(refOf(j), j.expiry, j.invalid); }, job);
     std::optional<Rejection> refused = invalid;
     if (!refused && expiry - Clock::now() > options.maxTimeToLive) {
       refused = rejection(RejectCode::kInvalid,
-                          "its expiry is more than " + std::to_string(options.maxTimeToLive.count()) +
-                              " s ahead (a station clock far off?)");
+                          "its time-to-live is more than " + std::to_string(options.maxTimeToLive.count()) + " s");
     }
     if (!refused) {
+      const std::lock_guard<std::mutex> lock(state_mutex);
+      if (lifecycle.latch() != Latch::kNone) {
+        refused = rejection(RejectCode::kLatched, "the robot is stopped; press Resume first");
+      }
+    }
+    std::size_t queued = 0;
+    if (!refused) {
       const std::lock_guard<std::mutex> lock(job_mutex);
+      const auto of_station = static_cast<std::size_t>(std::count_if(jobs.begin(), jobs.end(), [&](const Job& j) {
+        return std::visit([](const auto& r) { return r.station; }, j) == request.station;
+      }));
       if (jobs.size() >= options.maxQueuedRequests) {
         refused = rejection(RejectCode::kQueueFull,
-                            std::to_string(jobs.size()) +
-                                " requests are waiting to be planned; send it again later");
+                            std::to_string(jobs.size()) + " requests are waiting to be planned; send it again later");
+      } else if (of_station >= options.maxQueuedPerStation) {
+        refused = rejection(RejectCode::kQueueFull, std::to_string(of_station) +
+                                                        " requests of this station are waiting to be planned; "
+                                                        "send it again later");
       } else {
         jobs.push_back(std::move(job));
       }
+      queued = jobs.size();
     }
-    if (refused) return finishPlanning(id, kindOf(job), *refused);
+    if (refused) return finishPlanning(request, kindOf(job), *refused);
+    board.setQueueLength(static_cast<std::uint32_t>(queued));
     job_ready.notify_one();
   }
 
-  // A STOP ends every request still waiting: none is planned after it.
-  void dropQueuedJobs() {
+  // A STOP or a lost station ends every request still waiting: none is planned after it.
+  void dropQueuedJobs(const std::string& why) {
     std::deque<Job> dropped;
     {
       const std::lock_guard<std::mutex> lock(job_mutex);
       dropped.swap(jobs);
     }
+    board.setQueueLength(0);
     for (const Job& job : dropped) {
-      const std::string id = std::visit([](const auto& j) { return j.id; }, job);
-      finishPlanning(id, kindOf(job),
-                     rejection(RejectCode::kInvalid, "stopped by the operator before it was planned"));
+      const RequestRef request = std::visit([](const auto& j) { return refOf(j); }, job);
+      finishPlanning(request, kindOf(job), rejection(RejectCode::kLatched, why));
     }
+  }
+
+  void onHeartbeat(const StationBeat& beat) {
+    if (beat.station == common::kNoStation) return;
+    const std::lock_guard<std::mutex> lock(beat_mutex);
+    beats[beat.station] = Beat{std::chrono::steady_clock::now(), beat.name};
+  }
+
+  // The station's last beat is within the lease; its name for messages.
+  bool stationAlive(StationId station, std::string* name = nullptr) {
+    const std::lock_guard<std::mutex> lock(beat_mutex);
+    const auto it = beats.find(station);
+    if (it == beats.end()) return false;
+    if (name != nullptr) *name = it->second.name;
+    return std::chrono::steady_clock::now() - it->second.at <= options.stationLease;
   }
 
   void onCommand(const Command& command) {
     if (command.action == CommandAction::kStop) {
-      onStop(command.requestId);
+      onStop(command);
+      return;
+    }
+    if (command.action == CommandAction::kResume) {
+      const std::lock_guard<std::mutex> lock(state_mutex);
+      if (lifecycle.resume(command)) log("RESUME by station " + common::formatStationId(command.station));
       return;
     }
     if (command.invalid) {
@@ -223,35 +297,68 @@ struct Executor::Impl {
       return;
     }
     if (command.action == CommandAction::kConfirm) {
-      onConfirm(command.requestId);
+      onConfirm(command);
     } else {
-      onCancel(command.requestId);
+      onCancel(command);
     }
   }
 
-  void onStop(const std::string& id) {
+  std::optional<bool> handGrasped() const {
+    const auto hand = driver.gripper();
+    return hand ? std::optional<bool>(hand->grasped) : std::nullopt;
+  }
+
+  void onStop(const Command& command) {
     if (const auto error = abortMotion(Abort::kStop)) log("stop: " + *error);  // at once, whatever the state
     driver.interrupt();
-    log("STOP");
+    log("STOP from station " + common::formatStationId(command.station));
     {
       const std::lock_guard<std::mutex> lock(state_mutex);
-      const auto hand = driver.gripper();
-      lifecycle.stop(id, hand ? std::optional<bool>(hand->grasped) : std::nullopt);
+      lifecycle.stop(command, handGrasped());
     }
-    dropQueuedJobs();
+    dropQueuedJobs("stopped by the operator before it was planned");
   }
 
-  void onConfirm(const std::string& id) {
+  void onConfirm(const Command& command) {
+    const bool alive = stationAlive(command.station);
     const std::lock_guard<std::mutex> lock(state_mutex);
-    const auto now = Clock::now();
-    if (!lifecycle.confirm(id, now, driver.arm())) return;
+    if (!lifecycle.confirm(command, Clock::now(), driver.arm(), alive)) return;
     abort.store(Abort::kNone);
     execution_ready.notify_one();
   }
 
-  void onCancel(const std::string& id) {
+  // The deadman: during a motion, the confirming station must keep beating.
+  void deadmanLoop() {
+    while (running.load()) {
+      std::this_thread::sleep_for(kDeadmanTick);
+      StationId watched = common::kNoStation;
+      {
+        const std::lock_guard<std::mutex> lock(state_mutex);
+        if (!lifecycle.executing() || aborted()) continue;
+        watched = lifecycle.executingRequest().station;
+      }
+      std::string name;
+      if (stationAlive(watched, &name)) continue;
+      onStationLost(watched, name);
+    }
+  }
+
+  void onStationLost(StationId station, const std::string& name) {
+    if (const auto error = abortMotion(Abort::kStationLost)) log("station lost, stop: " + *error);
+    driver.interrupt();
+    log("station " + common::formatStationId(station) + " lost: no heartbeat for " +
+        std::to_string(options.stationLease.count()) + " ms; the arm was stopped");
+    {
+      const std::lock_guard<std::mutex> lock(state_mutex);
+      lost_station = station;
+      lifecycle.stationLost(station, name, handGrasped());
+    }
+    dropQueuedJobs("the station that confirmed the motion was lost before it was planned");
+  }
+
+  void onCancel(const Command& command) {
     const std::lock_guard<std::mutex> lock(state_mutex);
-    if (lifecycle.cancel(id) == CancelEffect::kAbortExecution) {
+    if (lifecycle.cancel(command) == CancelEffect::kAbortExecution) {
       if (const auto error = abortMotion(Abort::kCancel)) log("cancel: " + *error);
       driver.interrupt();
     }
@@ -267,6 +374,7 @@ struct Executor::Impl {
         if (!running.load()) return;
         job = std::move(jobs.front());
         jobs.pop_front();
+        board.setQueueLength(static_cast<std::uint32_t>(jobs.size()));
       }
       try {
         if (std::holds_alternative<GraspRequest>(job)) {
@@ -276,27 +384,28 @@ struct Executor::Impl {
         }
       } catch (const std::exception& error) {
         // Anything unexpected: the request is answered, the daemon keeps running.
-        const std::string id = std::visit([](const auto& j) { return j.id; }, job);
-        finishPlanning(id, kindOf(job), rejection(RejectCode::kNoPath, std::string("planning failed: ") + error.what()));
+        const RequestRef request = std::visit([](const auto& j) { return refOf(j); }, job);
+        finishPlanning(request, kindOf(job),
+                       rejection(RejectCode::kNoPath, std::string("planning failed: ") + error.what()));
       }
     }
   }
 
   // Sends the rejection and ends the request (status REJECTED).
-  void finishPlanning(const std::string& id, PlanKind kind, const Rejection& why) {
-    log("request " + id + " rejected: " + why.reason);
+  void finishPlanning(const RequestRef& request, PlanKind kind, const Rejection& why) {
+    log("request " + describe(request) + " rejected: " + why.reason);
     try {
-      port.sendRejection(common::kNoStation, id, kind, why);
+      port.sendRejection(request.station, request.id, kind, why);
     } catch (const std::exception& error) {
       log(std::string("plan not sent: ") + error.what());
     }
     const std::lock_guard<std::mutex> lock(state_mutex);
-    lifecycle.planningRejected(id, why);
+    lifecycle.planningRejected(request, why);
   }
 
-  std::optional<Rejection> admit(const std::string& id, PlanKind kind) {
+  std::optional<Rejection> admit(const RequestRef& request, PlanKind kind) {
     const std::lock_guard<std::mutex> lock(state_mutex);
-    return lifecycle.admit(id, kind);
+    return lifecycle.admit(request, kind);
   }
 
   struct Inputs {
@@ -321,9 +430,16 @@ struct Executor::Impl {
     }
     in.baseFromCamera = *pose;
     const auto arm = driver.arm();
-    if (!arm) {
+    const auto age = driver.armAge();
+    if (!arm || !age) {
       return rejection(RejectCode::kNoPath,
                        "no joint states from the arm: the executor does not know where it is");
+    }
+    if (*age > options.maxJointStateAge) {
+      return rejection(RejectCode::kStaleState, "the newest joint state is " + std::to_string(age->count()) +
+                                                    " ms old (more than " +
+                                                    std::to_string(options.maxJointStateAge.count()) +
+                                                    " ms): is the driver running?");
     }
     in.start = arm->positions;
     if (options.home && options.home->size() == in.start.size()) {
@@ -335,22 +451,23 @@ struct Executor::Impl {
   }
 
   // After planning: expired or aborted meanwhile?
-  std::optional<Rejection> lateCheck(const std::string& id, Clock::time_point expiry) {
+  std::optional<Rejection> lateCheck(const RequestRef& request, Clock::time_point expiry) {
     const auto now = Clock::now();
     const std::lock_guard<std::mutex> lock(state_mutex);
-    return lifecycle.checkAfterPlanning(id, expiry, now);
+    return lifecycle.checkAfterPlanning(request, expiry, now);
   }
 
   void propose(PendingPlan next, Proposal proposal, const std::string& summary) {
-    const std::string id = next.id;
-    proposal.requestId = id;
+    const RequestRef request = next.request;
+    proposal.station = request.station;
+    proposal.requestId = request.id;
     proposal.expiry = next.expiry;
     proposal.jointNames = planner.jointNames();
     {
       const std::lock_guard<std::mutex> lock(state_mutex);
       lifecycle.proposed(std::move(next), summary);
     }
-    log("request " + id + ": " + summary);
+    log("request " + describe(request) + ": " + summary);
     port.sendProposal(proposal);
   }
 
@@ -360,7 +477,7 @@ struct Executor::Impl {
   template <class Request>
   std::optional<Inputs> startPlanning(const Request& job, PlanKind kind) {
     std::optional<Rejection> refused = checkNotExpired(job.expiry, Clock::now());
-    if (!refused) refused = admit(job.id, kind);
+    if (!refused) refused = admit(refOf(job), kind);
     std::optional<Inputs> in;
     if (!refused) {
       auto gathered = gather(job.snapshotNs);
@@ -370,10 +487,10 @@ struct Executor::Impl {
         in = std::get<Inputs>(std::move(gathered));
       }
     }
-    if (!refused) refused = lateCheck(job.id, job.expiry);
+    if (!refused) refused = lateCheck(refOf(job), job.expiry);
     if (!refused) refused = checkAgainstCloud(job, *in->cloud);
     if (!refused) return in;
-    finishPlanning(job.id, kind, *refused);
+    finishPlanning(refOf(job), kind, *refused);
     return std::nullopt;
   }
 
@@ -384,8 +501,8 @@ struct Executor::Impl {
     const auto t0 = std::chrono::steady_clock::now();
     auto planned = planner.planGrasp(*in.cloud, job.mask, job.pixel, in.baseFromCamera, in.start, in.home);
     const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-    if (!planned) return finishPlanning(job.id, PlanKind::kGrasp, planned.rejection());
-    if (auto late = lateCheck(job.id, job.expiry)) return finishPlanning(job.id, PlanKind::kGrasp, *late);
+    if (!planned) return finishPlanning(refOf(job), PlanKind::kGrasp, planned.rejection());
+    if (auto late = lateCheck(refOf(job), job.expiry)) return finishPlanning(refOf(job), PlanKind::kGrasp, *late);
     const PlannedGrasp& g = planned.value();
     Proposal content;
     content.kind = PlanKind::kGrasp;
@@ -399,7 +516,7 @@ struct Executor::Impl {
                                 grasp::formatCentimetres(g.geometry.width) + " wide; motion " +
                                 formatSeconds(g.motion.duration()) + ", planned in " +
                                 formatSeconds(seconds) + "; confirm to execute";
-    propose(PendingPlan{job.id, PlanKind::kGrasp, job.expiry, g}, std::move(content), summary);
+    propose(PendingPlan{refOf(job), PlanKind::kGrasp, job.expiry, g}, std::move(content), summary);
   }
 
   void handle(const PlaceRequest& job) {
@@ -419,8 +536,8 @@ struct Executor::Impl {
     }
     auto planned = planner.planPlace(*in.cloud, job.pixel, in.baseFromCamera, held_object, in.start, in.home,
                                      release_opening);
-    if (!planned) return finishPlanning(job.id, PlanKind::kPlace, planned.rejection());
-    if (auto late = lateCheck(job.id, job.expiry)) return finishPlanning(job.id, PlanKind::kPlace, *late);
+    if (!planned) return finishPlanning(refOf(job), PlanKind::kPlace, planned.rejection());
+    if (auto late = lateCheck(refOf(job), job.expiry)) return finishPlanning(refOf(job), PlanKind::kPlace, *late);
     const PlannedPlace& p = planned.value();
     Proposal content;
     content.kind = PlanKind::kPlace;
@@ -433,7 +550,7 @@ struct Executor::Impl {
     const double duration = p.transit.duration() + p.lower.duration() + p.retreat.duration() + p.home.duration();
     const std::string summary = "place on the surface under the tap; motion " + formatSeconds(duration) +
                                 "; confirm to execute";
-    propose(PendingPlan{job.id, PlanKind::kPlace, job.expiry, p}, std::move(content), summary);
+    propose(PendingPlan{refOf(job), PlanKind::kPlace, job.expiry, p}, std::move(content), summary);
   }
 
   // ---------------------------------------------------------------- execution
@@ -454,33 +571,62 @@ struct Executor::Impl {
 
   std::optional<ExecutionFailure> abortFailure(const std::string& what) const {
     if (abort.load() == Abort::kStop) return ExecutionFailure{Result::kStopped, "stopped by the operator during " + what};
+    if (abort.load() == Abort::kStationLost) {
+      return ExecutionFailure{Result::kStopped, "stopped during " + what + ": the station was lost (no heartbeat)"};
+    }
     if (abort.load() == Abort::kCancel) {
       return ExecutionFailure{Result::kCancelled, "cancelled by the operator during " + what};
     }
     return std::nullopt;
   }
 
-  std::optional<ExecutionFailure> runTrajectory(const std::string& id, const std::vector<ExecutionStep>& steps,
-                                           std::size_t index) {
+  // Streams the step's motion to the driver in chunks with stop tails (motion_stream.hpp),
+  // then waits for the arm to arrive at its end. Should this thread fall behind the stream (the
+  // previous chunk's tail has begun), the step fails: the arm is already coming to rest.
+  std::optional<ExecutionFailure> runTrajectory(const RequestRef& request, const std::vector<ExecutionStep>& steps,
+                                                std::size_t index) {
     const ExecutionStep& step = steps[index];
     const motion::Trajectory& t = step.trajectory;
     if (t.positions.empty()) return std::nullopt;
-    {
-      const std::lock_guard<std::mutex> gate(motion_gate);
-      if (aborted()) return abortFailure(step.what);
-      driver.sendTrajectory(t);
+    const Eigen::VectorXd max_deceleration = accelerationLimits(*model);
+    const auto start = Clock::now() + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(kChunkLead));
+    const auto at = [&](double s) {
+      return start + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(s));
+    };
+    double sent_until = -1.0;  // where in the motion the last chunk's own part ends
+    for (;;) {
+      const double now_s = std::chrono::duration<double>(Clock::now() - start).count();
+      if (sent_until >= 0.0 && now_s > sent_until) {
+        char text[160];
+        std::snprintf(text, sizeof text, " (%.0f ms late); the arm is coming to rest on its last chunk",
+                      1000.0 * (now_s - sent_until));
+        return ExecutionFailure{Result::kFailed, "the executor fell behind streaming " + step.what + text};
+      }
+      const MotionChunk chunk = motionChunk(t, std::max(0.0, now_s), options.stream, max_deceleration);
+      {
+        const std::lock_guard<std::mutex> gate(motion_gate);
+        if (aborted()) return abortFailure(step.what);
+        driver.sendTrajectory(chunk.trajectory, at(chunk.from));
+      }
+      sent_until = chunk.until;
+      if (chunk.reachesEnd) break;
+      const double fraction = t.duration() > 0.0 ? std::max(0.0, now_s) / t.duration() : 1.0;
+      board.progress(request, progressAt(steps, index, std::min(fraction, 0.99)));
+      const auto period = std::chrono::duration_cast<std::chrono::milliseconds>(
+          std::chrono::duration<double>(options.stream.period));
+      if (driver.waitForAbort(period, [this] { return aborted(); })) return abortFailure(step.what);
+      if (auto conflict = driverConflictFailure(step.what)) return conflict;
     }
     const Eigen::VectorXd& goal = t.positions.back();
-    const auto started = std::chrono::steady_clock::now();
     const auto limit = std::chrono::duration_cast<std::chrono::milliseconds>(
-                           std::chrono::duration<double>(2.0 * t.duration())) +
+                           std::chrono::duration<double>(t.duration())) +
                        options.trajectorySlack;
+    const auto waiting_since = std::chrono::steady_clock::now();
     for (;;) {
       const WaitResult r = driver.waitForArrival(goal, options.arrival, kProgressTick, [this] { return aborted(); });
       if (r == WaitResult::kDone) return std::nullopt;
       if (r == WaitResult::kAborted) return abortFailure(step.what);
-      const auto elapsed = std::chrono::steady_clock::now() - started;
-      if (elapsed > limit) {
+      if (std::chrono::steady_clock::now() - waiting_since > limit) {
         driver.stopAll();
         const auto arm = driver.arm();
         const double off = arm ? maxJointDistance(arm->positions, goal) : 0.0;
@@ -489,8 +635,9 @@ struct Executor::Impl {
                       std::chrono::duration<double>(limit).count(), off);
         return ExecutionFailure{Result::kFailed, "the arm did not reach the end of " + step.what + text};
       }
-      const double fraction = t.duration() > 0.0 ? std::chrono::duration<double>(elapsed).count() / t.duration() : 1.0;
-      board.progress(id, progressAt(steps, index, std::min(fraction, 0.99)));
+      const double fraction =
+          t.duration() > 0.0 ? std::chrono::duration<double>(Clock::now() - start).count() / t.duration() : 1.0;
+      board.progress(request, progressAt(steps, index, std::min(fraction, 0.99)));
     }
   }
 
@@ -540,9 +687,9 @@ struct Executor::Impl {
       const ExecutionStep& step = steps[i];
       if ((failure = abortFailure(step.what))) break;
       if ((failure = driverConflictFailure(step.what))) break;
-      board.executing(job.id, step.phase, progressAt(steps, i, 0.0));
-      log("request " + job.id + ": " + toString(step.phase) + " (" + step.what + ")");
-      failure = step.kind == ExecutionStep::Kind::kTrajectory ? runTrajectory(job.id, steps, i) : runGripper(step);
+      board.executing(job.request, step.phase, progressAt(steps, i, 0.0));
+      log("request " + describe(job.request) + ": " + toString(step.phase) + " (" + step.what + ")");
+      failure = step.kind == ExecutionStep::Kind::kTrajectory ? runTrajectory(job.request, steps, i) : runGripper(step);
       sent_gripper = sent_gripper || step.kind == ExecutionStep::Kind::kGripper;
       if (!failure) failure = driverConflictFailure(step.what);
       if (!failure && step.mustStillHold) {
@@ -562,9 +709,64 @@ struct Executor::Impl {
     }
     const auto hand = driver.gripper();
     const bool grasped = hand && hand->grasped;
+    {
+      const std::lock_guard<std::mutex> lock(state_mutex);
+      lifecycle.executionEnded(job, failure, grasped);
+      keepHeldState();
+    }
+    log("request " + describe(job.request) + (failure ? " ended: " + failure->message : std::string(" succeeded")));
+  }
+
+  // What the hand holds goes to the held-object file (under state_mutex), so a restarted
+  // executor can place it.
+  void keepHeldState() {
+    if (options.heldStateFile.empty()) return;
+    try {
+      if (const PlannedGrasp* held = lifecycle.held()) {
+        saveHeldObject(options.heldStateFile, *held);
+      } else {
+        clearHeldObject(options.heldStateFile);
+      }
+    } catch (const std::exception& error) {
+      log(std::string("held object not kept: ") + error.what());
+    }
+  }
+
+  // At start-up, once the gripper has spoken: a hand that holds something (closed on an object
+  // with force) is full, whatever this process did — the object is the one the file describes.
+  void recoverHold() {
+    const auto hand = driver.gripper();
+    if (!hand) return;
+    hold_checked = true;
+    const bool holds = hand->grasped || (hand->width > kEmptyCloseWidth &&
+                                         hand->force >= kHoldingForceFraction * options.gripper.graspForce);
     const std::lock_guard<std::mutex> lock(state_mutex);
-    lifecycle.executionEnded(job, failure, grasped);
-    log("request " + job.id + (failure ? " ended: " + failure->message : std::string(" succeeded")));
+    if (!holds) {
+      if (!options.heldStateFile.empty()) clearHeldObject(options.heldStateFile);
+      return;
+    }
+    if (lifecycle.held()) return;
+    std::optional<PlannedGrasp> kept;
+    std::string why;
+    if (!options.heldStateFile.empty()) {
+      try {
+        kept = loadHeldObject(options.heldStateFile);
+      } catch (const std::exception& error) {
+        why = error.what();
+      }
+    }
+    if (kept) {
+      lifecycle.recoverHeld(std::move(*kept), "the hand holds an object (kept from before a restart); tap where to put it");
+      log("recovered a held object from " + options.heldStateFile);
+      return;
+    }
+    // Full, shape unknown: grasps are refused (hand full); a place uses a neutral hold.
+    PlannedGrasp unknown;
+    unknown.held.tcpHeightAboveBottom = kUnknownHeldHeight;
+    lifecycle.recoverHeld(std::move(unknown), "the hand holds an object whose shape is unknown" +
+                                                  (why.empty() ? std::string() : " (" + why + ")") +
+                                                  "; a place releases it from a safe height");
+    log("the hand holds an object this executor did not grasp");
   }
 
   void executionLoop() {
@@ -584,7 +786,7 @@ struct Executor::Impl {
         } catch (const std::exception&) {
         }
         const std::lock_guard<std::mutex> lock(state_mutex);
-        lifecycle.executionError(job.id, std::string("execution failed: ") + error.what(),
+        lifecycle.executionError(job.request, std::string("execution failed: ") + error.what(),
                                  driver.gripper() && driver.gripper()->grasped);
       }
     }
@@ -620,6 +822,7 @@ struct Executor::Impl {
     while (running.load()) {
       const auto now = std::chrono::steady_clock::now();
       if (now >= next_status) {
+        if (!hold_checked) recoverHold();
         if (!announced && driver.arm() && ring.latest() && cameraPose(ring.latest()->frameId)) {
           board.note("ready");
           announced = true;

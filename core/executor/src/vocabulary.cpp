@@ -78,6 +78,10 @@ const char* toString(CommandAction action) {
   return "?";
 }
 
+std::string describe(const RequestRef& request) {
+  return request.id + " (station " + common::formatStationId(request.station) + ")";
+}
+
 const char* toString(Latch latch) {
   switch (latch) {
     case Latch::kNone: return "none";

@@ -9,6 +9,11 @@
 /// the calling thread on a condition variable that every new state and every interrupt()
 /// wakes.
 ///
+/// Stopping. The link remembers the last trajectory it sent and when it started; stopAll()
+/// sends a stop tail from the state that trajectory commands at that instant (decelerating
+/// within `max_deceleration`), not an empty trajectory, which would ask the arm for an
+/// instant stop. With nothing in flight it sends the empty trajectory (hold where you are).
+///
 /// One driver: the link binds the joint states and the gripper state each to the writer it first
 /// hears and ignores samples of any other writer while the bound one keeps publishing (a second
 /// robot or simulator on the same network domain, e.g. two test runs on one host, would otherwise
@@ -44,7 +49,10 @@ class DriverLink {
  public:
   /// \param port where commands go; it outlives the link.
   /// \param joint_names the arm joints, in the order of the trajectories sent.
-  DriverLink(ExecutorPort& port, std::vector<std::string> joint_names);
+  /// \param max_deceleration rad/s² per joint for stop tails (empty: stops are empty
+  /// trajectories).
+  DriverLink(ExecutorPort& port, std::vector<std::string> joint_names,
+             Eigen::VectorXd max_deceleration = {});
 
   // ---- inputs (the port's threads) ----
   /// \param from the writer of the sample (see the class comment); samples of a second
@@ -53,10 +61,12 @@ class DriverLink {
   void onGripperState(const GripperReading& reading, PublisherId from = 0);
 
   // ---- commands ----
-  /// \brief Sends `trajectory` (from the arm's current position; see toJointTrajectory).
-  void sendTrajectory(const motion::Trajectory& trajectory);
-  /// \brief The empty trajectory (stop where you are) and GripperMode::kStop, the second even
-  /// when the first cannot be sent. \throws std::runtime_error naming what was not sent.
+  /// \brief Sends `trajectory`, its times counted from `start` (one chunk of a stream; the
+  /// driver replaces what it follows by it), and remembers it for stopAll().
+  void sendTrajectory(const motion::Trajectory& trajectory, Clock::time_point start);
+  /// \brief A stop tail from the commanded state now (see the class comment) and
+  /// GripperMode::kStop (the gripper keeps a grip it holds), the second even when the first
+  /// cannot be sent. \throws std::runtime_error naming what was not sent.
   void stopAll();
   /// \brief Sends a gripper command; returns its request id. `expiry_after` from now.
   std::string sendGripper(GripperMode mode, double width, double speed, double force,
@@ -64,6 +74,8 @@ class DriverLink {
 
   // ---- state ----
   std::optional<ArmState> arm() const;
+  /// \brief How long ago the newest joint state arrived (nullopt before the first).
+  std::optional<std::chrono::milliseconds> armAge() const;
   std::optional<GripperReading> gripper() const;
   /// \brief The first arm state received (the configuration the driver started in).
   std::optional<ArmState> firstArm() const;
@@ -81,6 +93,9 @@ class DriverLink {
   /// \brief Waits for a gripper state reporting command `id` with a final result.
   WaitResult waitForGripper(const std::string& id, std::chrono::milliseconds timeout,
                             const std::function<bool()>& abort, GripperReading* reading);
+  /// \brief Waits `duration`; true when `abort()` turned true meanwhile (checked at every
+  /// wake-up, interrupt() included).
+  bool waitForAbort(std::chrono::milliseconds duration, const std::function<bool()>& abort);
   /// \brief Waits for the first joint state (nullopt on timeout).
   std::optional<ArmState> waitForArm(std::chrono::milliseconds timeout);
   /// \brief Wakes every waiter (they re-check their abort predicate).
@@ -90,7 +105,12 @@ class DriverLink {
 
  private:
   std::vector<std::string> joint_names_;
+  Eigen::VectorXd max_deceleration_;
   ExecutorPort& port_;
+  std::mutex sent_mutex_;  // guards the last trajectory sent
+  motion::Trajectory last_sent_;
+  Clock::time_point last_sent_start_{};
+  std::chrono::steady_clock::time_point arm_at_{};
   mutable std::mutex mutex_;
   std::condition_variable changed_;
   std::optional<ArmState> arm_;

@@ -4,13 +4,21 @@
 /// through an ExecutorPort, with a cloud intake thread, a planning thread, an execution thread
 /// and a status thread around the pieces of this library.
 ///
+/// Fail-safe (docs/interfaces.md §5, §6). Every motion is streamed to the driver as chunks with
+/// stop tails (motion_stream.hpp), so the arm comes to rest by itself within a chunk and its
+/// tail when this process dies. From Confirm until the motion ends the deadman thread watches
+/// the confirming station's heartbeat; a station silent for `stationLease` stops the arm (the
+/// hand keeps its grip) and latches the executor like a STOP. While latched nothing is planned
+/// or confirmed until a RESUME.
+///
 /// Threads: the port's handlers only copy (requests into the planning queue, states into the
-/// DriverLink, camera poses into a table) — except STOP, which sends the empty trajectory and
-/// GripperMode::kStop from the handler at once. Camera clouds are taken from the port and
-/// converted on the cloud intake thread, planning runs on the planning thread, execution on the
-/// execution thread; the status thread republishes the status (~5 Hz) and the cloud preview
-/// (≤ 5 Hz). Request state lives in one RequestLifecycle under one mutex. Destruction stops the
-/// port's delivery, the threads and the arm (if it was moving).
+/// DriverLink, camera poses into a table, heartbeats into a table) — except STOP, which sends a
+/// stop tail and GripperMode::kStop from the handler at once and then latches. Camera clouds are
+/// taken from the port and converted on the cloud intake thread, planning runs on the planning
+/// thread, execution (and the chunk stream) on the execution thread, the deadman on its own
+/// thread (every ~10 ms); the status thread republishes the status (~5 Hz) and the cloud
+/// preview (≤ 5 Hz). Request state lives in one RequestLifecycle under one mutex. Destruction
+/// stops the port's delivery, the threads and the arm (if it was moving).
 
 #include <chrono>
 #include <functional>
@@ -23,6 +31,7 @@
 #include "pats/executor/cloud_ring.hpp"
 #include "pats/executor/execution_steps.hpp"
 #include "pats/executor/executor_port.hpp"
+#include "pats/executor/motion_stream.hpp"
 #include "pats/executor/task_planner.hpp"
 #include "pats/executor/trajectory_building.hpp"
 
@@ -50,8 +59,19 @@ struct ExecutorOptions {
   /// Extra time allowed per trajectory beyond twice its duration before it counts as failed.
   std::chrono::milliseconds trajectorySlack{10000};
   std::chrono::milliseconds gripperTimeout{15000};
-  /// Admission: requests waiting to be planned at most; one more is refused kQueueFull at once.
+  /// Admission: requests waiting to be planned at most, in all and per station; one more is
+  /// refused kQueueFull at once.
   std::size_t maxQueuedRequests = 8;
+  std::size_t maxQueuedPerStation = 4;
+  /// A station whose last heartbeat is older than this during a motion it confirmed is lost.
+  std::chrono::milliseconds stationLease{250};
+  /// Planning refuses joint states older than this (kStaleState).
+  std::chrono::milliseconds maxJointStateAge{100};
+  /// How motions are chunked for the driver.
+  StreamParams stream;
+  /// Where the executor keeps what the hand holds across a restart (empty: nowhere; a restarted
+  /// executor then knows the hand is full from the gripper but not the object's shape).
+  std::string heldStateFile;
   /// Admission: a request whose expiry lies further ahead is refused kInvalid (a TTL above the
   /// trial's 60 s is a station bug or a clock far off, and would pin a queue slot for long).
   std::chrono::seconds maxTimeToLive{120};

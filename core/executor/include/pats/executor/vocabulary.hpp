@@ -50,6 +50,17 @@ enum class RejectCode {
 };
 const char* toString(RejectCode code);
 
+/// \brief A request as the robot names it: the station that sent it and the station's own id
+/// for it (a per-station sequence). Two stations' "1" are two requests.
+struct RequestRef {
+  StationId station = common::kNoStation;
+  std::string id;
+  bool empty() const { return id.empty(); }
+  friend bool operator==(const RequestRef&, const RequestRef&) = default;
+};
+/// "3 (station 00000000007e5700)": for messages and logs.
+std::string describe(const RequestRef& request);
+
 /// \brief A refusal: its code and a sentence for the operator.
 struct Rejection {
   RejectCode code = RejectCode::kInvalid;
