@@ -50,7 +50,16 @@ if(TARGET pats::session AND TARGET pats::comms_link AND TARGET pats::sim_truth)
       PUBLIC pats::session nlohmann_json::nlohmann_json opencv_imgproc
       PRIVATE pats::comms_link pats::vision pats::sim_truth pats::process opencv_imgcodecs)
   pats_warnings(pats_cli_trial)
-  target_sources(pats PRIVATE trial/trial_command.cpp)
+  target_sources(pats PRIVATE trial/trial_command.cpp program_path.cpp)
   target_link_libraries(pats PRIVATE pats_cli_trial)
   target_compile_definitions(pats PRIVATE PATS_HAVE_TRIAL)
+  # pats faults / pats fault-station: the fail-safe scenarios, on the trial's truth reader.
+  add_library(pats_cli_faults STATIC faults/fault_scenarios.cpp faults/fault_station.cpp)
+  target_include_directories(pats_cli_faults PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/faults)
+  target_link_libraries(pats_cli_faults
+      PUBLIC pats_cli_trial
+      PRIVATE pats::comms_link pats::sim pats::process)
+  pats_warnings(pats_cli_faults)
+  target_sources(pats PRIVATE faults/faults_command.cpp)
+  target_link_libraries(pats PRIVATE pats_cli_faults)
 endif()

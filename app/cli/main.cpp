@@ -17,6 +17,7 @@
 #include "grasp_command.hpp"
 #endif
 #ifdef PATS_HAVE_TRIAL
+#include "faults/faults_command.hpp"
 #include "trial/trial_command.hpp"
 #endif
 
@@ -54,6 +55,7 @@ int main(int argc, char** argv) {
 #endif
 #ifdef PATS_HAVE_TRIAL
   pats::cli::addTrialCommand(app);
+  pats::cli::addFaultsCommands(app);
 #endif
   try {
     app.parse(argc, argv);
