@@ -11,3 +11,12 @@ if(TARGET pats_sim_app AND TARGET pats_executor_app)
       TIMEOUT 300)
   add_dependencies(pats_trial_cli_tests pats pats_sim_app pats_executor_app)
 endif()
+
+# `pats faults`: every fail-safe scenario on real processes.
+if(TARGET pats_cli_faults AND TARGET pats_sim_app AND TARGET pats_executor_app)
+  pats_add_gtest(pats_faults_cli_tests LABELS integration physics
+      SOURCES faults_cli_test.cpp
+      LIBS nlohmann_json::nlohmann_json
+      TIMEOUT 900)
+  add_dependencies(pats_faults_cli_tests pats pats_sim_app pats_executor_app)
+endif()
