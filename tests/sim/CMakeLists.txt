@@ -14,6 +14,7 @@ pats_add_gtest(pats_sim_unit_tests LABELS unit
     SOURCES camera_info_test.cpp joint_log_test.cpp joint_trajectory_test.cpp
             resource_locator_test.cpp
             segmentation_image_test.cpp trajectory_follower_test.cpp interior_pixel_test.cpp
+            motion_chunks.cpp
     LIBS pats::sim)
 
 # The integration suite runs real MuJoCo physics and OSMesa rendering; the IK helper loads the
@@ -23,6 +24,12 @@ find_package(nlohmann_json REQUIRED)
 pats_add_gtest(pats_sim_integration_tests LABELS integration
     SOURCES simulator_test.cpp grasp_test.cpp scene_ik.cpp scene_truth_test.cpp
     LIBS pats::sim mujoco::mujoco nlohmann_json::nlohmann_json)
+
+# The executor's chunk stream on the real simulator (MuJoCo stepping, judged on its setpoints and
+# joint log): label physics, run one at a time after the others by scripts/test.sh.
+pats_add_gtest(pats_sim_stream_tests LABELS integration physics
+    SOURCES trajectory_stream_test.cpp motion_chunks.cpp
+    LIBS pats::sim)
 
 # The DDS driver (app/sim) in-process on a private loopback domain, when comms is built.
 if(TARGET pats_sim_driver)

@@ -3,6 +3,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 
 #include "pats/sim/resource_locator.hpp"
 #include "pats/sim/simulator.hpp"
@@ -29,6 +30,7 @@ JointTrajectory moveTo(const Simulator& sim, const std::vector<double>& goal) {
 }
 
 struct GraspRun {
+  GripperState open;  ///< the open hand around the object, before the close
   GripperState closed;
   std::optional<std::string> held_after_close;
   std::optional<std::string> held_after_lift;
@@ -65,9 +67,10 @@ GraspRun graspAndLift(const Eigen::Vector2d& grasp_xy) {
   sim->followTrajectory(moveTo(*sim, *q_grasp));
   sim->advance(kMoveTime + kSettle);
   EXPECT_EQ(sim->trajectoryResult().status, TrajectoryStatus::kSucceeded) << sim->trajectoryResult().message;
+  GraspRun run;
+  run.open = sim->gripperState();
   sim->gripperGrasp(kForce);
   sim->advance(kGripperMaxWidth / kGripperDefaultSpeed + kSettle);
-  GraspRun run;
   run.closed = sim->gripperState();
   run.held_after_close = sim->heldObject();
   sim->followTrajectory(moveTo(*sim, *q_lift));
@@ -97,6 +100,14 @@ TEST(Grasp, AClosedHandOnAnObjectLiftsIt) {
   // Still squeezing with the grasp's force after the stop, not merely holding its position.
   EXPECT_TRUE(run.after_stop.grasping);
   EXPECT_DOUBLE_EQ(run.after_stop.force_limit_n, run.closed.force_limit_n);
+  // The measured grip force: the grasp's squeeze while it holds (the executor's "holding" test
+  // after a restart is ≥ half the grasp force), nothing while the hand is open around it.
+  EXPECT_GT(run.closed.force_n, 0.5 * kForce);
+  EXPECT_LT(run.closed.force_n, 1.5 * kForce);
+  EXPECT_GT(run.after_stop.force_n, 0.5 * kForce);
+  EXPECT_LT(run.open.force_n, 0.5);
+  std::printf("grip force: open %.3f N, closed %.2f N, after the stop %.2f N (grasp force %.0f N)\n",
+              run.open.force_n, run.closed.force_n, run.after_stop.force_n, kForce);
 }
 
 TEST(Grasp, AnEmptyCloseDoesNotLift) {
@@ -104,6 +115,7 @@ TEST(Grasp, AnEmptyCloseDoesNotLift) {
   const auto run = graspAndLift(kSpot.head<2>() + Eigen::Vector2d(0.09, 0.0));
   EXPECT_FALSE(run.closed.grasping);
   EXPECT_LT(run.closed.width_m, 0.004);
+  EXPECT_LT(run.closed.force_n, 0.5);  // pads closed on each other: no grip force
   EXPECT_FALSE(run.held_after_close.has_value());
   EXPECT_FALSE(run.held_after_lift.has_value());
   EXPECT_NEAR(run.object_rise_m, 0.0, 0.003);

@@ -67,7 +67,47 @@ TEST(JointTrajectory, RejectsBadInput) {
   expectBad(t);  // velocities on some points only
   t = simple();
   t.points[0].time_from_start = 0.0;
-  expectBad(t);  // first point at t = 0 away from the current position
+  t.points[1].time_from_start = 0.001;
+  expectBad(t);  // from the point at t = 0 (skipped) to the next: 0.5 rad in 1 ms
+}
+
+TEST(JointTrajectory, KeepsThePointsToComeAndChecksTheSegmentFromTheJunction) {
+  const auto limits = twoJoints();
+  // A point at t = 0 has passed when the trajectory takes over: skipped, whatever it holds.
+  auto t = simple();
+  t.points.insert(t.points.begin(), {{0.3, 0.1}, {}, 0.0, {}});
+  auto out = normalizeTrajectory(t, limits, {0.0, 0.0});
+  ASSERT_EQ(out.points.size(), 2U);
+  EXPECT_DOUBLE_EQ(out.points[0].time_from_start, 1.0);
+  // Joined 1.5 s into the trajectory at (a, b) = (0.3, 0.9): only the point at 2 s is to come,
+  // and the segment to it starts at the junction.
+  out = normalizeTrajectory(simple(), limits, TrajectoryJunction{{0.3, 0.9}, {0.0, 0.0}, 1.5});
+  ASSERT_EQ(out.points.size(), 1U);
+  EXPECT_EQ(out.points[0].positions, (std::vector<double>{0.4, 1.0}));
+  // From a junction 0.6 rad away from b's next point, 0.5 s before it: 1.2 rad/s, too fast.
+  EXPECT_THROW(normalizeTrajectory(simple(), limits, TrajectoryJunction{{0.3, 0.4}, {}, 1.5}),
+               SimError);
+  // Every point passed.
+  try {
+    normalizeTrajectory(simple(), limits, TrajectoryJunction{{0.0, 0.0}, {}, 2.0});
+    ADD_FAILURE() << "a trajectory whose points have all passed was accepted";
+  } catch (const SimError& e) {
+    EXPECT_NE(std::string(e.what()).find("every point has passed"), std::string::npos) << e.what();
+  }
+}
+
+TEST(JointTrajectory, TheInterpolatedAccelerationStartsFromTheJunctionsVelocity) {
+  JointLimits limits = twoJoints();
+  limits.max_acceleration = {2.0, 2.0};
+  limits.check_interpolated_acceleration = true;
+  // a moving at 0.5 rad/s at the junction, keeping that speed for 0.1 s: no acceleration.
+  JointTrajectory t;
+  t.joint_names = {"a", "b"};
+  t.points.push_back({{0.05, 0.0}, {0.5, 0.0}, 0.1, {}});
+  EXPECT_NO_THROW(normalizeTrajectory(t, limits, TrajectoryJunction{{0.0, 0.0}, {0.5, 0.0}, 0.0}));
+  // The same point from rest means 0 → 0.5 rad/s in 0.1 s: the segment starts at 10 rad/s².
+  EXPECT_THROW(normalizeTrajectory(t, limits, TrajectoryJunction{{0.0, 0.0}, {0.0, 0.0}, 0.0}),
+               SimError);
 }
 
 // Two joints limited to 1 rad/s and 2 rad/s².

@@ -39,13 +39,16 @@ std::pair<double, double> hermiteEndAccelerations(double q0, double v0, double q
 }
 
 JointTrajectory normalizeTrajectory(const JointTrajectory& trajectory, const JointLimits& limits,
-                                    const std::vector<double>& current) {
+                                    const TrajectoryJunction& from) {
   const std::size_t n = limits.names.size();
   if (trajectory.points.empty()) reject("no points");
   if (trajectory.joint_names.size() != n) {
     reject(std::to_string(trajectory.joint_names.size()) + " joint names, the arm has " + std::to_string(n));
   }
-  if (current.size() != n) reject("internal: current state has the wrong size");
+  if (from.positions.size() != n || (!from.velocities.empty() && from.velocities.size() != n) ||
+      !std::isfinite(from.elapsed_s) || from.elapsed_s < 0.0) {
+    reject("internal: the junction has the wrong size or time");
+  }
   // column[j] = index in the trajectory of limits joint j.
   std::vector<std::size_t> column(n, n);
   for (std::size_t k = 0; k < n; ++k) {
@@ -60,9 +63,12 @@ JointTrajectory normalizeTrajectory(const JointTrajectory& trajectory, const Joi
   JointTrajectory out;
   out.joint_names = limits.names;
   const bool check_acceleration = limits.max_acceleration.size() == n;
+  // The segment each point ends: from the previous point, or for the first point to come from
+  // the junction. A skipped first point ends no segment that is followed or sent.
+  bool has_previous = false;
   double previous_time = 0.0;
-  std::vector<double> previous = current;
-  std::vector<double> previous_velocity(n, 0.0);  // the follower starts at rest
+  std::vector<double> previous;
+  std::vector<double> previous_velocity;
   for (std::size_t p = 0; p < trajectory.points.size(); ++p) {
     const auto& point = trajectory.points[p];
     const std::string where = "point " + std::to_string(p) + ": ";
@@ -84,10 +90,19 @@ JointTrajectory normalizeTrajectory(const JointTrajectory& trajectory, const Joi
     if (p > 0 && point.velocities.empty() != trajectory.points[0].velocities.empty()) {
       reject(where + "velocities given for some points only");
     }
+    const bool to_come = point.time_from_start > from.elapsed_s;
+    if (to_come && out.points.empty()) {
+      // The first point to come is reached from the junction.
+      has_previous = true;
+      previous = from.positions;
+      previous_velocity = from.velocities.empty() ? std::vector<double>(n, 0.0) : from.velocities;
+      previous_time = from.elapsed_s;
+    }
     JointTrajectoryPoint reordered;
     reordered.time_from_start = point.time_from_start;
     reordered.positions.resize(n);
     if (!point.velocities.empty()) reordered.velocities.resize(n);
+    if (!point.accelerations.empty()) reordered.accelerations.resize(n);
     for (std::size_t j = 0; j < n; ++j) {
       const double q = point.positions[column[j]];
       if (q < limits.lower[j] - kLimitSlackRad || q > limits.upper[j] + kLimitSlackRad) {
@@ -98,9 +113,10 @@ JointTrajectory normalizeTrajectory(const JointTrajectory& trajectory, const Joi
       }
       reordered.positions[j] = q;
       if (!point.velocities.empty()) reordered.velocities[j] = point.velocities[column[j]];
+      if (!point.accelerations.empty()) reordered.accelerations[j] = point.accelerations[column[j]];
       const double dt = point.time_from_start - previous_time;
       const double speed_limit = limits.max_velocity[j] * (1.0 + kLimitSlack);
-      if (dt > 0.0 && std::abs(q - previous[j]) / dt > speed_limit) {
+      if (has_previous && dt > 0.0 && std::abs(q - previous[j]) / dt > speed_limit) {
         std::ostringstream msg;
         msg << where << limits.names[j] << " would move at " << std::abs(q - previous[j]) / dt
             << " rad/s, above its limit " << limits.max_velocity[j] << " rad/s";
@@ -113,11 +129,12 @@ JointTrajectory normalizeTrajectory(const JointTrajectory& trajectory, const Joi
       if (check_acceleration) {
         const double acceleration_limit = limits.max_acceleration[j] * (1.0 + kLimitSlack);
         if (!point.accelerations.empty() &&
-            std::abs(point.accelerations[column[j]]) > acceleration_limit) {
-          rejectAbove(where, limits.names[j], "acceleration", point.accelerations[column[j]],
+            std::abs(reordered.accelerations[j]) > acceleration_limit) {
+          rejectAbove(where, limits.names[j], "acceleration", reordered.accelerations[j],
                       "rad/s²", limits.max_acceleration[j]);
         }
-        if (limits.check_interpolated_acceleration && !point.velocities.empty() && dt > 0.0) {
+        if (limits.check_interpolated_acceleration && has_previous && !point.velocities.empty() &&
+            dt > 0.0) {
           const auto [start, end] = hermiteEndAccelerations(previous[j], previous_velocity[j], q,
                                                             reordered.velocities[j], dt);
           const double worst = std::abs(start) > std::abs(end) ? start : end;
@@ -127,19 +144,27 @@ JointTrajectory normalizeTrajectory(const JointTrajectory& trajectory, const Joi
           }
         }
       }
-      if (dt == 0.0 && std::abs(q - previous[j]) > kLimitSlackRad && p == 0) {
-        // A first point at t = 0 that is not where the arm is would be a jump.
-        std::ostringstream msg;
-        msg << where << "starts at t = 0 away from the current position of " << limits.names[j];
-        reject(msg.str());
-      }
     }
+    has_previous = true;
     previous = reordered.positions;
-    if (!reordered.velocities.empty()) previous_velocity = reordered.velocities;
+    previous_velocity =
+        reordered.velocities.empty() ? std::vector<double>(n, 0.0) : reordered.velocities;
     previous_time = point.time_from_start;
-    out.points.push_back(std::move(reordered));
+    if (to_come) out.points.push_back(std::move(reordered));
+  }
+  if (out.points.empty()) {
+    std::ostringstream msg;
+    msg << "every point has passed (the last at " << trajectory.points.back().time_from_start
+        << " s, the trajectory is " << from.elapsed_s << " s old)";
+    reject(msg.str());
   }
   return out;
+}
+
+JointTrajectory normalizeTrajectory(const JointTrajectory& trajectory, const JointLimits& limits,
+                                    const std::vector<double>& current) {
+  if (current.size() != limits.names.size()) reject("internal: current state has the wrong size");
+  return normalizeTrajectory(trajectory, limits, TrajectoryJunction{current, {}, 0.0});
 }
 
 }  // namespace pats::sim

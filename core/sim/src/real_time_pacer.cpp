@@ -10,6 +10,11 @@ RealTimePacer::RealTimePacer(double speed, double start_sim_time_s)
       start_sim_time_s_(start_sim_time_s),
       start_wall_(std::chrono::steady_clock::now()) {}
 
+std::optional<double> RealTimePacer::simTimeAt(std::chrono::steady_clock::time_point wall) const {
+  if (speed_ == 0.0) return std::nullopt;
+  return start_sim_time_s_ + speed_ * std::chrono::duration<double>(wall - start_wall_).count();
+}
+
 double RealTimePacer::waitFor(double sim_time_s) {
   if (speed_ == 0.0) return 0.0;
   const std::chrono::duration<double> wall_due((sim_time_s - start_sim_time_s_) / speed_);

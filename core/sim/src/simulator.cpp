@@ -88,6 +88,8 @@ struct Simulator::Impl {
   int gripper_actuator = -1;
   int tcp_site = -1;
   int left_pad = -1;
+  int left_finger_body = -1;
+  int right_finger_body = -1;
   int right_pad = -1;
   int camera = -1;
   int base_body = -1;
@@ -97,7 +99,6 @@ struct Simulator::Impl {
 
   TrajectoryFollower follower;
   std::function<void(const StepSample&)> step_observer;
-  std::vector<double> hold_positions;
   double gripper_target = kGripperMaxWidth;
   double gripper_setpoint = kGripperMaxWidth;
   double gripper_speed = kGripperDefaultSpeed;
@@ -139,6 +140,8 @@ struct Simulator::Impl {
     tcp_site = requireId(mjOBJ_SITE, kTcpSite, "site");
     left_pad = requireId(mjOBJ_GEOM, kLeftPad, "finger pad");
     right_pad = requireId(mjOBJ_GEOM, kRightPad, "finger pad");
+    left_finger_body = model->geom_bodyid[left_pad];
+    right_finger_body = model->geom_bodyid[right_pad];
     table_geom = requireId(mjOBJ_GEOM, kTableGeom, "geom");
     gripper_actuator = requireId(mjOBJ_ACTUATOR, kGripperActuator, "actuator");
     for (std::size_t j = 0; j < kArmJointCount; ++j) {
@@ -226,13 +229,7 @@ struct Simulator::Impl {
   // One physics step with the controllers of a real Panda: servo setpoints, gravity and
   // Coriolis compensation, velocity feed-forward that cancels the joint damping on the path.
   void controlledStep() {
-    TrajectoryFollower::Setpoint setpoint;
-    if (follower.active()) {
-      setpoint = follower.setpoint(data->time);
-    } else {
-      setpoint.positions = hold_positions;
-      setpoint.velocities.assign(kArmJointCount, 0.0);
-    }
+    const TrajectoryFollower::Setpoint setpoint = follower.setpoint(data->time);
     for (std::size_t j = 0; j < kArmJointCount; ++j) data->ctrl[arm_actuator[j]] = setpoint.positions[j];
     const double max_delta = gripper_speed * model->opt.timestep;
     gripper_setpoint += std::clamp(gripper_target - gripper_setpoint, -max_delta, max_delta);
@@ -250,20 +247,39 @@ struct Simulator::Impl {
       sample.sim_time_s = data->time;
       for (std::size_t j = 0; j < kArmJointCount; ++j) {
         sample.commanded[j] = setpoint.positions[j];
+        sample.commanded_velocity[j] = setpoint.velocities[j];
         sample.measured[j] = data->qpos[arm_qpos[j]];
       }
       step_observer(sample);
     }
 
-    if (follower.active()) {
-      const auto measured = armPositions();
-      follower.update(data->time, measured);
-      if (!follower.active()) {
-        hold_positions = follower.result().status == TrajectoryStatus::kSucceeded
-                             ? follower.setpoint(data->time).positions
-                             : measured;
+    if (follower.active()) follower.update(data->time, armPositions());
+  }
+
+  // The grip force (N): for each movable object the smaller of the two fingers' summed contact
+  // normal forces on it, the largest over the objects. One finger pushing an object, the pads
+  // touching each other or the furniture give 0.
+  double gripForce() const {
+    std::vector<double> left(objects.size(), 0.0);
+    std::vector<double> right(objects.size(), 0.0);
+    for (int c = 0; c < data->ncon; ++c) {
+      const mjContact& contact = data->contact[c];
+      if (contact.efc_address < 0) continue;  // excluded or beyond the margin: no force
+      for (const auto& [finger, other] : {std::pair{contact.geom1, contact.geom2},
+                                          std::pair{contact.geom2, contact.geom1}}) {
+        const int object = geom_object[static_cast<std::size_t>(other)];
+        if (object < 0) continue;
+        const int body = model->geom_bodyid[finger];
+        if (body != left_finger_body && body != right_finger_body) continue;
+        mjtNum force[6] = {};
+        mj_contactForce(model, data, c, force);
+        auto& sum = body == left_finger_body ? left : right;
+        sum[static_cast<std::size_t>(object)] += std::abs(force[0]);
       }
     }
+    double grip = 0.0;
+    for (std::size_t o = 0; o < objects.size(); ++o) grip = std::max(grip, std::min(left[o], right[o]));
+    return grip;
   }
 
   // A grasp command whose fingers something between the pads holds apart: the setpoint has run
@@ -294,7 +310,7 @@ struct Simulator::Impl {
       data->qpos[arm_qpos[j]] = positions[j];
       data->qvel[arm_dof[j]] = 0.0;
     }
-    hold_positions = positions;
+    follower.hold(positions, data->time, "the arm was reset");
     mj_forward(model, data);
   }
 
@@ -441,12 +457,30 @@ JointState Simulator::jointState() const {
   return state;
 }
 
-void Simulator::followTrajectory(const JointTrajectory& trajectory) {
+void Simulator::followTrajectory(const JointTrajectory& trajectory,
+                                 std::optional<double> start_time_s) {
+  if (start_time_s && !std::isfinite(*start_time_s)) {
+    throw SimError("bad trajectory: its start time is not finite");
+  }
   auto& s = *impl_;
   std::lock_guard<std::mutex> lock(s.mutex);
-  const auto current = s.armPositions();
-  const auto normalized = normalizeTrajectory(trajectory, s.limits, current);
-  s.follower.start(normalized, current, s.data->time, s.options.tolerances);
+  const double now = s.data->time;
+  if (trajectory.points.empty()) {
+    s.follower.holdSetpoint(now);
+    return;
+  }
+  const double start = start_time_s.value_or(now);
+  const double junction_time = std::max(start, now);
+  const auto junction = s.follower.setpoint(junction_time);
+  const auto normalized = normalizeTrajectory(
+      trajectory, s.limits,
+      TrajectoryJunction{junction.positions, junction.velocities, junction_time - start});
+  s.follower.replace(normalized, start, now, s.options.tolerances);
+}
+
+TrajectoryFollower::Setpoint Simulator::armSetpoint() const {
+  std::lock_guard<std::mutex> lock(impl_->mutex);
+  return impl_->follower.setpoint(impl_->data->time);
 }
 
 TrajectoryResult Simulator::trajectoryResult() const {
@@ -457,9 +491,7 @@ TrajectoryResult Simulator::trajectoryResult() const {
 void Simulator::stop() {
   auto& s = *impl_;
   std::lock_guard<std::mutex> lock(s.mutex);
-  const auto measured = s.armPositions();
-  s.follower.stop(measured);
-  s.hold_positions = measured;
+  s.follower.stop(s.armPositions(), s.data->time);
   // A grasp keeps squeezing (a stop must not drop what the hand holds); a move stops.
   if (!s.gripper_grasp) {
     const double width = s.gripperWidth();
@@ -520,6 +552,7 @@ GripperState Simulator::gripperState() const {
   state.moving = !still || (ramping && std::abs(state.width_m - s.gripper_target) > kEmptyCloseWidth &&
                             std::abs(state.width_m - s.gripper_setpoint) < kEmptyCloseWidth);
   state.grasping = still && s.graspHeldApart();
+  state.force_n = s.gripForce();
   return state;
 }
 
@@ -735,7 +768,6 @@ void Simulator::resetArm(const std::vector<double>& positions) {
   auto& s = *impl_;
   s.validateArmPositions(positions);
   std::lock_guard<std::mutex> lock(s.mutex);
-  s.follower.stop(s.armPositions());
   s.placeArm(positions);
 }
 

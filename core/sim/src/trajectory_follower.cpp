@@ -15,26 +15,75 @@ double maxAbsDifference(const std::vector<double>& a, const std::vector<double>&
 
 }  // namespace
 
-void TrajectoryFollower::start(const JointTrajectory& trajectory, const std::vector<double>& current,
-                               double now, const TrajectoryTolerances& tolerances) {
-  tolerances_ = tolerances;
-  times_.clear();
-  positions_.clear();
-  velocities_.clear();
-  hermite_ = !trajectory.points.front().velocities.empty();
-  const std::vector<double> zero(current.size(), 0.0);
-  if (trajectory.points.front().time_from_start > 0.0) {
-    times_.push_back(now);
-    positions_.push_back(current);
-    velocities_.push_back(zero);
+void TrajectoryFollower::end(TrajectoryStatus status, const std::vector<double>& measured,
+                             const std::string& why) {
+  result_.status = status;
+  result_.final_error_rad = positions_.empty() ? 0.0 : maxAbsDifference(positions_.back(), measured);
+  result_.message = why;
+}
+
+void TrajectoryFollower::hold(const std::vector<double>& positions, double now, const std::string& why) {
+  if (active()) end(TrajectoryStatus::kStopped, positions, why);
+  times_ = {now};
+  positions_ = {positions};
+  velocities_ = {std::vector<double>(positions.size(), 0.0)};
+  hermite_ = {false};
+}
+
+void TrajectoryFollower::replace(const JointTrajectory& trajectory, double start_time, double now,
+                                 const TrajectoryTolerances& tolerances) {
+  if (times_.empty() || trajectory.points.empty()) return;
+  const double junction_time = std::max(start_time, now);
+  const Setpoint junction = setpoint(junction_time);
+  // The segment that ends at the junction keeps the shape of the one it cuts (a cubic or a line
+  // is fixed by its end values and slopes); past the last knot the hold is a constant line.
+  const auto cut = std::lower_bound(times_.begin(), times_.end(), junction_time);
+  const bool inside = cut != times_.begin() && junction_time < times_.back();
+  const bool junction_hermite = inside && hermite_[static_cast<std::size_t>(cut - times_.begin())];
+  // Keep the knots the setpoint needs from now until the junction: the last one at or before
+  // now and the later ones before the junction.
+  std::size_t first = 0;
+  while (first + 1 < times_.size() && times_[first + 1] <= now) ++first;
+  std::vector<double> times;
+  std::vector<std::vector<double>> positions, velocities;
+  std::vector<bool> hermite;
+  for (std::size_t k = first; k < times_.size() && times_[k] < junction_time; ++k) {
+    times.push_back(times_[k]);
+    positions.push_back(std::move(positions_[k]));
+    velocities.push_back(std::move(velocities_[k]));
+    hermite.push_back(hermite_[k]);
   }
+  times.push_back(junction_time);
+  positions.push_back(junction.positions);
+  velocities.push_back(junction.velocities);
+  hermite.push_back(junction_hermite);
+  const bool with_velocities = !trajectory.points.front().velocities.empty();
   for (const auto& point : trajectory.points) {
-    times_.push_back(now + point.time_from_start);
-    positions_.push_back(point.positions);
-    velocities_.push_back(hermite_ ? point.velocities : zero);
+    const double t = start_time + point.time_from_start;
+    if (t <= times.back()) continue;  // passed (normalizeTrajectory leaves none but round-off)
+    times.push_back(t);
+    positions.push_back(point.positions);
+    velocities.push_back(with_velocities ? point.velocities
+                                         : std::vector<double>(point.positions.size(), 0.0));
+    hermite.push_back(with_velocities);
   }
-  result_ = TrajectoryResult{};
-  result_.status = TrajectoryStatus::kExecuting;
+  times_ = std::move(times);
+  positions_ = std::move(positions);
+  velocities_ = std::move(velocities);
+  hermite_ = std::move(hermite);
+  tolerances_ = tolerances;
+  if (active()) {
+    ++result_.trajectories;
+  } else {
+    result_ = TrajectoryResult{};
+    result_.status = TrajectoryStatus::kExecuting;
+    result_.trajectories = 1;
+  }
+}
+
+void TrajectoryFollower::holdSetpoint(double now) {
+  if (times_.empty()) return;
+  hold(setpoint(now).positions, now, "held by an empty trajectory");
 }
 
 TrajectoryFollower::Setpoint TrajectoryFollower::setpoint(double now) const {
@@ -61,7 +110,7 @@ TrajectoryFollower::Setpoint TrajectoryFollower::setpoint(double now) const {
   for (std::size_t j = 0; j < n; ++j) {
     const double p0 = positions_[k][j];
     const double p1 = positions_[k + 1][j];
-    if (!hermite_) {
+    if (!hermite_[k + 1]) {
       out.positions[j] = p0 + s * (p1 - p0);
       out.velocities[j] = (p1 - p0) / h;
       continue;
@@ -84,35 +133,26 @@ void TrajectoryFollower::update(double now, const std::vector<double>& measured)
   const auto desired = setpoint(now);
   const double error = maxAbsDifference(desired.positions, measured);
   result_.max_path_error_rad = std::max(result_.max_path_error_rad, error);
-  const double goal_error = maxAbsDifference(positions_.back(), measured);
   if (error > tolerances_.path_rad) {
-    result_.status = TrajectoryStatus::kAborted;
-    result_.final_error_rad = goal_error;
     std::ostringstream msg;
     msg << "tracking error " << error << " rad exceeds the path tolerance " << tolerances_.path_rad
         << " rad (blocked?)";
-    result_.message = msg.str();
+    end(TrajectoryStatus::kAborted, measured, msg.str());
+    hold(measured, now);
     return;
   }
   if (now < times_.back()) return;
+  const double goal_error = maxAbsDifference(positions_.back(), measured);
   if (goal_error <= tolerances_.goal_rad) {
-    result_.status = TrajectoryStatus::kSucceeded;
-    result_.final_error_rad = goal_error;
-    result_.message = "goal reached";
+    end(TrajectoryStatus::kSucceeded, measured, "goal reached");
   } else if (now > times_.back() + tolerances_.goal_time_s) {
-    result_.status = TrajectoryStatus::kAborted;
-    result_.final_error_rad = goal_error;
     std::ostringstream msg;
     msg << "goal not reached within " << tolerances_.goal_time_s << " s (error " << goal_error << " rad)";
-    result_.message = msg.str();
+    end(TrajectoryStatus::kAborted, measured, msg.str());
+    hold(measured, now);
   }
 }
 
-void TrajectoryFollower::stop(const std::vector<double>& measured) {
-  if (!active()) return;
-  result_.status = TrajectoryStatus::kStopped;
-  result_.final_error_rad = maxAbsDifference(positions_.back(), measured);
-  result_.message = "stopped on command";
-}
+void TrajectoryFollower::stop(const std::vector<double>& measured, double now) { hold(measured, now); }
 
 }  // namespace pats::sim

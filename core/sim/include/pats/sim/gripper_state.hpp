@@ -10,6 +10,9 @@ struct GripperState {
   bool moving = false;             ///< fingers still moving or the command still ramping
   bool grasping = false;           ///< after a grasp command: stopped by something between the
                                    ///< pads (width above the empty-close width), not at target
+  /// Measured grip force (N): the contact normal forces of the fingers on the object between
+  /// them (the smaller finger's sum); 0 when open, closed on nothing or moving freely.
+  double force_n = 0.0;
 };
 
 }  // namespace pats::sim

@@ -43,6 +43,7 @@ inline constexpr double kGripperMaxForce = 140.0;
 struct StepSample {
   double sim_time_s = 0.0;                           ///< simulation time after the step
   std::array<double, kArmJointCount> commanded{};    ///< servo setpoint of the step (rad)
+  std::array<double, kArmJointCount> commanded_velocity{};  ///< its velocity (rad/s)
   std::array<double, kArmJointCount> measured{};     ///< joint positions after the step (rad)
 };
 
@@ -139,13 +140,20 @@ class Simulator {
   const JointLimits& armLimits() const;
   /// \brief Arm joints then the two finger joints.
   JointState jointState() const;
-  /// \brief Starts following `trajectory` now, replacing any running one.
-  /// \throws SimError for a bad trajectory (see normalizeTrajectory); the arm then keeps
-  /// doing what it did.
-  void followTrajectory(const JointTrajectory& trajectory);
+  /// \brief Replaces what the arm follows with `trajectory`, whose time_from_start counts from
+  /// simulation time `start_time_s` (none: now), as ros2_control's joint trajectory controller
+  /// does (TrajectoryFollower::replace): from max(start, now), its points up to then skipped,
+  /// from the setpoint of that instant to its first point to come; a later start lets the
+  /// current trajectory go on until then. An empty trajectory holds the current setpoint's
+  /// position at once. \throws SimError for a bad trajectory (normalizeTrajectory from that
+  /// junction, or a non-finite start); the arm then keeps doing what it did.
+  void followTrajectory(const JointTrajectory& trajectory,
+                        std::optional<double> start_time_s = std::nullopt);
+  /// \brief The arm's setpoint now: what the servos are commanded (rad, rad/s).
+  TrajectoryFollower::Setpoint armSetpoint() const;
   /// \brief Outcome of the most recent trajectory.
   TrajectoryResult trajectoryResult() const;
-  /// \brief Stops at once: the running trajectory ends as kStopped, the arm holds the
+  /// \brief Stops at once: the running execution ends as kStopped, the arm holds the
   /// position measured now; moving fingers stop where they are, a grasp keeps squeezing.
   void stop();
   /// \brief Moves the fingers to `width_m` (0 … 0.08) at `speed_mps` with the default force
