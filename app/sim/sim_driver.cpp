@@ -88,9 +88,20 @@ struct SimDriver::Impl {
   comms::Writer<comms::msg::PointCloud2> points;
   comms::Writer<comms::msg::GripperState> gripper_state;
   comms::Writer<comms::msg::TFMessage> tf_static;
+  comms::Writer<comms::msg::DriverStatus> driver_status;
   std::mutex gripper_mutex;
   GripperTracking gripper;
   std::atomic<std::uint64_t> frames{0};
+  // Wall clock → simulation time of trajectory stamps (sim_driver.hpp).
+  mutable std::mutex clock_mutex;
+  std::optional<RealTimePacer> pacer;  // guarded by clock_mutex; set while run() runs
+  // The driver status: what became of the last trajectory, whether the arm follows one.
+  std::mutex status_mutex;
+  comms::msg::Time status_stamp{};  // guarded by status_mutex (and the four below)
+  bool status_accepted = true;
+  std::string status_reason;
+  bool status_executing = false;
+  std::string status_fault;
   // Readers last: their callbacks use the members above, and they are destroyed first.
   std::unique_ptr<comms::Reader<comms::msg::JointTrajectory>> trajectories;
   std::unique_ptr<comms::Reader<comms::msg::GripperCommand>> gripper_commands;
@@ -104,11 +115,16 @@ struct SimDriver::Impl {
         camera_info(participant, topics.colorCameraInfo(), comms::latchedQos()),
         points(participant, topics.depthPoints(), comms::sensorQos()),
         gripper_state(participant, topics.gripperState(), comms::reliableQos()),
-        tf_static(participant, topics.tfStatic(), comms::latchedQos()) {
+        tf_static(participant, topics.tfStatic(), comms::latchedQos()),
+        driver_status(participant, topics.driverStatus(), comms::latchedQos()) {
     if (kBaseFrameId != kBaseFrame || kCameraFrameId != kCameraOpticalFrame) {
       throw SimError("pats::sim frame names differ from the executor protocol's");
     }
     publishTfStatic();
+    {
+      std::lock_guard<std::mutex> lock(status_mutex);
+      publishStatusLocked();
+    }
     trajectories = std::make_unique<comms::Reader<comms::msg::JointTrajectory>>(
         participant, topics.armTrajectory(), comms::reliableQos(),
         [this](const comms::msg::JointTrajectory& message, const comms::SampleMeta&) {
@@ -121,28 +137,79 @@ struct SimDriver::Impl {
         });
   }
 
-  void onTrajectory(const comms::msg::JointTrajectory& message) {
-    if (message.points_._length == 0) {  // the ROS convention for "stop"
-      sim.stop();
-      return;
+
+  // The simulation time a trajectory stamped `stamp` starts at, measured at `wall_now`.
+  double simTimeOfStamp(Clock::time_point stamp, Clock::time_point wall_now) const {
+    const double lead = std::chrono::duration<double>(stamp - wall_now).count();
+    const auto steady_now = std::chrono::steady_clock::now();
+    std::lock_guard<std::mutex> lock(clock_mutex);
+    if (pacer) {
+      if (const auto scheduled = pacer->simTimeAt(steady_now)) return *scheduled + pacer->speed() * lead;
     }
+    return sim.time() + lead;
+  }
+
+  void onTrajectory(const comms::msg::JointTrajectory& message) {
+    const auto wall_now = Clock::now();
+    const bool stamped = !comms::isZero(message.header_.stamp_);
+    std::string refusal;
     try {
-      if (!comms::isZero(message.header_.stamp_)) {
-        const double age = std::chrono::duration<double>(
-                               Clock::now() - comms::toTimePoint(message.header_.stamp_))
-                               .count();
+      std::optional<double> start;
+      // An empty trajectory (hold at once) is always taken: holding is never unsafe.
+      if (stamped && message.points_._length > 0) {
+        const auto stamp = comms::toTimePoint(message.header_.stamp_);
+        const double age = std::chrono::duration<double>(wall_now - stamp).count();
         if (age > options.max_trajectory_age_s || age < -kMaxTrajectoryLeadS) {
-          char reason[128];
-          std::snprintf(reason, sizeof reason, "stamp %.3f s %s (limits: %.3f s old, %.3f s ahead)",
-                        std::abs(age), age > 0 ? "old" : "ahead", options.max_trajectory_age_s,
+          char reason[160];
+          std::snprintf(reason, sizeof reason,
+                        "stamp %.3f s %s (limits: %.3f s old, %.3f s ahead)", std::abs(age),
+                        age > 0 ? "old" : "ahead", options.max_trajectory_age_s,
                         kMaxTrajectoryLeadS);
           throw SimError(reason);
         }
+        start = simTimeOfStamp(stamp, wall_now);
       }
-      sim.followTrajectory(fromMessage(message));
-    } catch (const SimError& error) {
+      sim.followTrajectory(fromMessage(message), start);
+    } catch (const std::exception& error) {
+      refusal = error.what();
       std::fprintf(stderr, "pats-sim: trajectory rejected: %s\n", error.what());
     }
+    std::lock_guard<std::mutex> lock(status_mutex);
+    status_stamp = message.header_.stamp_;
+    status_accepted = refusal.empty();
+    status_reason = refusal;
+    readExecutionLocked();
+    publishStatusLocked();
+  }
+
+
+  // Reads executing and fault from the simulator; true when executing changed.
+  bool readExecutionLocked() {
+    const auto result = sim.trajectoryResult();
+    const bool executing = result.status == TrajectoryStatus::kExecuting;
+    const bool changed = executing != status_executing;
+    status_executing = executing;
+    status_fault = result.status == TrajectoryStatus::kAborted
+                       ? "trajectory aborted: " + result.message
+                       : std::string();
+    return changed;
+  }
+
+  void publishStatusLocked() {
+    comms::Message<comms::msg::DriverStatus> message;
+    comms::setHeader(message->header_, Clock::now(), "");
+    message->trajectory_stamp_ = status_stamp;
+    message->trajectory_accepted_ = status_accepted;
+    comms::assignString(message->reason_, status_reason);
+    message->executing_ = status_executing;
+    comms::assignString(message->fault_, status_fault);
+    driver_status.write(*message);
+  }
+
+  // Called by the stepping thread after every slice.
+  void publishStatusIfExecutionChanged() {
+    std::lock_guard<std::mutex> lock(status_mutex);
+    if (readExecutionLocked()) publishStatusLocked();
   }
 
   void onGripper(const comms::msg::GripperCommand& message) {
@@ -213,6 +280,7 @@ struct SimDriver::Impl {
     message->width_ = state.width_m;
     message->moving_ = state.moving;
     message->grasped_ = state.grasping;
+    message->force_ = state.force_n;
     gripper_state.write(*message);
   }
 
@@ -397,25 +465,35 @@ std::uint64_t SimDriver::run() {
     camera.join();
     publisher.join();
   };
-  RealTimePacer pacer(s.options.speed, start);
+  {
+    std::lock_guard<std::mutex> lock(s.clock_mutex);
+    s.pacer.emplace(s.options.speed, start);
+  }
+  const auto unpace = [&s] {
+    std::lock_guard<std::mutex> lock(s.clock_mutex);
+    s.pacer.reset();
+  };
   double next_gripper = start;
   try {
     while (!stop_requested_.load()) {
       s.sim.advance(slice);
       const double now = s.sim.time();
       s.publishJointState();
+      s.publishStatusIfExecutionChanged();
       if (now >= next_gripper) {
         s.publishGripperState();
         next_gripper += gripper_period;
       }
       if (s.options.duration_s > 0.0 && now - start >= s.options.duration_s) break;
-      pacer.waitFor(now);
+      s.pacer->waitFor(now);  // only this thread changes s.pacer
     }
   } catch (...) {
     join();
+    unpace();
     throw;
   }
   join();
+  unpace();
   return s.frames.load();
 }
 

@@ -25,7 +25,7 @@ struct SimDriverOptions {
   bool publish_cloud = true;
   double duration_s = 0.0;  ///< stop after this much simulation time; 0 = until stopped
   /// A trajectory whose header stamp is older than this (wall clock, s), or more than
-  /// kMaxTrajectoryLeadS ahead of it, is refused; a zero stamp means "now".
+  /// kMaxTrajectoryLeadS ahead of it, is refused; a zero stamp means "on receipt".
   double max_trajectory_age_s = 0.5;
   /// Called once, on the camera publishing thread, right after the first frame was published (e.g.
   /// to write the scene truth of that instant). An exception it throws is reported on stderr.
@@ -43,23 +43,41 @@ struct CameraStats {
   double published_hz = 0.0;       ///< (published − 1) / wall_s
 };
 
-/// \brief The simulator behind the driver topics of INTERFACES.md, as a real robot offers them:
-/// publishes /joint_states, /camera/color/image_raw, /camera/color/camera_info (latched),
-/// /camera/depth/points, /gripper/state and /tf_static (latched, once: the fixed transform
-/// base → camera_color_optical_frame, the frame_id of the image, camera info and cloud);
-/// follows /arm/joint_trajectory (an empty trajectory stops the arm) and /gripper/command (move,
-/// grasp with a force limit, stop; expired or malformed commands are rejected in /gripper/state). A
-/// trajectory starts when it arrives and replaces the running one; one that is too old (its
-/// header stamp, wall clock) or breaks the arm's limits (normalizeTrajectory: positions,
-/// velocities, accelerations) is refused with its reason on stderr, and the arm goes on with
-/// what it did.
+/// \brief The simulator behind the driver topics of INTERFACES.md and docs/interfaces.md §5/§7,
+/// as a real robot offers them: publishes /joint_states, /camera/color/image_raw,
+/// /camera/color/camera_info (latched), /camera/depth/points, /gripper/state (with the measured
+/// grip force, GripperState::force_n), /tf_static (latched, once: the fixed transform base →
+/// camera_color_optical_frame, the frame_id of the image, camera info and cloud) and
+/// /pats_driver/status (latched); follows /arm/joint_trajectory and /gripper/command (move, grasp
+/// with a force limit, stop; expired or malformed commands are rejected in /gripper/state).
 ///
-/// Threads: run() steps the physics and publishes joint and gripper states on the calling
-/// thread; a second thread renders camera frames and a third publishes them (so a frame is
-/// rendered while the previous one is converted and written; when the publisher lags, the
-/// newest rendered frame replaces an unpublished one); commands arrive on Cyclone's
-/// listener threads and go straight to the thread-safe Simulator. requestStop() may be called
-/// from any thread (e.g. a signal handler's flag watcher).
+/// Trajectories follow the replacement rule of ros2_control's joint trajectory controller
+/// (Simulator::followTrajectory): a trajectory replaces the current one from its start time,
+/// its passed points skipped, from the setpoint being commanded then; an empty one holds the
+/// current setpoint's position at once (always taken). Start time: `header.stamp` 0 = on
+/// receipt; otherwise the stamp (wall clock, system_clock) mapped to simulation time by the
+/// pace: t_sim = pace(now) + speed · (stamp − now), where pace(now) is the simulation time the
+/// RealTimePacer schedules for this wall instant (the simulation may lag it under load; then the
+/// trajectory starts that much later in simulated time, and consecutive chunks keep their
+/// spacing). Unpaced (speed ≤ 0) or before run(): t_sim = simulation time now + (stamp − now).
+/// A stamp older than max_trajectory_age_s or more than kMaxTrajectoryLeadS ahead (wall clock),
+/// or a trajectory normalizeTrajectory refuses from that junction (limits, passed points only,
+/// …), is refused: the current one goes on, the reason goes to stderr and the driver status.
+///
+/// Driver status (pats_msgs/DriverStatus, reliable, transient local, keep last 1): published
+/// at start (trajectory_stamp 0: none received yet), on every trajectory received
+/// (trajectory_stamp = its header.stamp, trajectory_accepted, reason = the refusal, empty when
+/// accepted) and whenever `executing` (following a trajectory, false: holding) changes, checked
+/// after every physics slice. `fault` is the abort message while the arm holds after an aborted
+/// execution (tracking error beyond the path tolerance, goal not reached), empty otherwise.
+///
+/// Threads: run() steps the physics and publishes joint and gripper states and the status's
+/// execution changes on the calling thread; a second thread renders camera frames and a third
+/// publishes them (so a frame is rendered while the previous one is converted and written; when
+/// the publisher lags, the newest rendered frame replaces an unpublished one); commands arrive
+/// on Cyclone's listener threads and go straight to the thread-safe Simulator; the status is
+/// written under one mutex from either. requestStop() may be called from any thread (e.g. a
+/// signal handler's flag watcher).
 class SimDriver {
  public:
   /// \throws comms::DdsError if the DDS entities cannot be created.
