@@ -36,6 +36,11 @@ if(TARGET pats_sim_driver)
   pats_add_gtest(pats_sim_driver_tests LABELS integration
       SOURCES sim_driver_test.cpp
       LIBS pats_sim_driver)
+  # The driver contract (docs/interfaces.md §5): driver status and the chunk stream, judged on
+  # the simulator's setpoints and positions.
+  pats_add_gtest(pats_sim_driver_contract_tests LABELS integration physics
+      SOURCES sim_driver_stream_test.cpp motion_chunks.cpp
+      LIBS pats_sim_driver)
 endif()
 
 # pats-sim as a child process (its --truth-json output), when the executable is built.

@@ -140,6 +140,11 @@ TEST(SimDriver, BehavesLikeARobotOnTheDriverTopics) {
   gripper_commands.write(*gripperCommand("open-1", pats_msgs_msg_dds__GripperCommand_Constants_MODE_MOVE_,
                                          comms::Clock::now() + 10s));
   EXPECT_EQ(resultOf(gripper, "open-1"), pats_msgs_msg_dds__GripperState_Constants_RESULT_SUCCEEDED_);
+  // Open and holding nothing: no grip force (the grasped case: Grasp.AClosedHandOnAnObjectLiftsIt).
+  auto open = latest(gripper, kSampleTimeout);
+  ASSERT_TRUE(open.has_value());
+  EXPECT_LT((*open)->force_, 0.5);
+  EXPECT_GT((*open)->width_, 0.07);
 
   driver.requestStop();
   physics.join();
