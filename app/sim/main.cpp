@@ -90,7 +90,8 @@ int main(int argc, char** argv) {
       ->capture_default_str();
   app.add_option("--scene-file", scene_file, "an MJCF scene file instead of a shipped scene");
   app.add_option("--speed", options.speed,
-                 "simulated seconds per wall second (0: as fast as possible)")
+                 "simulated seconds per wall second (0: as fast as possible); trajectory stamps "
+                 "(wall clock) map to simulated time at this pace")
       ->capture_default_str();
   app.add_option("--seed", seed, "seed of every random choice (object pose jitter)")
       ->capture_default_str();
@@ -119,8 +120,8 @@ int main(int argc, char** argv) {
                  "cmd_<joint> (servo setpoint, rad) and pos_<joint> (measured, rad) per arm joint; "
                  "flushed every 50 ms (core/sim/README.md)");
   app.add_option("--max-trajectory-age", options.max_trajectory_age_s,
-                 "refuse a trajectory whose header stamp is older than this (s); a zero stamp "
-                 "means 'now'")
+                 "refuse a trajectory whose header stamp is older than this (s, wall clock); a "
+                 "zero stamp means 'on receipt'")
       ->capture_default_str()
       ->check(CLI::PositiveNumber);
   bool shadows = false;

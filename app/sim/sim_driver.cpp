@@ -144,7 +144,9 @@ struct SimDriver::Impl {
     const auto steady_now = std::chrono::steady_clock::now();
     std::lock_guard<std::mutex> lock(clock_mutex);
     if (pacer) {
-      if (const auto scheduled = pacer->simTimeAt(steady_now)) return *scheduled + pacer->speed() * lead;
+      if (const auto scheduled = pacer->simTimeAt(steady_now)) {
+        return *scheduled + pacer->speed() * lead;
+      }
     }
     return sim.time() + lead;
   }

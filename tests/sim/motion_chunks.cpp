@@ -8,7 +8,8 @@ namespace pats::sim::test {
 
 QuinticMotion::QuinticMotion(std::vector<double> start, std::vector<double> goal, double duration_s)
     : start_(std::move(start)), goal_(std::move(goal)), duration_(duration_s) {
-  if (start_.size() != goal_.size() || !(duration_ > 0.0)) throw std::invalid_argument("bad motion");
+  if (start_.size() != goal_.size() || !(duration_ > 0.0))
+    throw std::invalid_argument("bad motion");
 }
 
 JointSample QuinticMotion::at(double t) const {
@@ -43,7 +44,8 @@ std::vector<JointTrajectoryPoint> stopTail(const JointSample& from,
     double worst = std::abs(from.a[j]);
     if (c3 != 0.0) {
       const double vertex = -c2 / (3.0 * c3);
-      if (vertex > 0.0 && vertex < T) worst = std::max(worst, std::abs(from.a[j] + 2 * c2 * vertex + 3 * c3 * vertex * vertex));
+      if (vertex > 0.0 && vertex < T)
+        worst = std::max(worst, std::abs(from.a[j] + 2 * c2 * vertex + 3 * c3 * vertex * vertex));
     }
     return worst;
   };
@@ -51,7 +53,8 @@ std::vector<JointTrajectoryPoint> stopTail(const JointSample& from,
   for (;; ++steps) {
     const double T = steps * step_s;
     bool ok = true;
-    for (std::size_t j = 0; j < n && ok; ++j) ok = worstAcceleration(j, T) <= acceleration_fraction * max_acceleration[j];
+    for (std::size_t j = 0; j < n && ok; ++j)
+      ok = worstAcceleration(j, T) <= acceleration_fraction * max_acceleration[j];
     if (ok) break;
     if (steps > 100000) throw std::invalid_argument("no stop tail within the limits");
   }

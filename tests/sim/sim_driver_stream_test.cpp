@@ -69,8 +69,9 @@ comms::Message<comms::msg::JointTrajectory> toMessage(const JointTrajectory& tra
     comms::assignSequence(out.positions_, std::span<const double>(point.positions));
     comms::assignSequence(out.velocities_, std::span<const double>(point.velocities));
     comms::assignSequence(out.accelerations_, std::span<const double>(point.accelerations));
-    out.time_from_start_ = comms::toDurationMsg(std::chrono::duration_cast<std::chrono::nanoseconds>(
-        std::chrono::duration<double>(point.time_from_start)));
+    out.time_from_start_ =
+        comms::toDurationMsg(std::chrono::duration_cast<std::chrono::nanoseconds>(
+            std::chrono::duration<double>(point.time_from_start)));
   }
   return message;
 }
@@ -186,12 +187,13 @@ TEST(SimDriverContract, ARefusedTrajectoryIsReportedOnTheDriverStatusAndTheFollo
   }
 
   // The first trajectory goes on to its goal; the status says when it stops executing.
-  auto done = waitForStatus(rig.status, [](const DriverStatus& s) { return !s.executing_; },
-                            kMotionDeadline);
+  auto done = waitForStatus(
+      rig.status, [](const DriverStatus& s) { return !s.executing_; }, kMotionDeadline);
   ASSERT_TRUE(done.has_value());
   EXPECT_EQ(comms::viewString((*done)->fault_), "");
   const auto reached = armPositions(*rig.sim);
-  for (std::size_t j = 0; j < kArmJointCount; ++j) EXPECT_NEAR(reached[j], kGoal[j], 0.01) << names[j];
+  for (std::size_t j = 0; j < kArmJointCount; ++j)
+    EXPECT_NEAR(reached[j], kGoal[j], 0.01) << names[j];
   EXPECT_EQ(rig.sim->trajectoryResult().status, TrajectoryStatus::kSucceeded);
   EXPECT_EQ(rig.sim->trajectoryResult().trajectories, 1U);
   // The refusals did not disturb the setpoint.
@@ -217,9 +219,12 @@ TEST(SimDriverContract, ChunksStampedOnTheWallClockAreFollowedWithoutAJumpAndEnd
     rig.arm.write(*toMessage(test::chunkOf(motion, names, 0.1 * k, 0.3, limits.max_acceleration),
                              last_stamp));
   }
-  auto done = waitForStatus(rig.status, [&](const DriverStatus& s) {
-    return !s.executing_ && sameStamp(s.trajectory_stamp_, comms::toTimeMsg(last_stamp));
-  }, kMotionDeadline);
+  auto done = waitForStatus(
+      rig.status,
+      [&](const DriverStatus& s) {
+        return !s.executing_ && sameStamp(s.trajectory_stamp_, comms::toTimeMsg(last_stamp));
+      },
+      kMotionDeadline);
   ASSERT_TRUE(done.has_value());
   EXPECT_TRUE((*done)->trajectory_accepted_) << comms::viewString((*done)->reason_);
   EXPECT_EQ(rig.sim->trajectoryResult().status, TrajectoryStatus::kSucceeded)
@@ -243,7 +248,9 @@ TEST(SimDriverContract, ChunksStampedOnTheWallClockAreFollowedWithoutAJumpAndEnd
   JointLog log;
   log.joint_names = names;
   for (const auto& s : samples) {
-    log.rows.push_back({s.sim_time_s, s.sim_time_s, {s.commanded.begin(), s.commanded.end()},
+    log.rows.push_back({s.sim_time_s,
+                        s.sim_time_s,
+                        {s.commanded.begin(), s.commanded.end()},
                         {s.measured.begin(), s.measured.end()}});
   }
   const auto rested = lastMotionWallTime(log, 1e-3);
@@ -252,8 +259,10 @@ TEST(SimDriverContract, ChunksStampedOnTheWallClockAreFollowedWithoutAJumpAndEnd
   for (std::size_t j = 0; j < kArmJointCount; ++j) {
     moved = std::max(moved, std::abs(samples.back().measured[j] - samples.front().measured[j]));
   }
-  std::printf("stream over DDS: |dv|/(a_max dt) %.3f; moved %.3f rad; at rest (1 mrad) %.3f s "
-              "after the setpoint stopped\n", ratio, moved, *rested - tail_end);
+  std::printf(
+      "stream over DDS: |dv|/(a_max dt) %.3f; moved %.3f rad; at rest (1 mrad) %.3f s "
+      "after the setpoint stopped\n",
+      ratio, moved, *rested - tail_end);
   EXPECT_LT(ratio, 1.0);
   EXPECT_GT(moved, 0.3);
   EXPECT_LE(*rested, tail_end);

@@ -19,7 +19,8 @@ constexpr double kStep = 0.002;  // s, the simulator's physics step
 JointTrajectory oneJoint(bool with_velocities) {
   JointTrajectory t;
   t.joint_names = {"a"};
-  t.points.push_back({{1.0}, with_velocities ? std::vector<double>{0.0} : std::vector<double>{}, 2.0, {}});
+  t.points.push_back(
+      {{1.0}, with_velocities ? std::vector<double>{0.0} : std::vector<double>{}, 2.0, {}});
   return t;
 }
 
@@ -55,7 +56,8 @@ TEST(TrajectoryFollower, HermiteInterpolationIsSmoothAtRest) {
   follower.replace(oneJoint(true), kStart, kStart, {});
   const auto mid = follower.setpoint(kStart + 1.0);
   EXPECT_NEAR(mid.positions[0], 0.5, 1e-12);
-  EXPECT_NEAR(mid.velocities[0], 0.75, 1e-12);  // 1.5 · Δq / T at the middle of a rest-to-rest cubic
+  EXPECT_NEAR(mid.velocities[0], 0.75,
+              1e-12);  // 1.5 · Δq / T at the middle of a rest-to-rest cubic
   EXPECT_NEAR(follower.setpoint(kStart).velocities[0], 0.0, 1e-12);
 }
 
@@ -93,15 +95,15 @@ TEST(TrajectoryFollower, PointsThatHavePassedAreSkipped) {
   follower.replace(constantVelocity(10), kStart, kStart, {});
   const double now = kStart + 2.25;
   // A trajectory that started 1.5 s ago: points at 1 s (passed, far away) and at 2 s, 3 s
-  // (0.5 rad above the running one). normalizeTrajectory keeps the points to come; the follower goes from the
-  // current setpoint to the one at 2 s, never through the one at 1 s.
+  // (0.5 rad above the running one). normalizeTrajectory keeps the points to come; the follower
+  // goes from the current setpoint to the one at 2 s, never through the one at 1 s.
   const JointLimits limits{{"a"}, {-100.0}, {100.0}, {10.0}, {}, false};
   const double start = now - 1.5;
   const auto junction = follower.setpoint(now);
   auto late = constantVelocity(3, 0.5 + 0.75);
   late.points[0].positions[0] = -5.0;  // far away: heading for it would show
-  const auto kept = normalizeTrajectory(late, limits,
-                                        TrajectoryJunction{junction.positions, junction.velocities, 1.5});
+  const auto kept = normalizeTrajectory(
+      late, limits, TrajectoryJunction{junction.positions, junction.velocities, 1.5});
   ASSERT_EQ(kept.points.size(), 2U);
   EXPECT_DOUBLE_EQ(kept.points[0].time_from_start, 2.0);
   follower.replace(kept, start, now, {});
@@ -110,7 +112,8 @@ TEST(TrajectoryFollower, PointsThatHavePassedAreSkipped) {
   EXPECT_NEAR(follower.setpoint(start + 2.0).positions[0], 3.25, 1e-12);
   EXPECT_NEAR(follower.setpoint(start + 3.0).positions[0], 4.25, 1e-12);
   for (double t = now; t < start + 2.0; t += kStep) {
-    EXPECT_GT(follower.setpoint(t).positions[0], 2.25 - 1e-12) << "went back towards a passed point";
+    EXPECT_GT(follower.setpoint(t).positions[0], 2.25 - 1e-12)
+        << "went back towards a passed point";
   }
 }
 
@@ -188,10 +191,10 @@ TEST(TrajectoryFollower, SucceedsAbortsAndStops) {
 // The executor's stream: every 100 ms the next 300 ms of a motion plus a stop tail, each chunk
 // arriving a few ms after its start (its first points already passed).
 struct StreamRun {
-  double max_velocity_step = 0.0;   // largest |Δv| between 2 ms samples (rad/s)
+  double max_velocity_step = 0.0;    // largest |Δv| between 2 ms samples (rad/s)
   double max_position_defect = 0.0;  // largest |Δq − ½ (v0 + v1) Δt| (rad)
-  double max_motion_error = 0.0;    // largest |setpoint − motion| while streaming (rad)
-  double rest_time = 0.0;           // sim time of the last knot of the last chunk
+  double max_motion_error = 0.0;     // largest |setpoint − motion| while streaming (rad)
+  double rest_time = 0.0;            // sim time of the last knot of the last chunk
   TrajectoryFollower follower;
 };
 
@@ -201,8 +204,12 @@ const std::vector<std::string> kNames = {"j1", "j2", "j3", "j4", "j5", "j6", "j7
 StreamRun stream(int chunks, double latency_s) {
   const test::QuinticMotion motion({0.0, 0.0, 0.0, -1.5, 0.0, 1.5, 0.0},
                                    {0.6, 0.4, -0.5, -1.0, 0.3, 1.9, 0.7}, 2.0);
-  const JointLimits limits{kNames, std::vector<double>(7, -3.0), std::vector<double>(7, 3.0),
-                           std::vector<double>(7, 2.175), kAcceleration, true};
+  const JointLimits limits{kNames,
+                           std::vector<double>(7, -3.0),
+                           std::vector<double>(7, 3.0),
+                           std::vector<double>(7, 2.175),
+                           kAcceleration,
+                           true};
   StreamRun run;
   run.follower.hold(motion.at(0.0).q, kStart);
   double t = kStart;
@@ -224,12 +231,15 @@ StreamRun stream(int chunks, double latency_s) {
     t += kStep;
     const auto now = run.follower.setpoint(t);
     for (std::size_t j = 0; j < 7; ++j) {
-      run.max_velocity_step = std::max(run.max_velocity_step, std::abs(now.velocities[j] - previous.velocities[j]));
-      run.max_position_defect = std::max(
-          run.max_position_defect, std::abs(now.positions[j] - previous.positions[j] -
-                                            0.5 * (now.velocities[j] + previous.velocities[j]) * kStep));
+      run.max_velocity_step =
+          std::max(run.max_velocity_step, std::abs(now.velocities[j] - previous.velocities[j]));
+      run.max_position_defect =
+          std::max(run.max_position_defect,
+                   std::abs(now.positions[j] - previous.positions[j] -
+                            0.5 * (now.velocities[j] + previous.velocities[j]) * kStep));
       if (t < kStart + std::min(0.1 * (chunks - 1) + 0.3, motion.duration())) {
-        run.max_motion_error = std::max(run.max_motion_error, std::abs(now.positions[j] - motion.at(t - kStart).q[j]));
+        run.max_motion_error =
+            std::max(run.max_motion_error, std::abs(now.positions[j] - motion.at(t - kStart).q[j]));
       }
     }
     previous = now;
@@ -241,8 +251,9 @@ StreamRun stream(int chunks, double latency_s) {
 TEST(TrajectoryFollower, AStreamOfOverlappingChunksIsFollowedWithoutJumps) {
   // The whole 2 s motion in 20 chunks, each 3 ms late.
   const auto run = stream(20, 0.003);
-  std::printf("stream: max |dv| %.3g rad/s per step, position defect %.3g rad, motion error %.3g rad\n",
-              run.max_velocity_step, run.max_position_defect, run.max_motion_error);
+  std::printf(
+      "stream: max |dv| %.3g rad/s per step, position defect %.3g rad, motion error %.3g rad\n",
+      run.max_velocity_step, run.max_position_defect, run.max_motion_error);
   // No velocity jump: between 2 ms samples the velocity changes by less than the largest
   // acceleration limit allows (5 rad/s² · 2 ms); no position jump: each step is what its
   // velocities imply, within ½ · 5 rad/s² · (2 ms)².
@@ -264,7 +275,8 @@ TEST(TrajectoryFollower, AStreamThatStopsComesToRestAtTheEndOfTheLastChunksTail)
     EXPECT_EQ(run.follower.setpoint(t).positions, rest.positions);
   }
   // Just before the end of the tail the velocity is already nearly zero (a smooth stop).
-  for (double v : run.follower.setpoint(run.rest_time - kStep).velocities) EXPECT_LT(std::abs(v), 0.02);
+  for (double v : run.follower.setpoint(run.rest_time - kStep).velocities)
+    EXPECT_LT(std::abs(v), 0.02);
 }
 
 }  // namespace

@@ -16,8 +16,8 @@
 namespace pats::sim {
 namespace {
 
-constexpr double kPeriod = 0.1;   // s between chunks (the executor's default)
-constexpr double kHorizon = 0.3;  // s of motion in a chunk before its stop tail
+constexpr double kPeriod = 0.1;          // s between chunks (the executor's default)
+constexpr double kHorizon = 0.3;         // s of motion in a chunk before its stop tail
 constexpr double kRestTolerance = 1e-3;  // rad
 // A motion through the free space beside the robot: 0.8 rad on joint 1 in 2 s (peak 0.75 rad/s).
 const std::vector<double> kGoal = {2.05, 0.7, 0.2, -1.4, 0.2, 2.2, 1.2};
@@ -47,9 +47,9 @@ Smoothness smoothness(const std::vector<StepSample>& samples, const JointLimits&
           std::max(out.worst_velocity_step_ratio, std::abs(dv) / (limits.max_acceleration[j] * dt));
       const double implied =
           0.5 * (samples[i].commanded_velocity[j] + samples[i - 1].commanded_velocity[j]) * dt;
-      out.worst_position_defect = std::max(
-          out.worst_position_defect,
-          std::abs(samples[i].commanded[j] - samples[i - 1].commanded[j] - implied));
+      out.worst_position_defect =
+          std::max(out.worst_position_defect,
+                   std::abs(samples[i].commanded[j] - samples[i - 1].commanded[j] - implied));
     }
   }
   return out;
@@ -75,7 +75,8 @@ struct Fixture {
       if (s.sim_time_s < from || s.sim_time_s >= to) continue;
       // The setpoint of a step is the one at its start, one timestep before its stamp.
       const auto expected = motion.at(s.sim_time_s - sim->timestep() - t0);
-      for (std::size_t j = 0; j < kArmJointCount; ++j) worst = std::max(worst, std::abs(s.commanded[j] - expected.q[j]));
+      for (std::size_t j = 0; j < kArmJointCount; ++j)
+        worst = std::max(worst, std::abs(s.commanded[j] - expected.q[j]));
     }
     return worst;
   }
@@ -95,13 +96,15 @@ TEST(TrajectoryStream, TwoOverlappingChunksOfOneMotionSwitchWithoutAJumpInTheSet
   EXPECT_LT(result.max_path_error_rad, 0.02);
 
   const auto all = smoothness(f.samples, f.sim->armLimits());
-  const std::vector<StepSample> around(f.samples.begin() + static_cast<std::ptrdiff_t>(switch_index) - 5,
-                                       f.samples.begin() + static_cast<std::ptrdiff_t>(switch_index) + 5);
+  const std::vector<StepSample> around(
+      f.samples.begin() + static_cast<std::ptrdiff_t>(switch_index) - 5,
+      f.samples.begin() + static_cast<std::ptrdiff_t>(switch_index) + 5);
   const auto at_switch = smoothness(around, f.sim->armLimits());
-  std::printf("two chunks: |dv|/(a_max dt) %.3f at the switch, %.3f overall; position defect %.2g "
-              "rad; setpoint − motion %.2g rad\n",
-              at_switch.worst_velocity_step_ratio, all.worst_velocity_step_ratio,
-              all.worst_position_defect, f.motionError(f.t0, f.t0 + kPeriod + kHorizon));
+  std::printf(
+      "two chunks: |dv|/(a_max dt) %.3f at the switch, %.3f overall; position defect %.2g "
+      "rad; setpoint − motion %.2g rad\n",
+      at_switch.worst_velocity_step_ratio, all.worst_velocity_step_ratio, all.worst_position_defect,
+      f.motionError(f.t0, f.t0 + kPeriod + kHorizon));
   EXPECT_LT(at_switch.worst_velocity_step_ratio, 0.5);
   EXPECT_LT(all.worst_velocity_step_ratio, 1.0);
   EXPECT_LT(all.worst_position_defect, 0.5 * 1.875 * 0.002 * 0.002);
@@ -111,7 +114,8 @@ TEST(TrajectoryStream, TwoOverlappingChunksOfOneMotionSwitchWithoutAJumpInTheSet
 
 TEST(TrajectoryStream, AStreamThatStopsLeavesTheArmAtRestByTheEndOfTheLastChunksTail) {
   Fixture f;
-  const auto log_path = std::filesystem::path(PATS_BINARY_DIR) / "tests" / "trajectory_stream_rest.csv";
+  const auto log_path =
+      std::filesystem::path(PATS_BINARY_DIR) / "tests" / "trajectory_stream_rest.csv";
   JointLogWriter log(log_path, f.sim->armJointNames());
   f.sim->setStepObserver([&](const StepSample& s) {
     f.samples.push_back(s);
@@ -137,13 +141,15 @@ TEST(TrajectoryStream, AStreamThatStopsLeavesTheArmAtRestByTheEndOfTheLastChunks
   double worst_after = 0.0;
   for (const auto& row : read.rows) {
     if (row.sim_time_s < rest_by) continue;
-    for (std::size_t j = 0; j < kArmJointCount; ++j) worst_after = std::max(worst_after, std::abs(row.measured[j] - last[j]));
+    for (std::size_t j = 0; j < kArmJointCount; ++j)
+      worst_after = std::max(worst_after, std::abs(row.measured[j] - last[j]));
   }
   const auto rested = lastMotionWallTime(read, kRestTolerance);  // wall = sim time in this log
   ASSERT_TRUE(rested.has_value());
-  std::printf("stop tail: stream stopped at %.2f rad/s, tail ends %.3f s after the last chunk's "
-              "start; at rest (1 mrad) %.3f s before its end; largest deviation after it %.2g rad\n",
-              speed_at_stop, rest_by - f.t0 - (kChunks - 1) * kPeriod, rest_by - *rested, worst_after);
+  std::printf(
+      "stop tail: stream stopped at %.2f rad/s, tail ends %.3f s after the last chunk's "
+      "start; at rest (1 mrad) %.3f s before its end; largest deviation after it %.2g rad\n",
+      speed_at_stop, rest_by - f.t0 - (kChunks - 1) * kPeriod, rest_by - *rested, worst_after);
   EXPECT_LE(*rested, rest_by);
   EXPECT_LT(worst_after, kRestTolerance);
   EXPECT_EQ(f.sim->trajectoryResult().status, TrajectoryStatus::kSucceeded);
@@ -168,16 +174,22 @@ TEST(TrajectoryStream, AChunkThatStartsInThePastJoinsTheMotionWhereItIs) {
     const auto after = f.sim->armSetpoint();
     f.sim->advance(0.2);
     std::vector<double> jump(kArmJointCount);
-    for (std::size_t j = 0; j < kArmJointCount; ++j) jump[j] = std::abs(after.positions[j] - before.positions[j]) + std::abs(after.velocities[j] - before.velocities[j]);
-    const double error = f.motionError(f.samples[switch_index].sim_time_s, f.t0 + kPeriod + kHorizon);
-    const std::vector<StepSample> tail(f.samples.begin() + static_cast<std::ptrdiff_t>(switch_index) - 1, f.samples.end());
+    for (std::size_t j = 0; j < kArmJointCount; ++j)
+      jump[j] = std::abs(after.positions[j] - before.positions[j]) +
+                std::abs(after.velocities[j] - before.velocities[j]);
+    const double error =
+        f.motionError(f.samples[switch_index].sim_time_s, f.t0 + kPeriod + kHorizon);
+    const std::vector<StepSample> tail(
+        f.samples.begin() + static_cast<std::ptrdiff_t>(switch_index) - 1, f.samples.end());
     return std::tuple{*std::max_element(jump.begin(), jump.end()), error,
                       smoothness(tail, f.sim->armLimits()).worst_velocity_step_ratio};
   };
   const auto [jump, error, ratio] = run(true);
   const auto [control_jump, control_error, control_ratio] = run(false);
-  std::printf("late chunk: setpoint − motion %.2g rad (started on receipt instead: %.2g rad); "
-              "|dv|/(a_max dt) %.3f\n", error, control_error, ratio);
+  std::printf(
+      "late chunk: setpoint − motion %.2g rad (started on receipt instead: %.2g rad); "
+      "|dv|/(a_max dt) %.3f\n",
+      error, control_error, ratio);
   // The current setpoint carries over unchanged, then the chunk's points at their own times.
   EXPECT_LT(jump, 1e-12);
   EXPECT_LT(error, 1e-5);

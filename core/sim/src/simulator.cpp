@@ -278,7 +278,9 @@ struct Simulator::Impl {
       }
     }
     double grip = 0.0;
-    for (std::size_t o = 0; o < objects.size(); ++o) grip = std::max(grip, std::min(left[o], right[o]));
+    for (std::size_t o = 0; o < objects.size(); ++o) {
+      grip = std::max(grip, std::min(left[o], right[o]));
+    }
     return grip;
   }
 

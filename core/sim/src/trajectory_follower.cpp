@@ -9,7 +9,8 @@ namespace {
 
 double maxAbsDifference(const std::vector<double>& a, const std::vector<double>& b) {
   double worst = 0.0;
-  for (std::size_t i = 0; i < a.size() && i < b.size(); ++i) worst = std::max(worst, std::abs(a[i] - b[i]));
+  for (std::size_t i = 0; i < a.size() && i < b.size(); ++i)
+    worst = std::max(worst, std::abs(a[i] - b[i]));
   return worst;
 }
 
@@ -18,11 +19,13 @@ double maxAbsDifference(const std::vector<double>& a, const std::vector<double>&
 void TrajectoryFollower::end(TrajectoryStatus status, const std::vector<double>& measured,
                              const std::string& why) {
   result_.status = status;
-  result_.final_error_rad = positions_.empty() ? 0.0 : maxAbsDifference(positions_.back(), measured);
+  result_.final_error_rad =
+      positions_.empty() ? 0.0 : maxAbsDifference(positions_.back(), measured);
   result_.message = why;
 }
 
-void TrajectoryFollower::hold(const std::vector<double>& positions, double now, const std::string& why) {
+void TrajectoryFollower::hold(const std::vector<double>& positions, double now,
+                              const std::string& why) {
   if (active()) end(TrajectoryStatus::kStopped, positions, why);
   times_ = {now};
   positions_ = {positions};
@@ -120,10 +123,11 @@ TrajectoryFollower::Setpoint TrajectoryFollower::setpoint(double now) const {
     const double m1 = velocities_[k + 1][j] * h;
     const double s2 = s * s;
     const double s3 = s2 * s;
-    out.positions[j] = (2 * s3 - 3 * s2 + 1) * p0 + (s3 - 2 * s2 + s) * m0 + (-2 * s3 + 3 * s2) * p1 +
-                       (s3 - s2) * m1;
-    out.velocities[j] = ((6 * s2 - 6 * s) * p0 + (3 * s2 - 4 * s + 1) * m0 + (-6 * s2 + 6 * s) * p1 +
-                         (3 * s2 - 2 * s) * m1) / h;
+    out.positions[j] = (2 * s3 - 3 * s2 + 1) * p0 + (s3 - 2 * s2 + s) * m0 +
+                       (-2 * s3 + 3 * s2) * p1 + (s3 - s2) * m1;
+    out.velocities[j] = ((6 * s2 - 6 * s) * p0 + (3 * s2 - 4 * s + 1) * m0 +
+                         (-6 * s2 + 6 * s) * p1 + (3 * s2 - 2 * s) * m1) /
+                        h;
   }
   return out;
 }
@@ -147,12 +151,15 @@ void TrajectoryFollower::update(double now, const std::vector<double>& measured)
     end(TrajectoryStatus::kSucceeded, measured, "goal reached");
   } else if (now > times_.back() + tolerances_.goal_time_s) {
     std::ostringstream msg;
-    msg << "goal not reached within " << tolerances_.goal_time_s << " s (error " << goal_error << " rad)";
+    msg << "goal not reached within " << tolerances_.goal_time_s << " s (error " << goal_error
+        << " rad)";
     end(TrajectoryStatus::kAborted, measured, msg.str());
     hold(measured, now);
   }
 }
 
-void TrajectoryFollower::stop(const std::vector<double>& measured, double now) { hold(measured, now); }
+void TrajectoryFollower::stop(const std::vector<double>& measured, double now) {
+  hold(measured, now);
+}
 
 }  // namespace pats::sim
