@@ -14,7 +14,7 @@ pats_add_gtest(pats_sim_unit_tests LABELS unit
     SOURCES camera_info_test.cpp joint_log_test.cpp joint_trajectory_test.cpp
             resource_locator_test.cpp
             segmentation_image_test.cpp trajectory_follower_test.cpp interior_pixel_test.cpp
-            motion_chunks.cpp
+            motion_chunks.cpp real_time_pacer_test.cpp
     LIBS pats::sim)
 
 # The integration suite runs real MuJoCo physics and OSMesa rendering; the IK helper loads the
@@ -39,8 +39,8 @@ if(TARGET pats_sim_driver)
   # The driver contract (docs/interfaces.md §5): driver status and the chunk stream, judged on
   # the simulator's setpoints and positions.
   pats_add_gtest(pats_sim_driver_contract_tests LABELS integration physics
-      SOURCES sim_driver_stream_test.cpp motion_chunks.cpp
-      LIBS pats_sim_driver)
+      SOURCES sim_driver_stream_test.cpp motion_chunks.cpp scene_ik.cpp
+      LIBS pats_sim_driver mujoco::mujoco)
 endif()
 
 # pats-sim as a child process (its --truth-json output), when the executable is built.

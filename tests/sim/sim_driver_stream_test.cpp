@@ -1,6 +1,7 @@
 // pats-sim's driver contract over loopback DDS with real physics: the driver status of accepted
-// and refused trajectories (a refused one changes nothing), and a stream of chunks stamped on
-// the wall clock followed without a setpoint jump, coming to rest at the end of the last tail.
+// and refused trajectories (a refused one changes nothing), a stream of chunks stamped on the
+// wall clock followed without a setpoint jump, coming to rest at the end of the last tail, and
+// the measured grip force on the gripper state.
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -20,6 +21,8 @@
 #include "pats/comms/time_conversion.hpp"
 #include "pats/comms/writer.hpp"
 #include "pats/sim/joint_log.hpp"
+#include "pats/sim/resource_locator.hpp"
+#include "scene_ik.hpp"
 #include "sim_driver.hpp"
 
 namespace pats::sim {
@@ -30,6 +33,7 @@ using comms::Clock;
 using comms::msg::DriverStatus;
 constexpr dds_domainid_t kStatusDomain = 94;  // one private domain per case (CTest runs them
 constexpr dds_domainid_t kStreamDomain = 95;  // in parallel)
+constexpr dds_domainid_t kGripDomain = 96;
 constexpr auto kMatchTimeout = 10s;
 constexpr auto kStatusTimeout = 10s;
 constexpr auto kMotionDeadline = 60s;  // generous: the machine may be loaded
@@ -266,6 +270,77 @@ TEST(SimDriverContract, ChunksStampedOnTheWallClockAreFollowedWithoutAJumpAndEnd
   EXPECT_LT(ratio, 1.0);
   EXPECT_GT(moved, 0.3);
   EXPECT_LE(*rested, tail_end);
+}
+
+// The grip force on /gripper/state: the grasp's squeeze while the hand holds an object, about
+// nothing once it has opened again.
+TEST(SimDriverContract, TheGripperStateReportsTheMeasuredGripForce) {
+  comms::useLoopbackConfigUnlessUserSet();
+  Rig rig(kGripDomain);
+  comms::Reader<comms::msg::GripperState> gripper(rig.client, rig.topics.gripperState(),
+                                                  comms::reliableQos());
+  comms::Writer<comms::msg::GripperCommand> commands(rig.client, rig.topics.gripperCommand(),
+                                                     comms::commandQos());
+  ASSERT_TRUE(commands.waitForReaders(1, kMatchTimeout));
+  ASSERT_TRUE(gripper.waitForWriters(1, kMatchTimeout));
+  // The open hand around a cylinder on the table, as Grasp.AClosedHandOnAnObjectLiftsIt sets
+  // it up (arm and object placed, not commanded).
+  constexpr const char* kObject = "green_cylinder";
+  constexpr double kTableTop = 0.02;
+  constexpr double kGraspDepth = 0.035;
+  constexpr double kForce = 40.0;
+  const Eigen::Vector3d spot(0.45, 0.56, kTableTop);
+  const test::SceneIk ik(scenePath("cabinet1"));
+  const auto object = rig.sim->object(kObject);
+  Eigen::Isometry3d pose = Eigen::Isometry3d::Identity();
+  pose.translation() = spot + Eigen::Vector3d(0, 0, object.half_extents.z() + 0.001);
+  rig.sim->setObjectPose(kObject, pose);
+  const Eigen::Vector3d grasp =
+      spot + Eigen::Vector3d(0, 0, 2.0 * object.half_extents.z() - kGraspDepth);
+  const auto q = ik.solve(test::SceneIk::topDown(grasp), {1.0, 0.3, 0.0, -2.0, 0.0, 2.3, 0.785});
+  ASSERT_TRUE(q.has_value());
+  rig.sim->resetArm(*q);
+
+  const auto command = [&](const std::string& id, std::uint8_t mode) {
+    comms::Message<comms::msg::GripperCommand> message;
+    comms::assignString(message->request_id_, id);
+    message->mode_ = mode;
+    message->width_ = kGripperMaxWidth;
+    message->speed_ = kGripperDefaultSpeed;
+    message->force_ = kForce;
+    message->expiry_ = comms::toTimeMsg(Clock::now() + 10s);
+    comms::setHeader(message->header_, Clock::now(), "");
+    commands.write(*message);
+  };
+  // The state that reports `id`'s final result.
+  const auto finished =
+      [&](const std::string& id) -> std::optional<comms::Message<comms::msg::GripperState>> {
+    const auto deadline = std::chrono::steady_clock::now() + kMotionDeadline;
+    while (std::chrono::steady_clock::now() < deadline) {
+      auto state = gripper.take(100ms);
+      if (state && comms::viewString((*state)->last_request_id_) == id &&
+          (*state)->last_result_ != pats_msgs_msg_dds__GripperState_Constants_RESULT_NONE_) {
+        return state;
+      }
+    }
+    return std::nullopt;
+  };
+  command("open", pats_msgs_msg_dds__GripperCommand_Constants_MODE_MOVE_);
+  auto open = finished("open");
+  ASSERT_TRUE(open.has_value());
+  command("grasp", pats_msgs_msg_dds__GripperCommand_Constants_MODE_GRASP_);
+  auto held = finished("grasp");
+  ASSERT_TRUE(held.has_value());
+  EXPECT_EQ((*held)->last_result_, pats_msgs_msg_dds__GripperState_Constants_RESULT_SUCCEEDED_);
+  EXPECT_TRUE((*held)->grasped_);
+  command("release", pats_msgs_msg_dds__GripperCommand_Constants_MODE_MOVE_);
+  auto released = finished("release");
+  ASSERT_TRUE(released.has_value());
+  std::printf("grip force on /gripper/state: open %.3f N, holding %.2f N, released %.3f N\n",
+              (*open)->force_, (*held)->force_, (*released)->force_);
+  EXPECT_LT((*open)->force_, 0.5);
+  EXPECT_GT((*held)->force_, 0.5 * kForce);
+  EXPECT_LT((*released)->force_, 0.5);
 }
 
 }  // namespace
