@@ -11,14 +11,14 @@ set_target_properties(pats_comms_test_peer PROPERTIES
 
 pats_add_gtest(pats_comms_unit_tests LABELS unit
     SOURCES topic_names_test.cpp conversion_test.cpp request_validation_test.cpp
-            dds_environment_test.cpp
-    LIBS pats::comms)
+            dds_environment_test.cpp station_id_test.cpp
+    LIBS pats::comms pats::common)
 
 find_program(PATS_DDSPERF ddsperf)
 pats_add_gtest(pats_comms_integration_tests LABELS integration
     SOURCES round_trip_test.cpp cdr_test.cpp qos_test.cpp cross_process_test.cpp
             ddsperf_test.cpp
-    LIBS pats::comms pats::process)
+    LIBS pats::comms pats::common pats::process)
 add_dependencies(pats_comms_integration_tests pats_comms_test_peer)
 target_compile_definitions(pats_comms_integration_tests PRIVATE
     PATS_COMMS_TEST_PEER="$<TARGET_FILE:pats_comms_test_peer>"

@@ -1,5 +1,6 @@
 // Across processes on loopback: a killed status writer is seen as not alive within its
-// liveliness lease; an expired grasp request is rejected by the executor side.
+// liveliness lease; a grasp request sent past its time-to-live or without a station id is
+// rejected by the executor side, the answers addressed to the sending station.
 #include <gtest/gtest.h>
 
 #include <condition_variable>
@@ -8,8 +9,9 @@
 #include <string>
 #include <thread>
 
-#include "pats/common/child_process.hpp"
 #include <opencv2/core.hpp>
+#include "pats/common/child_process.hpp"
+#include "pats/common/station_id.hpp"
 
 #include "pats/comms/dds_environment.hpp"
 #include "pats/comms/image_conversion.hpp"
@@ -82,11 +84,15 @@ TEST(CrossProcessTest, RemoteSamplesReachTheCallbackOnACycloneThread) {
   EXPECT_EQ(text.substr(0, 5), "alive");
 }
 
-Message<msg::GraspRequest> request(const std::string& id, Clock::time_point expiry) {
+constexpr std::uint64_t kStation = 0x51a710f00d5eed01ULL;
+
+Message<msg::GraspRequest> request(const std::string& id, std::chrono::nanoseconds time_to_live,
+                                   std::uint64_t station = kStation) {
   Message<msg::GraspRequest> r;
   setHeader(r->header_, Clock::now(), "camera_color_optical_frame");
+  r->station_id_ = station;
   assignString(r->request_id_, id);
-  r->expiry_ = toTimeMsg(expiry);
+  r->time_to_live_ = toDurationMsg(time_to_live);
   r->snapshot_stamp_ = toTimeMsg(Clock::now() - 100ms);
   r->mask_.width_ = 8;
   r->mask_.height_ = 4;
@@ -99,32 +105,42 @@ Message<msg::GraspRequest> request(const std::string& id, Clock::time_point expi
   return r;
 }
 
-TEST(CrossProcessTest, ExpiredRequestIsRejectedValidOneAccepted) {
+TEST(CrossProcessTest, ExpiredAndAnonymousRequestsAreRejectedValidOneAccepted) {
   useLoopbackConfigUnlessUserSet();
   constexpr dds_domainid_t kDomain = 44;
   Participant participant(kDomain);
   const TopicCatalog topics;
   Reader<msg::Plan> plans(participant, topics.plan(), reliableQos());
   Writer<msg::GraspRequest> requests(participant, topics.graspRequest(), commandQos());
-  ChildProcess executor({PATS_COMMS_TEST_PEER, "grasp-executor", std::to_string(kDomain), "2"});
+  ChildProcess executor({PATS_COMMS_TEST_PEER, "grasp-executor", std::to_string(kDomain), "3"});
   ASSERT_TRUE(executor.waitForLine("ready", 20s));
   ASSERT_TRUE(requests.waitForReaders(1, 20s));
   ASSERT_TRUE(plans.waitForWriters(1, 20s));
 
-  requests.write(*request("stale", Clock::now() - 2s));
-  requests.write(*request("fresh", Clock::now() + 30s));
+  requests.write(*request("1", -2s));
+  requests.write(*request("2", 30s, common::kNoStation));
+  requests.write(*request("3", 30s));
 
   auto p1 = plans.take(20s);
   ASSERT_TRUE(p1.has_value());
-  EXPECT_EQ(viewString((*p1)->request_id_), "stale");
+  EXPECT_EQ(viewString((*p1)->request_id_), "1");
+  EXPECT_EQ((*p1)->station_id_, kStation);
   EXPECT_FALSE((*p1)->accepted_);
   EXPECT_EQ((*p1)->reject_code_, pats_msgs_msg_dds__Plan_Constants_REJECT_EXPIRED_);
-  EXPECT_NE(viewString((*p1)->reason_).find("expired"), std::string_view::npos);
+  EXPECT_EQ(viewString((*p1)->reason_), "request expired 2000 ms before it was sent");
 
   auto p2 = plans.take(20s);
   ASSERT_TRUE(p2.has_value());
-  EXPECT_EQ(viewString((*p2)->request_id_), "fresh");
-  EXPECT_TRUE((*p2)->accepted_);
+  EXPECT_EQ(viewString((*p2)->request_id_), "2");
+  EXPECT_FALSE((*p2)->accepted_);
+  EXPECT_EQ((*p2)->reject_code_, pats_msgs_msg_dds__Plan_Constants_REJECT_INVALID_);
+  EXPECT_NE(viewString((*p2)->reason_).find("station id is 0"), std::string_view::npos);
+
+  auto p3 = plans.take(20s);
+  ASSERT_TRUE(p3.has_value());
+  EXPECT_EQ(viewString((*p3)->request_id_), "3");
+  EXPECT_EQ((*p3)->station_id_, kStation);
+  EXPECT_TRUE((*p3)->accepted_);
   EXPECT_EQ(executor.wait(20s), 0);
 }
 

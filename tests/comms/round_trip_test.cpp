@@ -51,6 +51,11 @@ class RoundTripTest : public ::testing::Test {
   Participant participant_;
 };
 
+// Station ids with every byte distinct and the top bit set: a field cut to 32 bits, shifted by
+// a misaligned offset or swapped with its neighbour reads back differently.
+constexpr std::uint64_t kStation = 0xf1e2d3c4b5a69788ULL;
+constexpr std::uint64_t kOtherStation = 0x8877665544332211ULL;
+
 void fillHeader(msg::Header& h, std::int32_t sec, const char* frame) {
   h.stamp_.sec_ = sec;
   h.stamp_.nanosec_ = 123456789u;
@@ -151,6 +156,12 @@ TEST_F(RoundTripTest, TypeNamesAreRosDdsNames) {
             "pats_msgs::msg::dds_::GraspRequest_");
   EXPECT_EQ(Topic<msg::ExecutorStatus>(participant_, "rt/j").typeName(),
             "pats_msgs::msg::dds_::ExecutorStatus_");
+  EXPECT_EQ(Topic<msg::StationHeartbeat>(participant_, "rt/k").typeName(),
+            "pats_msgs::msg::dds_::StationHeartbeat_");
+  EXPECT_EQ(Topic<msg::DriverStatus>(participant_, "rt/l").typeName(),
+            "pats_msgs::msg::dds_::DriverStatus_");
+  EXPECT_EQ(MessageTraits<msg::StationHeartbeat>::rosType(), "pats_msgs/msg/StationHeartbeat");
+  EXPECT_EQ(MessageTraits<msg::DriverStatus>::rosType(), "pats_msgs/msg/DriverStatus");
   EXPECT_EQ(MessageTraits<msg::Plan>::rosType(), "pats_msgs/msg/Plan");
 }
 
@@ -288,17 +299,19 @@ TEST_F(RoundTripTest, GeometryAndTrajectoryTypes) {
 TEST_F(RoundTripTest, PatsTypes) {
   Message<msg::GraspRequest> g;
   fillHeader(g->header_, 20, "camera_color_optical_frame");
+  g->station_id_ = kStation;
   assignString(g->request_id_, "grasp-1");
-  g->expiry_ = msg::Time{21, 5};
+  g->time_to_live_ = msg::Duration{-2, 5};
   g->snapshot_stamp_ = msg::Time{19, 6};
   g->pixel_u_ = 320;
   g->pixel_v_ = 240;
   fillImage(g->mask_, "mono8", 6, 4, 1);
   auto g2 = roundTrip<msg::GraspRequest>("/pats/grasp_request", *g);
   expectHeader(g2->header_, g->header_);
+  EXPECT_EQ(g2->station_id_, kStation);
   EXPECT_EQ(viewString(g2->request_id_), "grasp-1");
-  EXPECT_EQ(g2->expiry_.sec_, 21);
-  EXPECT_EQ(g2->expiry_.nanosec_, 5u);
+  EXPECT_EQ(g2->time_to_live_.sec_, -2);
+  EXPECT_EQ(g2->time_to_live_.nanosec_, 5u);
   EXPECT_EQ(g2->snapshot_stamp_.sec_, 19);
   EXPECT_EQ(g2->pixel_u_, 320u);
   EXPECT_EQ(g2->pixel_v_, 240u);
@@ -306,26 +319,33 @@ TEST_F(RoundTripTest, PatsTypes) {
 
   Message<msg::PlaceRequest> pr;
   fillHeader(pr->header_, 30, "camera_color_optical_frame");
+  pr->station_id_ = kOtherStation;
   assignString(pr->request_id_, "place-1");
   assignString(pr->grasp_request_id_, "grasp-1");
-  pr->expiry_ = msg::Time{31, 0};
+  pr->time_to_live_ = msg::Duration{31, 999999999u};
   pr->snapshot_stamp_ = msg::Time{29, 1};
   pr->pixel_u_ = 10;
   pr->pixel_v_ = 11;
   auto pr2 = roundTrip<msg::PlaceRequest>("/pats/place_request", *pr);
+  expectHeader(pr2->header_, pr->header_);
+  EXPECT_EQ(pr2->station_id_, kOtherStation);
+  EXPECT_EQ(viewString(pr2->request_id_), "place-1");
   EXPECT_EQ(viewString(pr2->grasp_request_id_), "grasp-1");
-  EXPECT_EQ(pr2->expiry_.sec_, 31);
+  EXPECT_EQ(pr2->time_to_live_.sec_, 31);
+  EXPECT_EQ(pr2->time_to_live_.nanosec_, 999999999u);
+  EXPECT_EQ(pr2->snapshot_stamp_.sec_, 29);
   EXPECT_EQ(pr2->snapshot_stamp_.nanosec_, 1u);
   EXPECT_EQ(pr2->pixel_v_, 11u);
 
   Message<msg::Plan> plan;
   fillHeader(plan->header_, 40, "base");
+  plan->station_id_ = kStation;
   assignString(plan->request_id_, "grasp-1");
   plan->kind_ = pats_msgs_msg_dds__Plan_Constants_KIND_GRASP_;
   plan->accepted_ = true;
-  plan->reject_code_ = 0;
-  assignString(plan->reason_, "");
-  plan->expiry_ = msg::Time{45, 0};
+  plan->reject_code_ = pats_msgs_msg_dds__Plan_Constants_REJECT_HAND_EMPTY_;  // any octet crosses
+  assignString(plan->reason_, "why not");
+  plan->confirm_within_ = msg::Duration{15, 250000000u};
   fillPose(plan->pose_);
   plan->approach_type_ = pats_msgs_msg_dds__Plan_Constants_APPROACH_SIDE_;
   plan->width_ = 0.042;
@@ -333,44 +353,69 @@ TEST_F(RoundTripTest, PatsTypes) {
   plan->approach_distance_ = 0.1;
   fillTrajectory(plan->trajectory_);
   auto plan2 = roundTrip<msg::Plan>("/pats/plan", *plan);
+  expectHeader(plan2->header_, plan->header_);
+  EXPECT_EQ(plan2->station_id_, kStation);
   EXPECT_EQ(viewString(plan2->request_id_), "grasp-1");
+  EXPECT_EQ(plan2->kind_, pats_msgs_msg_dds__Plan_Constants_KIND_GRASP_);
   EXPECT_TRUE(plan2->accepted_);
+  EXPECT_EQ(plan2->reject_code_, 13);
+  EXPECT_EQ(viewString(plan2->reason_), "why not");
   EXPECT_EQ(plan2->approach_type_, 1);
   EXPECT_EQ(plan2->width_, 0.042);
   EXPECT_EQ(plan2->approach_.z_, -1.0);
   EXPECT_EQ(plan2->approach_distance_, 0.1);
-  EXPECT_EQ(plan2->expiry_.sec_, 45);
+  EXPECT_EQ(plan2->confirm_within_.sec_, 15);
+  EXPECT_EQ(plan2->confirm_within_.nanosec_, 250000000u);
   expectPose(plan2->pose_, plan->pose_);
   expectTrajectory(plan2->trajectory_, plan->trajectory_);
 
   Message<msg::Command> c;
   fillHeader(c->header_, 50, "");
+  c->station_id_ = kStation;
+  c->command_id_ = kOtherStation;  // any 64-bit value
   assignString(c->request_id_, "grasp-1");
-  c->action_ = pats_msgs_msg_dds__Command_Constants_ACTION_CANCEL_;
-  c->expiry_ = msg::Time{51, 0};
+  c->action_ = pats_msgs_msg_dds__Command_Constants_ACTION_RESUME_;
+  c->time_to_live_ = msg::Duration{51, 7u};
   auto c2 = roundTrip<msg::Command>("/pats/command", *c);
-  EXPECT_EQ(c2->action_, 1);
+  expectHeader(c2->header_, c->header_);
+  EXPECT_EQ(c2->station_id_, kStation);
+  EXPECT_EQ(c2->command_id_, kOtherStation);
+  EXPECT_EQ(c2->action_, 3);
   EXPECT_EQ(viewString(c2->request_id_), "grasp-1");
-  EXPECT_EQ(c2->expiry_.sec_, 51);
+  EXPECT_EQ(c2->time_to_live_.sec_, 51);
+  EXPECT_EQ(c2->time_to_live_.nanosec_, 7u);
 
   Message<msg::ExecutorStatus> s;
   fillHeader(s->header_, 60, "");
   s->state_ = pats_msgs_msg_dds__ExecutorStatus_Constants_STATE_EXECUTING_;
   assignString(s->phase_, "approach");
   s->progress_ = 0.75f;
+  s->owner_station_id_ = kStation;
   assignString(s->current_request_id_, "grasp-1");
   s->holding_ = true;
+  s->last_station_id_ = kOtherStation;
   s->last_result_ = pats_msgs_msg_dds__ExecutorStatus_Constants_RESULT_SUCCEEDED_;
   assignString(s->last_request_id_, "grasp-0");
+  s->latch_ = pats_msgs_msg_dds__ExecutorStatus_Constants_LATCH_STATION_LOST_;
+  s->latch_station_id_ = 0x0102030405060708ULL;
+  s->latch_command_id_ = 0xa1b2c3d4e5f60718ULL;
+  s->queue_length_ = 0xfeedbeefu;
   assignString(s->message_, "moving");
   auto s2 = roundTrip<msg::ExecutorStatus>("/pats/status", *s);
+  expectHeader(s2->header_, s->header_);
   EXPECT_EQ(s2->state_, 3);
   EXPECT_EQ(viewString(s2->phase_), "approach");
   EXPECT_EQ(s2->progress_, 0.75f);
+  EXPECT_EQ(s2->owner_station_id_, kStation);
   EXPECT_EQ(viewString(s2->current_request_id_), "grasp-1");
   EXPECT_TRUE(s2->holding_);
+  EXPECT_EQ(s2->last_station_id_, kOtherStation);
   EXPECT_EQ(s2->last_result_, 1);
   EXPECT_EQ(viewString(s2->last_request_id_), "grasp-0");
+  EXPECT_EQ(s2->latch_, 2);
+  EXPECT_EQ(s2->latch_station_id_, 0x0102030405060708ULL);
+  EXPECT_EQ(s2->latch_command_id_, 0xa1b2c3d4e5f60718ULL);
+  EXPECT_EQ(s2->queue_length_, 0xfeedbeefu);
   EXPECT_EQ(viewString(s2->message_), "moving");
 
   Message<msg::GripperCommand> gc;
@@ -394,14 +439,53 @@ TEST_F(RoundTripTest, PatsTypes) {
   gs->width_ = 0.031;
   gs->moving_ = false;
   gs->grasped_ = true;
+  gs->force_ = -12.625;  // a sign and a fraction that a float would still hold exactly
   assignString(gs->last_request_id_, "grip-1");
   gs->last_result_ = pats_msgs_msg_dds__GripperState_Constants_RESULT_SUCCEEDED_;
   auto gs2 = roundTrip<msg::GripperState>("/gripper/state", *gs);
   EXPECT_EQ(gs2->width_, 0.031);
   EXPECT_FALSE(gs2->moving_);
   EXPECT_TRUE(gs2->grasped_);
+  EXPECT_EQ(gs2->force_, -12.625);
   EXPECT_EQ(viewString(gs2->last_request_id_), "grip-1");
   EXPECT_EQ(gs2->last_result_, 1);
+  gs->force_ = 1.0 + 0x1p-40;  // needs a double: a float field would round it to 1
+  EXPECT_EQ(roundTrip<msg::GripperState>("/gripper/state_fine", *gs)->force_, 1.0 + 0x1p-40);
+
+  Message<msg::StationHeartbeat> hb;
+  fillHeader(hb->header_, 90, "");
+  hb->station_id_ = kStation;
+  hb->sequence_ = 0x7fffffffffffffffULL + 2;
+  assignString(hb->station_name_, "bench-3:31337");
+  auto hb2 = roundTrip<msg::StationHeartbeat>("/pats/heartbeat", *hb);
+  expectHeader(hb2->header_, hb->header_);
+  EXPECT_EQ(hb2->station_id_, kStation);
+  EXPECT_EQ(hb2->sequence_, 0x8000000000000001ULL);
+  EXPECT_EQ(viewString(hb2->station_name_), "bench-3:31337");
+
+  Message<msg::DriverStatus> ds;
+  fillHeader(ds->header_, 100, "");
+  ds->trajectory_stamp_ = msg::Time{99, 424242u};
+  ds->trajectory_accepted_ = false;
+  assignString(ds->reason_, "joint 4 velocity 2.9 rad/s above its limit 2.61 rad/s");
+  ds->executing_ = true;
+  assignString(ds->fault_, "encoder 3");
+  auto ds2 = roundTrip<msg::DriverStatus>("/pats_driver/status", *ds);
+  expectHeader(ds2->header_, ds->header_);
+  EXPECT_EQ(ds2->trajectory_stamp_.sec_, 99);
+  EXPECT_EQ(ds2->trajectory_stamp_.nanosec_, 424242u);
+  EXPECT_FALSE(ds2->trajectory_accepted_);
+  EXPECT_EQ(viewString(ds2->reason_), "joint 4 velocity 2.9 rad/s above its limit 2.61 rad/s");
+  EXPECT_TRUE(ds2->executing_);
+  EXPECT_EQ(viewString(ds2->fault_), "encoder 3");
+  // The opposite booleans cross too (a field stuck at one value would pass the case above).
+  ds->trajectory_accepted_ = true;
+  ds->executing_ = false;
+  assignString(ds->fault_, "");
+  auto ds3 = roundTrip<msg::DriverStatus>("/pats_driver/status2", *ds);
+  EXPECT_TRUE(ds3->trajectory_accepted_);
+  EXPECT_FALSE(ds3->executing_);
+  EXPECT_TRUE(viewString(ds3->fault_).empty());
 }
 
 TEST_F(RoundTripTest, CallbackReaderReceivesEverySampleInOrder) {

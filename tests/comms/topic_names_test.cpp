@@ -46,11 +46,15 @@ TEST(TopicNamesTest, CatalogMatchesInterfacesTable) {
   EXPECT_EQ(t.plan(), "rt/pats/plan");
   EXPECT_EQ(t.command(), "rt/pats/command");
   EXPECT_EQ(t.status(), "rt/pats/status");
+  EXPECT_EQ(t.heartbeat(), "rt/pats/heartbeat");
+  EXPECT_EQ(t.driverStatus(), "rt/pats_driver/status");
 }
 
 TEST(TopicNamesTest, CatalogWithRobotNamespaces) {
   const TopicCatalog t("/robot2", "/robot2/driver");
   EXPECT_EQ(t.status(), "rt/robot2/status");
+  EXPECT_EQ(t.heartbeat(), "rt/robot2/heartbeat");
+  EXPECT_EQ(t.driverStatus(), "rt/pats_driver/status");  // absolute: one driver status name
   EXPECT_EQ(t.colorImage(), "rt/robot2/driver/camera/color/image_raw");
   EXPECT_THROW(TopicCatalog("robot2"), std::invalid_argument);
 }
