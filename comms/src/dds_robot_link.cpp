@@ -250,11 +250,14 @@ void DdsRobotLink::onStatus(const msg::ExecutorStatus& status) {
     drop(std::string("ExecutorStatus: ") + e.what(), &LinkCounters::statusesReceived);
     return;
   }
-  const bool names_result = status.last_result_ != kResultNone && status.last_station_id_ == station_;
+  // A result is this link's only when it names this station; another station's (a restarted
+  // station's predecessor, or a second station on the robot) is counted foreign, never taken.
+  const bool names_result = status.last_result_ != kResultNone;
+  const bool ours = names_result && status.last_station_id_ == station_;
   const std::optional<std::uint64_t> id =
       protocol::requestIdFromWire(viewString(status.last_request_id_));
   const std::optional<session::Outcome> outcome = outcomeFromWire(status.last_result_);
-  if (names_result && !outcome) {
+  if (ours && !outcome) {
     drop("ExecutorStatus last_result " + std::to_string(status.last_result_) + " is unknown",
          &LinkCounters::statusesReceived);
     return;
@@ -266,8 +269,8 @@ void DdsRobotLink::onStatus(const msg::ExecutorStatus& status) {
         status.latch_ == kLatchStop && status.latch_station_id_ == station_ &&
         std::find(stopIds_.begin(), stopIds_.end(), status.latch_command_id_) != stopIds_.end();
     inbox_.push_back(robotStatus);
-    if (names_result && !id) ++counters_.foreign;  // another client's request
-    const auto it = (names_result && id) ? requests_.find(*id) : requests_.end();
+    if (names_result && (!ours || !id)) ++counters_.foreign;  // another station's or client's
+    const auto it = (ours && id) ? requests_.find(*id) : requests_.end();
     if (it != requests_.end() && !it->second.finished) {
       it->second.finished = true;
       inbox_.push_back(session::RobotResult{*id, it->second.kind, *outcome, status.holding_,

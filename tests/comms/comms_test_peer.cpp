@@ -5,11 +5,15 @@
 //                             after <count> requests
 //   scripted-executor <domain>
 //                             a minimal executor speaking the executor protocol: a grasp or
-//                             place request is answered by a Plan (a rejection when the request
-//                             checks refuse it); a confirm runs the phases of executor_protocol.hpp
-//                             with a status per step and ends with last_result SUCCEEDED; CANCEL /
-//                             STOP end a request early (prints "cancelled" / "stopped"); the last
-//                             status is republished every 100 ms
+//                             place request is answered by a Plan to its station (a rejection
+//                             when the request checks refuse it); a confirm from that station
+//                             runs the phases of executor_protocol.hpp with a status per step and
+//                             ends with last_result SUCCEEDED; CANCEL / STOP end a request early
+//                             (prints "cancelled" / "stopped"); STOP latches (latch_station_id,
+//                             latch_command_id), RESUME releases (prints "resumed"); the status
+//                             names the station of its current request (owner_station_id) and of
+//                             its last result (last_station_id) separately, and is republished
+//                             every 100 ms
 //   echo <domain> <count>     take <count> Images from rt/test/echo/image_in and PointCloud2s
 //                             from rt/test/echo/cloud_in (reliable) and write each back
 //                             unchanged on .../image_out and .../cloud_out
@@ -107,12 +111,12 @@ class ScriptedExecutor {
     auto next_status = std::chrono::steady_clock::now();
     while (std::chrono::steady_clock::now() < end) {
       for (auto& r : grasps_.takeAll()) {
-        station_ = r->station_id_;
-        onRequest(pc::viewString(r->request_id_), kKindGrasp, pc::checkGraspRequest(*r));
+        onRequest(r->station_id_, pc::viewString(r->request_id_), kKindGrasp,
+                  pc::checkGraspRequest(*r));
       }
       for (auto& r : places_.takeAll()) {
-        station_ = r->station_id_;
-        onRequest(pc::viewString(r->request_id_), kKindPlace, pc::checkPlaceRequest(*r));
+        onRequest(r->station_id_, pc::viewString(r->request_id_), kKindPlace,
+                  pc::checkPlaceRequest(*r));
       }
       for (auto& c : commands_.takeAll()) onCommand(*c);
       if (std::chrono::steady_clock::now() >= next_status) {
@@ -137,9 +141,10 @@ class ScriptedExecutor {
   static constexpr std::uint8_t kStopped =
       pats_msgs_msg_dds__ExecutorStatus_Constants_STATE_STOPPED_;
 
-  void onRequest(std::string_view id_view, std::uint8_t kind,
+  void onRequest(std::uint64_t station, std::string_view id_view, std::uint8_t kind,
                  const std::optional<pc::Rejection>& rejection) {
     const std::string id(id_view);
+    station_ = station;
     if (rejection) {
       auto plan = pc::makeRejection(id, kind, *rejection, pc::Clock::now(), pc::protocol::kBaseFrame);
       plan->station_id_ = station_;
@@ -188,7 +193,7 @@ class ScriptedExecutor {
               current, pats_msgs_msg_dds__ExecutorStatus_Constants_RESULT_STOPPED_);
       return;
     }
-    if (pc::checkCommand(c) || id != pending_ || c.station_id_ != station_) return;
+    if (pc::checkCommand(c) || id != pending_ || c.station_id_ != station_) return;  // not its own
     if (c.action_ == pats_msgs_msg_dds__Command_Constants_ACTION_CANCEL_) {
       say("cancelled");
       pending_.clear();
@@ -235,9 +240,12 @@ class ScriptedExecutor {
     progress_ = progress;
     message_ = message;
     current_ = current;
+    owner_station_ = current.empty() ? 0 : station_;
     if (last_id) {
       last_id_ = *last_id;
       last_result_ = last_result;
+      // Frozen with the result: a later request of another station does not take it over.
+      last_station_ = last_id_.empty() ? 0 : station_;
     }
     republish();
   }
@@ -248,10 +256,10 @@ class ScriptedExecutor {
     s->state_ = state_;
     pc::assignString(s->phase_, phase_);
     s->progress_ = progress_;
-    if (!current_.empty()) s->owner_station_id_ = station_;
+    s->owner_station_id_ = owner_station_;
     pc::assignString(s->current_request_id_, current_);
     s->holding_ = holding_;
-    if (!last_id_.empty()) s->last_station_id_ = station_;
+    s->last_station_id_ = last_station_;
     s->last_result_ = last_result_;
     pc::assignString(s->last_request_id_, last_id_);
     s->latch_ = latch_;
@@ -269,7 +277,9 @@ class ScriptedExecutor {
   pc::Writer<pc::msg::Plan> plans_;
   pc::Writer<pc::msg::ExecutorStatus> status_;
   std::string pending_;
-  std::uint64_t station_ = 0;  // the station of the last request (this peer serves one at a time)
+  std::uint64_t station_ = 0;        // of the request in hand (one at a time)
+  std::uint64_t owner_station_ = 0;  // of current_
+  std::uint64_t last_station_ = 0;   // of last_id_
   std::uint8_t latch_ = 0;
   std::uint64_t latch_station_ = 0;
   std::uint64_t latch_command_ = 0;

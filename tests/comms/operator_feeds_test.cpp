@@ -215,7 +215,7 @@ TEST_F(OperatorFeedsTest, JointStatesAndHealthOfEveryTopic) {
     Message<msg::CameraInfo> ci;
     ci->width_ = 640;
     info.write(*ci);
-    status.write(*toStatusMsg(session::RobotStatus{}, std::nullopt));
+    status.write(*toStatusMsg(session::RobotStatus{}, std::nullopt, common::kNoStation));
     // Names and positions of different lengths: dropped.
     Message<msg::JointState> bad;
     assignStrings(bad->name_, names);

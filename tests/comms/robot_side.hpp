@@ -37,6 +37,7 @@ struct Received {
   std::vector<session::RequestId> confirms;
   std::vector<session::RequestId> cancels;
   int stops = 0;
+  int resumes = 0;
 };
 
 class RobotSide {
@@ -63,7 +64,7 @@ class FakeRobotSide final : public RobotSide {
   void finish(const session::RobotResult& r) override { link_.push(r); }
   void sync() override {}
   Received received() const override {
-    return {link_.grasps, link_.places, link_.confirms, link_.cancels, link_.stops};
+    return {link_.grasps, link_.places, link_.confirms, link_.cancels, link_.stops, link_.resumes};
   }
 
  private:
@@ -103,14 +104,15 @@ class DdsRobotSide final : public RobotSide {
   session::RobotLink& link() override { return link_; }
   DdsRobotLink& ddsLink() { return link_; }
 
+  // The robot answers the link's own station (the executor echoes the request's station id).
   void propose(const session::Proposal& p) override {
-    plans_.write(*toPlanMsg(p, clock_.now()));
+    plans_.write(*toPlanMsg(p, clock_.now(), link_.stationId()));
     ++plansWritten_;
   }
   void report(const session::RobotStatus& s) override {
     session::RobotStatus stamped = s;
     if (stamped.stamp == 0) stamped.stamp = clock_.now();
-    status_.write(*toStatusMsg(stamped, last_));
+    status_.write(*toStatusMsg(stamped, last_, link_.stationId()));
     ++statusesWritten_;
   }
   void finish(const session::RobotResult& r) override {
@@ -186,6 +188,9 @@ class DdsRobotSide final : public RobotSide {
         break;
       case pats_msgs_msg_dds__Command_Constants_ACTION_STOP_:
         ++received_.stops;
+        break;
+      case pats_msgs_msg_dds__Command_Constants_ACTION_RESUME_:
+        ++received_.resumes;
         break;
       default:
         break;

@@ -35,7 +35,8 @@
 ///   the time the request was sent, in s (0 for a request this link did not send, never < 0).
 /// - ExecutorStatus → session::RobotStatus (current_request_id, phase string → Phase, progress,
 ///   holding, message, stamp); and one session::RobotResult per request, exactly once, when a
-///   status names it in last_request_id with last_result ≠ RESULT_NONE: kind remembered from the
+///   status names it in last_request_id with last_result ≠ RESULT_NONE and last_station_id =
+///   this station (another station's result is counted foreign): kind remembered from the
 ///   request, outcome from last_result, holding and message from that status. The status is
 ///   queued before the result. Results of requests this link did not send are ignored.
 /// - Malformed inbound samples (non-finite pose, bad quaternion, unknown phase string, unknown
@@ -77,7 +78,9 @@ struct LinkCounters {
   std::uint64_t heartbeatsSent = 0;
   std::uint64_t plansReceived = 0;   ///< every Plan sample taken (queued, foreign or dropped)
   std::uint64_t statusesReceived = 0;  ///< every ExecutorStatus sample taken
-  std::uint64_t foreign = 0;         ///< plans / results of another client's requests, ignored
+  /// Plans and results ignored: of another station id, or of a request id that does not parse
+  /// (another client's). A result repeated by the periodic status counts once per status.
+  std::uint64_t foreign = 0;
   std::uint64_t dropped = 0;         ///< malformed samples
   std::string lastDropReason;        ///< why the last one was dropped (empty if none)
 };
