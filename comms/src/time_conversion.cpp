@@ -1,5 +1,9 @@
 #include "pats/comms/time_conversion.hpp"
 
+#include <algorithm>
+#include <cstdint>
+#include <limits>
+
 #include "pats/comms/message.hpp"
 
 namespace pats::comms {
@@ -31,7 +35,12 @@ Clock::time_point toTimePoint(const msg::Time& t) {
 }
 
 msg::Duration toDurationMsg(std::chrono::nanoseconds d) {
-  const auto [sec, nsec] = split(d.count());
+  // Saturated, never wrapped: a time-to-live past the int32 seconds must keep its sign.
+  constexpr std::int64_t kMaxSec = std::numeric_limits<std::int32_t>::max();
+  constexpr std::int64_t kMinSec = std::numeric_limits<std::int32_t>::min();
+  constexpr std::int64_t kMax = (kMaxSec + 1) * kNanosPerSecond - 1;
+  constexpr std::int64_t kMin = kMinSec * kNanosPerSecond;
+  const auto [sec, nsec] = split(std::clamp(d.count(), kMin, kMax));
   return msg::Duration{sec, nsec};
 }
 

@@ -306,5 +306,25 @@ TEST(TimeConversionTest, SplitsIntoSecondsAndNanoseconds) {
   EXPECT_EQ(toDuration(d), -1500ms);
 }
 
+// A duration beyond builtin Duration's int32 seconds saturates, keeping its sign: a time-to-live
+// of 2^32 s + 5 s must not read as 5 s, nor one 2^32 s − 10 s in the past as 10 s ahead.
+TEST(TimeConversionTest, DurationsOutOfRangeSaturate) {
+  constexpr std::chrono::seconds k2To32{std::int64_t{1} << 32};
+  const msg::Duration far = toDurationMsg(k2To32 + 5s);
+  EXPECT_EQ(far.sec_, std::numeric_limits<std::int32_t>::max());
+  EXPECT_EQ(far.nanosec_, 999'999'999u);
+  const msg::Duration past = toDurationMsg(-k2To32 + 10s);
+  EXPECT_EQ(past.sec_, std::numeric_limits<std::int32_t>::min());
+  EXPECT_EQ(past.nanosec_, 0u);
+  EXPECT_LT(toDuration(past), 0s);
+  // The extremes themselves still convert exactly.
+  const auto largest =
+      std::chrono::seconds(std::numeric_limits<std::int32_t>::max()) + 999'999'999ns;
+  EXPECT_EQ(toDuration(toDurationMsg(largest)), largest);
+  const auto smallest = std::chrono::seconds(std::numeric_limits<std::int32_t>::min());
+  EXPECT_EQ(toDuration(toDurationMsg(smallest)), smallest);
+  EXPECT_EQ(toDuration(toDurationMsg(smallest - 1ns)), smallest);
+}
+
 }  // namespace
 }  // namespace pats::comms

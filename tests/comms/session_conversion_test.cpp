@@ -11,6 +11,7 @@
 #include "pats/comms/dds_error.hpp"
 #include "pats/comms/executor_protocol.hpp"
 #include "pats/comms/image_conversion.hpp"
+#include "pats/comms/request_validation.hpp"
 
 namespace pats::comms {
 namespace {
@@ -110,6 +111,13 @@ TEST(SessionConversionTest, ARequestAlreadyExpiredGoesOutWithANegativeTimeToLive
   EXPECT_EQ(wire->time_to_live_.sec_, -3);  // builtin Duration: nanosec stays positive
   EXPECT_EQ(wire->time_to_live_.nanosec_, 500'000'000u);
   EXPECT_EQ(fromGraspRequestMsg(*wire).expiry, g.expiry);
+  EXPECT_EQ(checkGraspRequest(*wire)->code, pats_msgs_msg_dds__Plan_Constants_REJECT_EXPIRED_);
+  // Expired 136 years minus 10 s ago (2^32 s): still refused, never 10 s to live.
+  g.expiry = 3'500'000'000 - (std::int64_t{1} << 32) * 1'000'000'000 + 10'000'000'000;
+  const auto ancient = toGraspRequestMsg(g, 3'500'000'000, kStation);
+  EXPECT_LT(toDuration(ancient->time_to_live_).count(), 0);
+  ASSERT_TRUE(checkGraspRequest(*ancient).has_value());
+  EXPECT_EQ(checkGraspRequest(*ancient)->code, pats_msgs_msg_dds__Plan_Constants_REJECT_EXPIRED_);
 }
 
 TEST(SessionConversionTest, CommandsCarryStationCommandIdAndTimeToLive) {

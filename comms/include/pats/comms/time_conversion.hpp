@@ -20,7 +20,8 @@ using Clock = std::chrono::system_clock;
 msg::Time toTimeMsg(Clock::time_point t);
 /// \brief Wall-clock instant of a Time message.
 Clock::time_point toTimePoint(const msg::Time& t);
-/// \brief Duration message (sec may be negative, nanosec in [0, 1e9)).
+/// \brief Duration message (sec may be negative, nanosec in [0, 1e9)). A duration beyond the
+/// int32 seconds saturates to the largest or smallest one (it keeps its sign).
 msg::Duration toDurationMsg(std::chrono::nanoseconds d);
 std::chrono::nanoseconds toDuration(const msg::Duration& d);
 /// \brief True when the Time is the all-zero "unset" value.
