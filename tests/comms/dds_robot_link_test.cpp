@@ -875,7 +875,9 @@ TEST_F(ScriptedExecutorTest, ExpiredRequestIsRejectedAndCancelEndsAProposedReque
   const auto rejections = only<session::Proposal>(messages, 31);
   ASSERT_EQ(rejections.size(), 1u);
   EXPECT_FALSE(rejections[0].feasible);
-  EXPECT_NE(rejections[0].reason.find("expired"), std::string::npos) << rejections[0].reason;
+  EXPECT_EQ(rejections[0].reason.rfind("request expired ", 0), 0u) << rejections[0].reason;
+  EXPECT_NE(rejections[0].reason.find(" ms before it was sent"), std::string::npos)
+      << rejections[0].reason;
   const auto rejected = only<session::RobotResult>(messages, 31);
   ASSERT_EQ(rejected.size(), 1u);
   EXPECT_EQ(rejected[0].outcome, session::Outcome::kRejected);
