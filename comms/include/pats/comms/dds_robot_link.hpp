@@ -43,8 +43,8 @@
 ///   kind or result code) are dropped: counted in LinkCounters::dropped, the reason kept in
 ///   lastDropReason and handed to the log sink; nothing is queued and the link keeps working.
 ///
-/// Threading: outbound calls (send*, confirm, cancel, stop) may come from any one thread (the
-/// workflow's); inbound samples are converted on Cyclone's threads (for an executor in the same
+/// Threading: outbound calls (send*, confirm, cancel, stop, resume) may come from any one thread
+/// (the workflow's), heartbeat() from that or any other one (the GUI's timer); inbound samples are converted on Cyclone's threads (for an executor in the same
 /// process: on the thread that wrote the sample) and queued; poll(), counters(),
 /// executorAlive() and lastRoundTripMs() are thread-safe. Outbound calls never hold a lock
 /// while writing, so a robot side in the same process may answer from within the write.
@@ -98,7 +98,8 @@ class DdsRobotLink final : public session::RobotLink {
 
   /// Creates the writers and readers on `participant` with the names of `topics`.
   /// `participant` and `topics` are borrowed and must outlive the link.
-  /// \throws DdsError if an entity cannot be created.
+  /// \throws DdsError if an entity cannot be created; std::runtime_error when the default
+  /// station id cannot be drawn (newStationId()).
   /// `station` names this station on the wire (a fresh random id by default); `station_name`
   /// is for people (default host:pid).
   DdsRobotLink(const Participant& participant, const TopicCatalog& topics,
