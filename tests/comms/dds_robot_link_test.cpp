@@ -3,8 +3,8 @@
 // station id (plans, results, the status's owner, the STOP acknowledgement), two stations in one
 // process, results reported once, round-trip figures, a late joiner, liveliness of a killed
 // executor process, and against a scripted executor in another process: a whole pick-and-place,
-// a stop, an expired request rejected, a cancelled proposal, and a restarted station that takes
-// nothing of its predecessor's answers.
+// a stop, an expired request rejected, a cancelled proposal, a STOP acknowledged and its latch
+// released by RESUME, and a restarted station that takes nothing of its predecessor's answers.
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -976,6 +976,65 @@ TEST_F(ScriptedExecutorTest, RestartedStationTakesNothingOfItsPredecessorsAnswer
   ASSERT_EQ(results.size(), 1u);
   EXPECT_EQ(results[0].outcome, session::Outcome::kCancelled);
   EXPECT_EQ(second.counters().dropped, 0u);
+}
+
+// The STOP acknowledgement across processes: the executor latches with this station's id and
+// the STOP's command id, the link reads it as acknowledged; RESUME releases the latch.
+TEST_F(ScriptedExecutorTest, StopIsAcknowledgedAndResumeReleasesTheLatch) {
+  constexpr dds_domainid_t kDomain = 98;
+  const TopicCatalog topics;
+  Participant participant(kDomain);
+  DdsRobotLink link(participant, topics);
+  common::ChildProcess executor(
+      {PATS_COMMS_TEST_PEER, "scripted-executor", std::to_string(kDomain)});
+  ASSERT_TRUE(executor.waitForLine("ready", kDeadline));
+  ASSERT_TRUE(matched(link));
+  auto acknowledged = [](const std::vector<session::RobotMessage>& m) {
+    return std::any_of(m.begin(), m.end(), [](const session::RobotMessage& x) {
+      const auto* s = std::get_if<session::RobotStatus>(&x);
+      return s && s->stopAcknowledged;
+    });
+  };
+  // Nothing is acknowledged before a STOP (the idle status of the peer).
+  auto messages =
+      collectUntil(link, [&](const auto&) { return link.counters().statusesReceived >= 2; });
+  EXPECT_FALSE(acknowledged(messages));
+
+  link.stop();
+  ASSERT_TRUE(executor.waitForLine("stopped", kDeadline));
+  messages = collectUntil(link, acknowledged);
+  ASSERT_TRUE(acknowledged(messages)) << "no status acknowledged the STOP";
+  for (const auto& m : messages) {
+    const auto* s = std::get_if<session::RobotStatus>(&m);
+    if (s && s->stopAcknowledged) {
+      EXPECT_EQ(s->latch, session::Latch::kStop);
+      EXPECT_TRUE(s->latchedByThisStation);
+      EXPECT_EQ(s->phase, session::Phase::kStopped);
+    }
+  }
+
+  link.resume();
+  ASSERT_TRUE(executor.waitForLine("resumed", kDeadline));
+  messages = collectUntil(link, [](const auto& m) {
+    return std::any_of(m.begin(), m.end(), [](const session::RobotMessage& x) {
+      const auto* s = std::get_if<session::RobotStatus>(&x);
+      return s && s->latch == session::Latch::kNone;
+    });
+  });
+  // From the first released status on, nothing reads as acknowledged or latched.
+  bool released = false;
+  for (const auto& m : messages) {
+    const auto* s = std::get_if<session::RobotStatus>(&m);
+    if (!s) continue;
+    released = released || s->latch == session::Latch::kNone;
+    if (released) {
+      EXPECT_EQ(s->latch, session::Latch::kNone);
+      EXPECT_FALSE(s->stopAcknowledged);
+      EXPECT_FALSE(s->latchedByThisStation);
+    }
+  }
+  EXPECT_TRUE(released) << "no status released the latch";
+  EXPECT_EQ(link.counters().dropped, 0u);
 }
 
 }  // namespace
