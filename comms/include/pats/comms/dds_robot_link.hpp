@@ -35,7 +35,8 @@
 ///   the time the request was sent, in s (0 for a request this link did not send, never < 0).
 /// - ExecutorStatus → session::RobotStatus (current_request_id, phase string → Phase, progress,
 ///   holding, message, stamp); and one session::RobotResult per request, exactly once, when a
-///   status names it in last_request_id with last_result ≠ RESULT_NONE: kind remembered from the
+///   status names it in last_request_id with last_result ≠ RESULT_NONE and last_station_id =
+///   this station (another station's result is counted foreign): kind remembered from the
 ///   request, outcome from last_result, holding and message from that status. The status is
 ///   queued before the result. Results of requests this link did not send are ignored.
 /// - Malformed inbound samples (non-finite pose, bad quaternion, unknown phase string, unknown
@@ -43,8 +44,12 @@
 ///   lastDropReason and handed to the log sink; nothing is queued and the link keeps working.
 ///
 /// Threading: outbound calls (send*, confirm, cancel, stop, resume) may come from any one thread
+<<<<<<< HEAD
 /// (the workflow's); heartbeat() from any thread (a station beats from its GUI thread, a
 /// harness may beat from a thread of its own); inbound samples are converted on Cyclone's threads (for an executor in the same
+=======
+/// (the workflow's), heartbeat() from that or any other one (the GUI's timer); inbound samples are converted on Cyclone's threads (for an executor in the same
+>>>>>>> comms-tests
 /// process: on the thread that wrote the sample) and queued; poll(), counters(),
 /// executorAlive() and lastRoundTripMs() are thread-safe. Outbound calls never hold a lock
 /// while writing, so a robot side in the same process may answer from within the write.
@@ -78,7 +83,9 @@ struct LinkCounters {
   std::uint64_t heartbeatsSent = 0;
   std::uint64_t plansReceived = 0;   ///< every Plan sample taken (queued, foreign or dropped)
   std::uint64_t statusesReceived = 0;  ///< every ExecutorStatus sample taken
-  std::uint64_t foreign = 0;         ///< plans / results of another client's requests, ignored
+  /// Plans and results ignored: of another station id, or of a request id that does not parse
+  /// (another client's). A result repeated by the periodic status counts once per status.
+  std::uint64_t foreign = 0;
   std::uint64_t dropped = 0;         ///< malformed samples
   std::string lastDropReason;        ///< why the last one was dropped (empty if none)
 };
@@ -96,7 +103,8 @@ class DdsRobotLink final : public session::RobotLink {
 
   /// Creates the writers and readers on `participant` with the names of `topics`.
   /// `participant` and `topics` are borrowed and must outlive the link.
-  /// \throws DdsError if an entity cannot be created.
+  /// \throws DdsError if an entity cannot be created; std::runtime_error when the default
+  /// station id cannot be drawn (newStationId()).
   /// `station` names this station on the wire (a fresh random id by default); `station_name`
   /// is for people (default host:pid).
   DdsRobotLink(const Participant& participant, const TopicCatalog& topics,
