@@ -44,12 +44,9 @@
 ///   lastDropReason and handed to the log sink; nothing is queued and the link keeps working.
 ///
 /// Threading: outbound calls (send*, confirm, cancel, stop, resume) may come from any one thread
-<<<<<<< HEAD
-/// (the workflow's); heartbeat() from any thread (a station beats from its GUI thread, a
-/// harness may beat from a thread of its own); inbound samples are converted on Cyclone's threads (for an executor in the same
-=======
-/// (the workflow's), heartbeat() from that or any other one (the GUI's timer); inbound samples are converted on Cyclone's threads (for an executor in the same
->>>>>>> comms-tests
+/// (the workflow's); heartbeat() from any thread (a station beats from its GUI thread's timer, a
+/// harness may beat from a thread of its own); inbound samples are converted on Cyclone's
+/// threads (for an executor in the same
 /// process: on the thread that wrote the sample) and queued; poll(), counters(),
 /// executorAlive() and lastRoundTripMs() are thread-safe. Outbound calls never hold a lock
 /// while writing, so a robot side in the same process may answer from within the write.
