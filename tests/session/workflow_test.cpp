@@ -19,7 +19,6 @@ constexpr TimeNs kSnapshotStamp = 999'000'000'000;
 constexpr TimeNs kLiveStamp = 1'000'500'000'000;
 constexpr TimeNs kTtl = 2'000'000'000;
 constexpr TimeNs kMs = 1'000'000;
-constexpr std::uint16_t kStation = 7;
 
 Proposal proposalFor(RequestId id, RequestKind kind, bool feasible, std::string reason = {}) {
   Proposal p;
@@ -42,7 +41,6 @@ class WorkflowTest : public ::testing::Test {
   WorkflowOptions options() const {
     WorkflowOptions o;
     o.requestTimeToLive = kTtl;
-    o.stationId = kStation;
     return o;
   }
 
@@ -128,7 +126,7 @@ TEST_F(WorkflowTest, HappyPathSendsWhatTheRobotNeeds) {
   ASSERT_EQ(link.grasps.size(), 1u);
   const GraspRequest& g = link.grasps[0];
   EXPECT_NE(g.id, kNoRequest);
-  EXPECT_EQ(g.id >> 48, kStation);
+  EXPECT_EQ(g.id, 1u);  // a plain per-station sequence: the station is the link's id
   EXPECT_EQ(g.snapshotStamp, kSnapshotStamp);
   EXPECT_EQ(g.expiry, kStart + kTtl);
   EXPECT_EQ(g.pixel, cv::Point(1, 1));
@@ -475,6 +473,150 @@ TEST_F(WorkflowTest, WakeupAndRequestIdsAreUnique) {
   std::sort(ids.begin(), ids.end());
   EXPECT_EQ(std::unique(ids.begin(), ids.end()), ids.end());
   EXPECT_EQ(link.cancels.size(), 3u);
+}
+
+RobotStatus latchedStatus(Latch latch, bool byThisStation, bool acknowledged) {
+  RobotStatus s;
+  s.phase = Phase::kStopped;
+  s.latch = latch;
+  s.latchedByThisStation = byThisStation;
+  s.stopAcknowledged = acknowledged;
+  return s;
+}
+
+TEST_F(WorkflowTest, RequestIdsArePlainSequenceNumbers) {
+  driveTo(WS::kGraspProposalShown);
+  ASSERT_TRUE(wf.republish());
+  ASSERT_EQ(link.grasps.size(), 2u);
+  EXPECT_EQ(link.grasps[0].id, 1u);
+  EXPECT_EQ(link.grasps[1].id, 2u);
+}
+
+TEST_F(WorkflowTest, StopStaysUnacknowledgedAndRepeatsUntilTheStatusAcknowledgesIt) {
+  driveTo(WS::kExecuting);
+  EXPECT_EQ(wf.hold().hold, Hold::kNone);
+  EXPECT_FALSE(wf.repeatStop());  // nothing to repeat before a STOP
+  EXPECT_EQ(link.stops, 0);
+  ASSERT_TRUE(wf.stop());
+  EXPECT_TRUE(wf.stopUnacknowledged());
+  EXPECT_EQ(wf.hold().hold, Hold::kStopUnacknowledged);
+  EXPECT_EQ(wf.hold().text, "STOP not acknowledged");
+  for (int i = 0; i < 3; ++i) EXPECT_TRUE(wf.repeatStop());
+  EXPECT_EQ(link.stops, 4);
+  EXPECT_EQ(wf.stopsSent(), 4u);
+  // A status latched by another station's STOP does not acknowledge this one.
+  deliver(latchedStatus(Latch::kStop, false, false));
+  EXPECT_TRUE(wf.stopUnacknowledged());
+  EXPECT_EQ(wf.hold().hold, Hold::kStopUnacknowledged);
+  EXPECT_TRUE(wf.repeatStop());
+  EXPECT_EQ(link.stops, 5);
+  EXPECT_FALSE(wf.resumeOffered());
+  EXPECT_FALSE(wf.resume().ok);
+  EXPECT_EQ(link.resumes, 0);
+  // The echo of one of this station's STOPs.
+  deliver(latchedStatus(Latch::kStop, true, true));
+  EXPECT_FALSE(wf.stopUnacknowledged());
+  EXPECT_TRUE(logged("STOP acknowledged"));
+  EXPECT_FALSE(wf.repeatStop());
+  EXPECT_EQ(link.stops, 5);
+  const HoldNotice h = wf.hold();
+  EXPECT_EQ(h.hold, Hold::kLatched);
+  EXPECT_EQ(h.latch, Latch::kStop);
+  EXPECT_TRUE(h.latchedByThisStation);
+  EXPECT_EQ(h.text, "Stopped (STOP from this station) — press Resume");
+}
+
+TEST_F(WorkflowTest, AStopThatCannotBeSentIsStillUnacknowledgedAndRetried) {
+  link.failSends = true;
+  EXPECT_FALSE(wf.stop().ok);
+  EXPECT_EQ(link.stops, 0);
+  EXPECT_TRUE(wf.stopUnacknowledged());
+  EXPECT_FALSE(wf.repeatStop());
+  EXPECT_TRUE(logged("could not repeat the STOP"));
+  link.failSends = false;
+  EXPECT_TRUE(wf.repeatStop());
+  EXPECT_EQ(link.stops, 1);
+  EXPECT_TRUE(wf.stopUnacknowledged());
+}
+
+TEST_F(WorkflowTest, ConfirmIsRefusedWhileLatchedAndResumeIsItsOwnAction) {
+  driveTo(WS::kGraspProposalShown);
+  // Another station's STOP latched the robot while this proposal was shown.
+  deliver(latchedStatus(Latch::kStop, false, false));
+  EXPECT_EQ(wf.hold().text, "Stopped (STOP from another station) — press Resume");
+  const ActionResult refused = wf.confirm();
+  EXPECT_FALSE(refused.ok);
+  EXPECT_NE(refused.message.find("press Resume"), std::string::npos) << refused.message;
+  EXPECT_TRUE(link.confirms.empty());
+  EXPECT_EQ(wf.state(), WS::kGraspProposalShown);
+  EXPECT_EQ(link.resumes, 0);  // never an implicit resume
+  ASSERT_TRUE(wf.resumeOffered());
+  ASSERT_TRUE(wf.resume());
+  EXPECT_EQ(link.resumes, 1);
+  EXPECT_EQ(wf.state(), WS::kGraspProposalShown);
+  // Still latched until the robot says otherwise: Confirm waits for that status.
+  EXPECT_FALSE(wf.confirm().ok);
+  RobotStatus released;
+  released.phase = Phase::kIdle;
+  deliver(released);
+  EXPECT_EQ(wf.hold().hold, Hold::kNone);
+  EXPECT_FALSE(wf.resumeOffered());
+  EXPECT_FALSE(wf.resume().ok);
+  EXPECT_EQ(link.resumes, 1);
+  ASSERT_TRUE(wf.confirm());
+  EXPECT_EQ(link.confirms.size(), 1u);
+}
+
+TEST_F(WorkflowTest, ConfirmIsRefusedWhileTheStopIsUnacknowledged) {
+  driveTo(WS::kHolding);
+  ASSERT_TRUE(wf.stop());
+  ASSERT_TRUE(wf.dismiss());
+  ASSERT_TRUE(wf.choosePlacePoint(6, 3, kLiveStamp));
+  ASSERT_TRUE(wf.requestPlace());
+  deliver(proposalFor(link.places.back().id, RequestKind::kPlace, true));
+  ASSERT_EQ(wf.state(), WS::kPlaceProposalShown);
+  ASSERT_EQ(link.confirms.size(), 1u);  // the grasp's
+  const ActionResult r = wf.confirm();
+  EXPECT_FALSE(r.ok);
+  EXPECT_NE(r.message.find("STOP not acknowledged"), std::string::npos) << r.message;
+  EXPECT_EQ(link.confirms.size(), 1u);
+}
+
+TEST_F(WorkflowTest, HoldNamesWhatLatchedTheRobot) {
+  deliver(latchedStatus(Latch::kStationLost, true, false));
+  EXPECT_EQ(wf.hold().hold, Hold::kLatched);
+  EXPECT_EQ(wf.hold().text, "Station lost — press Resume");
+  deliver(latchedStatus(Latch::kStationLost, false, false));
+  EXPECT_EQ(wf.hold().text, "Another station was lost — press Resume");
+  deliver(latchedStatus(Latch::kFault, false, false));
+  EXPECT_EQ(wf.hold().text, "Robot fault — press Resume");
+  RobotStatus busy;
+  busy.phase = Phase::kApproaching;
+  busy.busyForAnotherStation = true;
+  deliver(busy);
+  EXPECT_EQ(wf.hold().hold, Hold::kBusyForAnotherStation);
+  EXPECT_EQ(wf.hold().text, "the robot is working for another station");
+  EXPECT_FALSE(wf.resumeOffered());
+}
+
+TEST_F(WorkflowTest, AFailingHeartbeatIsReportedOnceAndNotFatal) {
+  EXPECT_TRUE(wf.beat());
+  EXPECT_EQ(link.heartbeats, 1);
+  link.failSends = true;
+  EXPECT_FALSE(wf.beat());
+  EXPECT_FALSE(wf.beat());
+  EXPECT_EQ(wf.heartbeatFailure(), "fake link is down");
+  EXPECT_EQ(std::count_if(wf.log().begin(), wf.log().end(),
+                          [](const LogEntry& e) {
+                            return e.text.find("heartbeat failing") != std::string::npos;
+                          }),
+            1);
+  link.failSends = false;
+  driveTo(WS::kGraspProposalShown);  // the workflow goes on meanwhile
+  EXPECT_TRUE(wf.beat());
+  EXPECT_TRUE(wf.heartbeatFailure().empty());
+  EXPECT_EQ(link.heartbeats, 2);
+  EXPECT_TRUE(logged("heartbeat going through again"));
 }
 
 }  // namespace

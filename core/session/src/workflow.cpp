@@ -10,9 +10,6 @@ namespace pats::session {
 
 namespace {
 
-constexpr int kStationShift = 48;
-constexpr std::uint64_t kCounterMask = (std::uint64_t{1} << kStationShift) - 1;
-
 bool isGraspPreExecution(WorkflowState s) {
   return s == WorkflowState::kSelecting || s == WorkflowState::kGraspPointChosen ||
          s == WorkflowState::kAwaitingGraspProposal || s == WorkflowState::kGraspProposalShown ||
@@ -37,6 +34,20 @@ std::string describeOutcome(const RobotResult& r) {
 }
 
 }  // namespace
+
+const char* toString(Hold hold) {
+  switch (hold) {
+    case Hold::kNone:
+      return "none";
+    case Hold::kStopUnacknowledged:
+      return "stop not acknowledged";
+    case Hold::kLatched:
+      return "latched";
+    case Hold::kBusyForAnotherStation:
+      return "busy for another station";
+  }
+  return "unknown";
+}
 
 const char* toString(WorkflowState state) {
   switch (state) {
@@ -208,6 +219,9 @@ ActionResult Workflow::sendPlace() {
 ActionResult Workflow::confirm() {
   const bool grasp = state_ == WorkflowState::kGraspProposalShown;
   if (!grasp && state_ != WorkflowState::kPlaceProposalShown) return refuse("confirming");
+  if (stopPending_) return {false, "STOP not acknowledged: the robot may still be stopping"};
+  if (robotStatus_ && robotStatus_->latch != Latch::kNone)
+    return {false, hold().text + " before confirming"};
   if (clock_.now() > expiry_) {
     checkExpiry();
     return {false, reason_};
@@ -281,15 +295,103 @@ ActionResult Workflow::stop() {
   bool sent = true;
   try {
     link_.stop();
+    ++stopsSent_;
   } catch (const std::exception& e) {
     sent = false;
-    text += std::string("; the stop could not be sent: ") + e.what();
+    text += std::string("; the stop could not be sent (repeated until acknowledged): ") + e.what();
   }
+  // Unacknowledged until the robot's status says so, whether or not this send went through:
+  // repeatStop() keeps sending it.
+  stopPending_ = true;
   logLine(sent ? LogLevel::kInfo : LogLevel::kWarning, text);
   forgetRequest();
   reason_ = text;
   transition(WorkflowState::kStopped);
   return {sent, text};
+}
+
+bool Workflow::repeatStop() {
+  if (!stopPending_) return false;
+  try {
+    link_.stop();
+  } catch (const std::exception& e) {
+    logLine(LogLevel::kWarning, std::string("could not repeat the STOP: ") + e.what());
+    return false;
+  }
+  ++stopsSent_;
+  return true;
+}
+
+ActionResult Workflow::resume() {
+  if (stopPending_) return {false, "STOP not acknowledged yet: nothing to resume"};
+  if (!resumeOffered()) return {false, "the robot is not latched: nothing to resume"};
+  try {
+    link_.resume();
+  } catch (const std::exception& e) {
+    const std::string text = std::string("could not send the resume: ") + e.what();
+    logLine(LogLevel::kWarning, text);
+    return {false, text};
+  }
+  const std::string text = std::string("resume sent (latch: ") + toString(robotStatus_->latch) + ")";
+  logLine(LogLevel::kInfo, text);
+  return {true, text};
+}
+
+bool Workflow::resumeOffered() const {
+  return !stopPending_ && robotStatus_ && robotStatus_->latch != Latch::kNone;
+}
+
+bool Workflow::beat() {
+  try {
+    link_.heartbeat();
+  } catch (const std::exception& e) {
+    const bool first = heartbeatFailure_.empty();
+    heartbeatFailure_ = e.what();
+    if (heartbeatFailure_.empty()) heartbeatFailure_ = "unknown error";
+    if (first) logLine(LogLevel::kWarning, "heartbeat failing: " + heartbeatFailure_);
+    return false;
+  }
+  if (!heartbeatFailure_.empty()) {
+    heartbeatFailure_.clear();
+    logLine(LogLevel::kInfo, "heartbeat going through again");
+  }
+  return true;
+}
+
+HoldNotice Workflow::hold() const {
+  HoldNotice n;
+  if (robotStatus_) {
+    n.latch = robotStatus_->latch;
+    n.latchedByThisStation = robotStatus_->latchedByThisStation;
+  }
+  if (stopPending_) {
+    n.hold = Hold::kStopUnacknowledged;
+    n.text = "STOP not acknowledged";
+    return n;
+  }
+  if (n.latch != Latch::kNone) {
+    n.hold = Hold::kLatched;
+    switch (n.latch) {
+      case Latch::kStop:
+        n.text = n.latchedByThisStation ? "Stopped (STOP from this station) — press Resume"
+                                        : "Stopped (STOP from another station) — press Resume";
+        break;
+      case Latch::kStationLost:
+        n.text = n.latchedByThisStation ? "Station lost — press Resume"
+                                        : "Another station was lost — press Resume";
+        break;
+      case Latch::kFault:
+      case Latch::kNone:
+        n.text = "Robot fault — press Resume";
+        break;
+    }
+    return n;
+  }
+  if (robotStatus_ && robotStatus_->busyForAnotherStation) {
+    n.hold = Hold::kBusyForAnotherStation;
+    n.text = "the robot is working for another station";
+  }
+  return n;
 }
 
 ActionResult Workflow::dismiss() {
@@ -395,6 +497,11 @@ void Workflow::onProposal(const Proposal& p) {
 
 void Workflow::onStatus(const RobotStatus& s) {
   robotStatus_ = s;
+  if (stopPending_ && s.stopAcknowledged) {
+    stopPending_ = false;
+    logLine(LogLevel::kInfo, std::string("STOP acknowledged: the robot is latched (") +
+                                 toString(s.latch) + ")");
+  }
   if (s.requestId == kNoRequest) return;
   if (current_ != kNoRequest && s.requestId == current_) {
     taskStatus_ = s;
@@ -496,10 +603,6 @@ void Workflow::logLine(LogLevel level, std::string text) {
   if (logSink_) logSink_(log_.back());
 }
 
-RequestId Workflow::nextRequestId() {
-  ++counter_;
-  return (static_cast<std::uint64_t>(options_.stationId) << kStationShift) |
-         (counter_ & kCounterMask);
-}
+RequestId Workflow::nextRequestId() { return ++counter_; }
 
 }  // namespace pats::session

@@ -21,7 +21,8 @@
 
 namespace pats::session {
 
-/// Unique per operator station and session; 0 means "no request".
+/// A per-station sequence (1, 2, …), unique within one station process; the station itself is
+/// named on the wire by its link's random station id (docs/interfaces.md §1). 0: no request.
 using RequestId = std::uint64_t;
 inline constexpr RequestId kNoRequest = 0;
 

@@ -9,6 +9,12 @@
 ///
 /// Stale answers — a proposal, status or result naming another request than the current one, or
 /// a proposal arriving after its request expired — are logged and never acted on.
+///
+/// The fail-safe command path (docs/interfaces.md §3.3, §4.5) is held here too: the STOP stays
+/// unacknowledged from the press until a status with RobotStatus::stopAcknowledged arrives
+/// (repeatStop() re-sends it meanwhile), Confirm is refused while it is unacknowledged or the
+/// robot is latched, and only resume() — never Confirm — releases a latch. hold() says what the
+/// station shows about it; beat() is the deadman heartbeat the GUI thread's timer calls.
 
 #include <cstdint>
 #include <deque>
@@ -50,9 +56,23 @@ const char* toString(WorkflowState state);
 struct WorkflowOptions {
   /// How long a request stays valid after it is sent (expiry = send time + this).
   TimeNs requestTimeToLive = 5'000'000'000;
-  /// Put in the upper 16 bits of every request id so that stations sharing a robot never
-  /// produce the same id.
-  std::uint16_t stationId = 0;
+};
+
+/// What keeps the robot from working for this station, most urgent first.
+enum class Hold {
+  kNone,
+  kStopUnacknowledged,     ///< STOP pressed here; no status acknowledges it yet
+  kLatched,                ///< the robot refuses to move until Resume (RobotStatus::latch)
+  kBusyForAnotherStation,  ///< the robot plans or executes another station's request
+};
+const char* toString(Hold hold);
+
+/// The hold as the station shows it: `text` is the operator's line (empty for kNone).
+struct HoldNotice {
+  Hold hold = Hold::kNone;
+  Latch latch = Latch::kNone;        ///< the robot's latch (also while a STOP is unacknowledged)
+  bool latchedByThisStation = false; ///< the latch names this station
+  std::string text;
 };
 
 enum class LogLevel { kInfo, kWarning };
@@ -113,6 +133,19 @@ class Workflow {
   /// kDone / kFailed / kStopped → kHolding when the robot last reported holding an object,
   /// otherwise kLive.
   ActionResult dismiss();
+  /// Release the robot's latch (RESUME). Offered while the last status reports a latch and no
+  /// STOP of this station is unacknowledged; refused otherwise. The workflow state does not
+  /// change: the robot's next status clears the latch.
+  ActionResult resume();
+
+  // --- timers of the owner's thread (docs/interfaces.md §3.3, §4.5) ---
+
+  /// While a STOP is unacknowledged: send it again (call every 100 ms). Returns whether a STOP
+  /// was sent; a failed send is logged and retried on the next call.
+  bool repeatStop();
+  /// One deadman beat (RobotLink::heartbeat). A failure is logged once and kept in
+  /// heartbeatFailure() until a beat goes through again; it never stops the workflow.
+  bool beat();
 
   // --- inbound ---
 
@@ -144,6 +177,16 @@ class Workflow {
   /// Last status the robot sent, whatever its request (for the status strip).
   const std::optional<RobotStatus>& robotStatus() const { return robotStatus_; }
   bool cancelRequested() const { return cancelRequested_; }
+  /// A STOP of this station has not been acknowledged by a status yet.
+  bool stopUnacknowledged() const { return stopPending_; }
+  /// What keeps the robot from working for this station (see Hold), with the operator's line.
+  HoldNotice hold() const;
+  /// resume() would be sent: latched, and no STOP of this station unacknowledged.
+  bool resumeOffered() const;
+  /// STOP commands sent since the workflow was made (the press and the repeats).
+  std::uint64_t stopsSent() const { return stopsSent_; }
+  /// Why the last heartbeat failed; empty while beats go through.
+  const std::string& heartbeatFailure() const { return heartbeatFailure_; }
 
   /// The most recent log entries, oldest first (at most kMaxLogEntries).
   const std::deque<LogEntry>& log() const { return log_; }
@@ -164,6 +207,7 @@ class Workflow {
   void transition(WorkflowState to);
   void logLine(LogLevel level, std::string text);
   RequestId nextRequestId();
+  bool sendStop();
   bool stale(RequestId id, const char* what);
 
   void onProposal(const Proposal& p);
@@ -185,6 +229,9 @@ class Workflow {
   std::optional<RobotStatus> taskStatus_, robotStatus_;
   std::string reason_;
   bool cancelRequested_ = false;
+  bool stopPending_ = false;
+  std::uint64_t stopsSent_ = 0;
+  std::string heartbeatFailure_;
   std::uint64_t counter_ = 0;
   std::unordered_set<RequestId> reportedForeignStatus_;
   std::deque<LogEntry> log_;

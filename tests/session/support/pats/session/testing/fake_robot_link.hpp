@@ -3,6 +3,7 @@
 /// \brief Test doubles for pats::session: an in-memory RobotLink that records what the workflow
 /// sends and delivers what a test pushes, and a clock the test moves by hand. Test code only.
 
+#include <chrono>
 #include <deque>
 #include <functional>
 #include <mutex>
@@ -46,6 +47,7 @@ class FakeRobotLink final : public RobotLink {
   void heartbeat() override {
     check();
     ++heartbeats;
+    heartbeatTimes.push_back(std::chrono::steady_clock::now());
   }
   std::optional<RobotMessage> poll() override {
     std::lock_guard<std::mutex> lock(mutex_);
@@ -81,6 +83,7 @@ class FakeRobotLink final : public RobotLink {
   int stops = 0;
   int resumes = 0;
   int heartbeats = 0;
+  std::vector<std::chrono::steady_clock::time_point> heartbeatTimes;  ///< when each beat came
   bool failSends = false;
 
  private:
