@@ -16,8 +16,9 @@ pats_add_ui_test(ui_widgets_golden_tests LABELS unit TIMEOUT 120
   SOURCES widgets_golden_test.cpp
   LIBS pats::ui pats::session_test_support pats_ui_widgets_test_scene Qt6::Test)
 
-# Keyboard-only operation, the status strip, the stale / lost cues, the accessibility tree.
-foreach(suite keyboard status_strip link_cues accessibility)
+# Keyboard-only operation, the status strip, the stale / lost cues, the accessibility tree, the
+# fail-safe command path (heartbeat, STOP acknowledgement, latch and Resume).
+foreach(suite keyboard status_strip link_cues accessibility fail_safe)
   pats_add_ui_test(ui_${suite}_tests LABELS unit TIMEOUT 120
     SOURCES ${suite}_test.cpp
     LIBS pats::ui pats::session_test_support pats_ui_widgets_test_scene Qt6::Test)

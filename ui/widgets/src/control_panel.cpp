@@ -56,10 +56,17 @@ ControlPanel::ControlPanel(OperatorController& controller, OperatorActions& acti
   // status strip.
   layout->setSpacing(6);
 
+  // STOP and, beside it, Resume: the way out of the latch a STOP leaves, as deliberate and as
+  // easy to find.
+  auto* stopRow = new QHBoxLayout;
+  stopRow->setSpacing(6);
   auto* stop = button(actions.stop, "stopButton");
   stop->setToolButtonStyle(Qt::ToolButtonTextBesideIcon);
   stop->setIconSize(QSize(40, 40));
-  layout->addWidget(stop);
+  auto* resume = button(actions.resume, "resumeButton");
+  stopRow->addWidget(stop, 2);
+  stopRow->addWidget(resume, 1);
+  layout->addLayout(stopRow);
 
   auto grid = [&](const QString& title, std::initializer_list<QAction*> list) {
     layout->addWidget(sectionTitle(title));

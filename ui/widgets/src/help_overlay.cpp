@@ -53,6 +53,13 @@ bool HelpOverlay::event(QEvent* e) {
   return QWidget::event(e);
 }
 
+void HelpOverlay::setStationInfo(const QString& text) {
+  stationInfo_ = text;
+  setAccessibleDescription(tr("Every action with its keys; any key or a tap closes it") +
+                           (text.isEmpty() ? QString() : ". " + text));
+  update();
+}
+
 void HelpOverlay::mousePressEvent(QMouseEvent*) { hide(); }
 
 void HelpOverlay::keyPressEvent(QKeyEvent*) { hide(); }
@@ -76,7 +83,8 @@ void HelpOverlay::paintEvent(QPaintEvent*) {
   list.push_back({tr("Tab / Shift+Tab"), tr("Next / previous control; Enter activates it")});
   const int rows = static_cast<int>((list.size() + 1) / 2);
   const int rowH = 34;
-  const QSizeF cardSize(std::min(width() - 80, 980), 110 + rows * rowH);
+  const int footH = stationInfo_.isEmpty() ? 0 : 30;
+  const QSizeF cardSize(std::min(width() - 80, 980), 110 + rows * rowH + footH);
   const QRectF card(QPointF((width() - cardSize.width()) / 2, (height() - cardSize.height()) / 2),
                     cardSize);
   p.setPen(QPen(QColor(0x4EA8F7), 1.5));
@@ -116,6 +124,14 @@ void HelpOverlay::paintEvent(QPaintEvent*) {
     p.setPen(QColor(0xE6EDF3));
     p.drawText(QRectF(keyRect.right() + 12, y, colW - keyRect.width() - 24, 26),
                Qt::AlignVCenter | Qt::AlignLeft, e.text);
+  }
+  if (!stationInfo_.isEmpty()) {
+    f.setPixelSize(13);
+    f.setBold(false);
+    p.setFont(f);
+    p.setPen(QColor(0x8B98A9));
+    p.drawText(QRectF(card.left() + 28, card.bottom() - footH - 8, card.width() - 56, footH),
+               Qt::AlignLeft | Qt::AlignVCenter, stationInfo_);
   }
 }
 

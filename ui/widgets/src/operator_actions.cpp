@@ -62,6 +62,8 @@ OperatorActions::OperatorActions(OperatorController& controller, QWidget& window
   republish = make("republish", tr("Republish"), tr("Send the selection / target again"),
                    {Qt::Key_P});
   stop = make("stop", tr("STOP"), tr("Stop the robot at once"), {Qt::Key_Space, Qt::Key_Pause});
+  resume = make("resume", tr("Resume"), tr("Release the stopped robot"),
+                {QKeySequence(Qt::CTRL | Qt::Key_R)});
   help = make("help", tr("Help"), tr("Keyboard shortcuts"), {Qt::Key_F1, Qt::Key_H, Qt::Key_Question});
   fitView = make("fit", tr("Fit"), tr("Show the whole image"), {Qt::Key_0, Qt::Key_F});
   zoomIn = make("fit", tr("Zoom in"), tr("Zoom into the image"), {Qt::Key_Plus, Qt::Key_Equal});
@@ -85,14 +87,15 @@ OperatorActions::OperatorActions(OperatorController& controller, QWidget& window
   connect(back, &QAction::triggered, this, [this] { controller_.back(); });
   connect(republish, &QAction::triggered, this, [this] { controller_.republish(); });
   connect(stop, &QAction::triggered, this, [this] { controller_.stop(); });
+  connect(resume, &QAction::triggered, this, [this] { controller_.resume(); });
   connect(&controller_, &OperatorController::changed, this, &OperatorActions::refresh);
   refresh();
 }
 
 std::vector<QAction*> OperatorActions::all() const {
-  return {select, add,     subtract,  graspPoint, up,     down,    remove,
-          undo,   redo,    reset,     confirm,    back,   republish, stop,
-          help,   fitView, zoomIn,    zoomOut,    resetCloudView, tapCursor};
+  return {select, add,  subtract, graspPoint, up,      down,           remove,
+          undo,   redo, reset,    confirm,    back,    republish,      stop,
+          resume, help, fitView,  zoomIn,     zoomOut, resetCloudView, tapCursor};
 }
 
 void OperatorActions::refresh() {
@@ -114,7 +117,8 @@ void OperatorActions::refresh() {
   reset->setEnabled(editable && !selection->parts().empty());
   undo->setEnabled(editable && selection->canUndo());
   redo->setEnabled(editable && selection->canRedo());
-  confirm->setEnabled(confirmOffered(s));
+  confirm->setEnabled(controller_.stationStatus().confirmOffered);
+  resume->setEnabled(controller_.workflow().resumeOffered());
   republish->setEnabled(graspRequestStates(s) || placeRequestStates(s));
   back->setEnabled(controller_.segmenting() ||
                    (s != WorkflowState::kLive && s != WorkflowState::kHolding));

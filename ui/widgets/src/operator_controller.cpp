@@ -1,11 +1,12 @@
 #include "pats/ui/operator_controller.hpp"
 
 #include <algorithm>
+#include <cmath>
 #include <cstdint>
 #include <cstdlib>
 #include <cstring>
-#include <stdexcept>
 #include <exception>
+#include <stdexcept>
 #include <utility>
 
 #include "pats/common/thread_priority.hpp"
@@ -133,9 +134,22 @@ OperatorController::OperatorController(session::RobotLink& link, const session::
       emit messagePosted(QString::fromStdString(entry.text), true);
   });
   link_.setWakeup(wakeup_.callback());
+  tick_.setTimerType(Qt::PreciseTimer);
   tick_.setInterval(options_.tickPeriod);
   connect(&tick_, &QTimer::timeout, this, &OperatorController::onTick);
   tick_.start();
+  heartbeat_.setTimerType(Qt::PreciseTimer);
+  heartbeat_.setInterval(heartbeatPeriod(options_.heartbeatHz));
+  connect(&heartbeat_, &QTimer::timeout, this, &OperatorController::onHeartbeat);
+  heartbeat_.start();
+}
+
+std::chrono::milliseconds OperatorController::heartbeatPeriod(double hz) {
+  if (!std::isfinite(hz) || hz < kMinHeartbeatHz || hz > kMaxHeartbeatHz)
+    throw std::invalid_argument("heartbeat rate " + std::to_string(hz) + " Hz is outside " +
+                                std::to_string(static_cast<int>(kMinHeartbeatHz)) + " … " +
+                                std::to_string(static_cast<int>(kMaxHeartbeatHz)) + " Hz");
+  return std::chrono::milliseconds(static_cast<int>(std::lround(1000.0 / hz)));
 }
 
 OperatorController::~OperatorController() {
@@ -370,6 +384,7 @@ ActionResult OperatorController::back() {
   return report(workflow_.cancel());
 }
 ActionResult OperatorController::stop() { return report(workflow_.stop()); }
+ActionResult OperatorController::resume() { return report(workflow_.resume()); }
 ActionResult OperatorController::republish() { return report(workflow_.republish()); }
 
 ActionResult OperatorController::chooseAnotherGraspPoint() {
@@ -420,7 +435,7 @@ std::optional<double> OperatorController::shownImageAgeSeconds() const {
 StationStatus OperatorController::stationStatus() const {
   std::optional<double> cameraAge;
   if (live_) cameraAge = static_cast<double>(clock_.now() - live_->stamp) * 1e-9;
-  return ui::stationStatus(state(), workflow_.robotStatus(), health_, cameraAge);
+  return ui::stationStatus(state(), workflow_.robotStatus(), health_, cameraAge, workflow_.hold());
 }
 
 std::optional<double> OperatorController::executionElapsed() const {
@@ -450,7 +465,17 @@ void OperatorController::pump() {
 
 void OperatorController::onTick() {
   workflow_.checkExpiry();
+  workflow_.repeatStop();                // every tick (100 ms) while a STOP is unacknowledged
   if (executionStart_ || awaitStart_) {  // elapsed times move
+    bump();
+    emit changed();
+  }
+}
+
+void OperatorController::onHeartbeat() {
+  const bool wasFailing = !workflow_.heartbeatFailure().empty();
+  workflow_.beat();
+  if (wasFailing != !workflow_.heartbeatFailure().empty()) {
     bump();
     emit changed();
   }

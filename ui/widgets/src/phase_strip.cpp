@@ -168,6 +168,22 @@ void PhaseStrip::paintEvent(QPaintEvent*) {
       p.drawLine(QPointF(ax - 3, chip.center().y() + 4), QPointF(ax + 1, chip.center().y()));
     }
   }
+
+  // An unacknowledged STOP or a latch covers the chain: no phase means anything until it ends.
+  const session::HoldNotice hold = controller_.stationStatus().hold;
+  if (hold.hold == session::Hold::kStopUnacknowledged || hold.hold == session::Hold::kLatched) {
+    const QRectF banner(left, all.top() + 8, info.left() - 12 - left, all.height() - 16);
+    const bool unacknowledged = hold.hold == session::Hold::kStopUnacknowledged;
+    p.setPen(QPen(QColor(0xFF6B6B), 2));
+    p.setBrush(unacknowledged ? QColor(0xB3171D) : QColor(0x4A1C1C));
+    p.drawRoundedRect(banner, 8, 8);
+    QFont b = font();
+    b.setPixelSize(unacknowledged ? 20 : 16);
+    b.setBold(true);
+    p.setFont(b);
+    p.setPen(unacknowledged ? QColor(0xFFFFFF) : QColor(0xFFB4B4));
+    p.drawText(banner, Qt::AlignCenter, QString::fromStdString(hold.text));
+  }
 }
 
 }  // namespace pats::ui

@@ -909,6 +909,10 @@ std::pair<QString, QColor> SceneView::hint() const {
   QColor accent = kColours.green;
   const QString reason = QString::fromStdString(wf.reason());
   const StationStatus station = controller_.stationStatus();
+  // The workflow's hold outranks everything: until it ends no tap makes the robot move.
+  if (station.hold.hold == session::Hold::kStopUnacknowledged ||
+      station.hold.hold == session::Hold::kLatched)
+    return {QString::fromStdString(station.hold.text), kColours.red};
   if (station.link == LinkCondition::kLinkLost)
     return {tr("Link to the robot lost — waiting for it; check the robot / network"), kColours.red};
   const bool liveImage = !controller_.showsSnapshot() && station.activity != StationActivity::kMoving;

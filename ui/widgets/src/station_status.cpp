@@ -21,10 +21,18 @@ LinkCondition linkCondition(const LinkHealth& health, std::optional<double> came
 
 StationStatus stationStatus(WorkflowState state,
                             const std::optional<session::RobotStatus>& robotStatus,
-                            const LinkHealth& health, std::optional<double> cameraAgeSeconds) {
+                            const LinkHealth& health, std::optional<double> cameraAgeSeconds,
+                            const session::HoldNotice& hold) {
+  using session::Hold;
   StationStatus s;
   s.link = linkCondition(health, cameraAgeSeconds);
-  s.confirmOffered = confirmOffered(state);
+  s.hold = hold;
+  s.confirmOffered = confirmOffered(state) && hold.hold != Hold::kStopUnacknowledged &&
+                     hold.hold != Hold::kLatched;
+  if (hold.hold == Hold::kStopUnacknowledged) {
+    s.activity = StationActivity::kStopUnacknowledged;
+    return s;
+  }
   if (s.link == LinkCondition::kConnecting) {
     s.activity = StationActivity::kConnecting;
     return s;
@@ -77,6 +85,13 @@ StationStatus stationStatus(WorkflowState state,
     case WorkflowState::kStopped:
       s.activity = StationActivity::kStopped;
       break;
+  }
+  if (hold.hold == Hold::kLatched) {
+    s.activity = StationActivity::kLatched;
+  } else if (hold.hold == Hold::kBusyForAnotherStation &&
+             (s.activity == StationActivity::kReady || s.activity == StationActivity::kPlanning ||
+              s.activity == StationActivity::kHolding)) {
+    s.activity = StationActivity::kBusyForAnotherStation;
   }
   return s;
 }

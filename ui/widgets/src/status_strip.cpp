@@ -98,11 +98,15 @@ QString phaseText(session::Phase phase) {
 /// at work, green is ready or done.
 QString stateStyle(StationActivity a) {
   switch (a) {
+    case StationActivity::kStopUnacknowledged:
+      return chipStyle("#B3171D", "#FFFFFF", "#FF6B6B");
     case StationActivity::kLinkLost:
     case StationActivity::kRejected:
     case StationActivity::kFailed:
     case StationActivity::kStopped:
+    case StationActivity::kLatched:
       return chipStyle("#4A1C1C", "#FFB4B4", "#E5484D");
+    case StationActivity::kBusyForAnotherStation:
     case StationActivity::kConnecting:
     case StationActivity::kAwaitingConfirmation:
       return chipStyle("#4A3A12", "#F5B83D", "#F5B83D");
@@ -143,6 +147,12 @@ QString StatusStrip::stateText(const StationStatus& status) {
       return tr("FAILED");
     case StationActivity::kStopped:
       return tr("STOPPED");
+    case StationActivity::kStopUnacknowledged:
+      return tr("STOP NOT ACKNOWLEDGED");
+    case StationActivity::kLatched:
+      return tr("LATCHED · press Resume");
+    case StationActivity::kBusyForAnotherStation:
+      return tr("BUSY · another station");
   }
   return {};
 }
@@ -220,14 +230,28 @@ void StatusStrip::refresh() {
   applyText(executor_, stateText(station));
   applySheet(executor_, stateStyle(station.activity));
   QString message;
-  if (station.activity == StationActivity::kConnecting) {
+  using session::Hold;
+  const bool alarm =
+      station.hold.hold == Hold::kStopUnacknowledged || station.hold.hold == Hold::kLatched;
+  if (station.hold.hold != Hold::kNone) {
+    // The workflow's own line ("STOP not acknowledged", "Station lost — press Resume", …), then
+    // what the executor says.
+    message = QString::fromStdString(station.hold.text);
+    if (const auto& status = controller_.workflow().robotStatus();
+        status && !status->message.empty())
+      message += " · " + QString::fromStdString(status->message);
+  } else if (station.activity == StationActivity::kConnecting) {
     message = tr("Waiting for the robot's executor to answer");
   } else if (station.activity == StationActivity::kLinkLost) {
     message = tr("No status from the robot: commands wait until it is back");
   } else if (const auto& status = controller_.workflow().robotStatus()) {
     message = QString::fromStdString(status->message);
   }
+  const std::string& beat = controller_.workflow().heartbeatFailure();
+  if (!beat.empty()) message += tr(" · heartbeat failing: %1").arg(QString::fromStdString(beat));
   applyText(message_, message);
+  applySheet(message_,
+             alarm ? QStringLiteral("QLabel { color: #FF6B6B; font-weight: bold; }") : QString());
   // Topic chips: one per topic, kept; text and style change in place.
   while (chips_.size() > h.topics.size()) {
     delete chips_.back();

@@ -1,8 +1,10 @@
 #pragma once
 /// \file
 /// \brief The help overlay: a card over the whole window listing every action with its keyboard
-/// shortcut and what it does. Tap anywhere or press a key to close. GUI thread only.
+/// shortcut and what it does, and the station's identity (its station id, for an integrator
+/// matching the executor's audit log). Tap anywhere or press a key to close. GUI thread only.
 
+#include <QString>
 #include <QWidget>
 
 namespace pats::ui {
@@ -17,6 +19,9 @@ class HelpOverlay : public QWidget {
   HelpOverlay(const OperatorActions& actions, QWidget& parent);
   /// Shows it over the whole parent, or hides it.
   void toggle();
+  /// The identity line at the card's foot ("Station 3f2a09c1d4e5b677 · …"); empty: none.
+  void setStationInfo(const QString& text);
+  const QString& stationInfo() const { return stationInfo_; }
 
  protected:
   bool event(QEvent* e) override;
@@ -27,6 +32,7 @@ class HelpOverlay : public QWidget {
 
  private:
   const OperatorActions& actions_;
+  QString stationInfo_;
 };
 
 }  // namespace pats::ui

@@ -35,6 +35,9 @@ class OperatorActions : public QObject {
   QAction* back = nullptr;
   QAction* republish = nullptr;
   QAction* stop = nullptr;
+  /// Releases the robot's latch after a STOP or a lost station (Ctrl+R); enabled only while
+  /// the workflow offers it (Workflow::resumeOffered), never implied by Confirm.
+  QAction* resume = nullptr;
   QAction* help = nullptr;
   QAction* fitView = nullptr;
   QAction* zoomIn = nullptr;

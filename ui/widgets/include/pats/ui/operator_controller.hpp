@@ -4,7 +4,12 @@
 /// on the image into workflow actions according to the chosen tool, segments a new snapshot on a
 /// worker thread, and keeps what the views draw (live frame, preview cloud, link health, timing).
 ///
-/// Threading: lives on the GUI thread; every public member must be called there. The RobotLink's
+/// Threading: lives on the GUI thread; every public member must be called there. Two timers of
+/// the GUI thread's event loop keep the fail-safe command path (docs/interfaces.md §3.3, §4.5):
+/// the heartbeat timer calls Workflow::beat() (RobotLink::heartbeat) at
+/// ControllerOptions::heartbeatHz, so a blocked GUI thread stops beating and the executor's
+/// deadman fires; the tick (ControllerOptions::tickPeriod, 100 ms) re-sends an unacknowledged
+/// STOP. Neither runs on a worker or DDS thread. The RobotLink's
 /// wakeup (any thread) is turned into a queued Workflow::update() on the GUI thread. Segmentation
 /// runs on two private one-thread pools (speculative, and on-tap); each job gets its own copy of
 /// the frame header (the pixels are shared read-only, see LiveFrame) and hands its result back
@@ -86,8 +91,11 @@ bool sameScene(const cv::Mat& a, const cv::Mat& b, const SceneTolerance& toleran
 struct ControllerOptions {
   session::WorkflowOptions workflow;
   vision::SegmenterOptions segmenter;
-  /// Period of expiry checks and of the elapsed-time refresh while the robot moves.
+  /// Period of expiry checks, of the STOP repeats while a STOP is unacknowledged, and of the
+  /// elapsed-time refresh while the robot moves.
   std::chrono::milliseconds tickPeriod{100};
+  /// Deadman heartbeats per second (OperatorController::kMinHeartbeatHz … kMaxHeartbeatHz).
+  double heartbeatHz = 20;
   /// Segment live frames in the background while a tap would start a selection (see above).
   bool speculate = true;
   /// When a speculated tree serves another frame (see sameScene).
@@ -109,8 +117,15 @@ class OperatorController : public QObject {
   /// The controller's segmentation threads (on-tap and speculative) run this much nicer than the
   /// GUI thread that made the controller: only the GUI thread keeps the station's priority.
   static constexpr int kWorkerThreadNice = 5;
+  /// The heartbeat rates accepted (Hz): at least 10, so a station lease of 250 ms spans two
+  /// beats and more (docs/interfaces.md §3.3).
+  static constexpr double kMinHeartbeatHz = 10;
+  static constexpr double kMaxHeartbeatHz = 200;
+  /// The heartbeat timer's period for `hz`. \throws std::invalid_argument outside the range.
+  static std::chrono::milliseconds heartbeatPeriod(double hz);
 
   /// `link` and `clock` are borrowed and must outlive the controller.
+  /// \throws std::invalid_argument for a heartbeat rate outside the range.
   OperatorController(session::RobotLink& link, const session::Clock& clock,
                      ControllerOptions options = {}, QObject* parent = nullptr);
   /// Waits for a running segmentation to finish (its result is dropped).
@@ -142,6 +157,8 @@ class OperatorController : public QObject {
   session::ActionResult confirm();
   session::ActionResult back();
   session::ActionResult stop();
+  /// Release the robot's latch (Workflow::resume): never implied by another action.
+  session::ActionResult resume();
   session::ActionResult republish();
   /// Switches to the grasp-point tool: the next tap on the selection is the new grasp point.
   session::ActionResult chooseAnotherGraspPoint();
@@ -218,6 +235,7 @@ class OperatorController : public QObject {
   bool speculationAllowed() const;
   void pump();
   void onTick();
+  void onHeartbeat();
   void onStateChange(session::WorkflowState from, session::WorkflowState to);
   void trackPhase();
   void bump();
@@ -234,6 +252,7 @@ class OperatorController : public QObject {
   QThreadPool pool_;      ///< on-tap segmentation
   QThreadPool specPool_;  ///< speculative segmentation
   QTimer tick_;
+  QTimer heartbeat_;
   Tool tool_ = Tool::kSelect;
   bool segmenting_ = false;
   std::optional<cv::Point> pendingTap_;

@@ -36,6 +36,12 @@ enum class StationActivity {
   kDone,
   kFailed,
   kStopped,
+  /// STOP pressed here and not acknowledged by the robot yet (red, above everything else).
+  kStopUnacknowledged,
+  /// The robot is latched (a STOP, a lost station, a fault): Resume releases it.
+  kLatched,
+  /// The robot plans or executes another station's request (this station's asks wait).
+  kBusyForAnotherStation,
 };
 
 struct StationStatus {
@@ -43,7 +49,12 @@ struct StationStatus {
   StationActivity activity = StationActivity::kConnecting;
   /// The executor's phase while kMoving (kPlanning before the arm moves).
   session::Phase phase = session::Phase::kIdle;
+  /// A proposal is shown and may be confirmed now (not while a STOP is unacknowledged or the
+  /// robot is latched).
   bool confirmOffered = false;
+  /// The workflow's hold (Workflow::hold()), shown as it is: the status strip's message row and
+  /// the phase strip's banner read its text.
+  session::HoldNotice hold;
 };
 
 /// True in the states where a shown proposal can be confirmed.
@@ -54,9 +65,13 @@ bool confirmOffered(session::WorkflowState state);
 /// frame is older than kStaleImageSeconds.
 LinkCondition linkCondition(const LinkHealth& health, std::optional<double> cameraAgeSeconds);
 
-/// The station's status from the workflow state, the executor's last status and the link.
+/// The station's status from the workflow state, the executor's last status, the link and the
+/// workflow's hold. An unacknowledged STOP outranks the link's condition (it is what the
+/// operator must know first); a latch outranks the workflow state; another station's work
+/// shows while this station has nothing moving.
 StationStatus stationStatus(session::WorkflowState state,
                             const std::optional<session::RobotStatus>& robotStatus,
-                            const LinkHealth& health, std::optional<double> cameraAgeSeconds);
+                            const LinkHealth& health, std::optional<double> cameraAgeSeconds,
+                            const session::HoldNotice& hold = {});
 
 }  // namespace pats::ui
