@@ -9,9 +9,11 @@
 #include <QTimer>
 #include <QToolButton>
 #include <algorithm>
+#include <cerrno>
 #include <cmath>
 #include <csignal>
 #include <cstdio>
+#include <cstring>
 
 #include "supervised_child.hpp"
 #include "operator_app.hpp"
@@ -155,6 +157,41 @@ std::optional<sim::SceneTruth> DemoScript::readTruth() {
   }
 }
 
+bool DemoScript::signalSimulator() {
+  long long pid = 0;
+  if (options_.simPid) {
+    pid = *options_.simPid;
+  } else if (SupervisedChild* sim = app_.child("pats-sim"); sim && sim->running()) {
+    pid = sim->pid();
+  } else {
+    fail("the simulator is not running: no truth to check the outcome on");
+    return false;
+  }
+  if (::kill(static_cast<pid_t>(pid), SIGUSR1) != 0) {
+    fail(QString("cannot ask the simulator (pid %1) for its truth: %2")
+             .arg(pid)
+             .arg(std::strerror(errno)));
+    return false;
+  }
+  return true;
+}
+
+std::optional<sim::SceneTruth> DemoScript::startupTruth() {
+  if (!options_.simPid) return readTruth();  // the embedded child's first truth is fresh
+  // A simulator started separately may have written its file long ago: ask for a new one, once
+  // a first one shows it is running (its SIGUSR1 handler is installed before that write).
+  if (!startupTruthAsked_) {
+    const auto first = readTruth();
+    if (!first || !signalSimulator()) return std::nullopt;
+    truthSequenceAsked_ = first->sequence;
+    startupTruthAsked_ = true;
+    return std::nullopt;
+  }
+  auto now = readTruth();
+  if (now && now->sequence > truthSequenceAsked_) return now;
+  return std::nullopt;
+}
+
 bool DemoScript::nextObject() {
   while (candidate_ < candidates_.size()) {
     const sim::VisibleObject* o = candidates_[candidate_++];
@@ -171,12 +208,26 @@ void DemoScript::tick() {
   const WorkflowState s = c.state();
   switch (step_) {
     case Step::kWaitReady: {
-      if (!truth_) truth_ = readTruth();
-      if (step_ == Step::kFinished) return;  // a malformed truth file
+      if (options_.simPid &&
+          (*options_.simPid <= 0 || ::kill(static_cast<pid_t>(*options_.simPid), 0) != 0)) {
+        fail(QString("no simulator process %1 to ask for the truth (--sim-pid)")
+                 .arg(*options_.simPid));
+        return;
+      }
+      if (!truth_) truth_ = startupTruth();
+      if (step_ == Step::kFinished) return;  // a malformed truth file, a simulator gone
       const bool ready = truth_ && c.liveFrame() && c.previewCloud() && app_.link().executorAlive() &&
                          app_.link().requestsMatched();
       if (!ready) {
-        if (timedOut(options_.readyTimeoutS))
+        if (timedOut(options_.readyTimeoutS) && !app_.link().executorAlive())
+          fail(QString("the robot never answered: no status from pats-executor on DDS domain %1 "
+                       "within %2 s (is it running on this domain and namespace?); camera %3, "
+                       "truth %4")
+                   .arg(app_.domainId())
+                   .arg(options_.readyTimeoutS)
+                   .arg(c.liveFrame() ? "yes" : "no")
+                   .arg(truth_ ? "read" : "missing"));
+        else if (timedOut(options_.readyTimeoutS))
           fail(QString("not ready after %1 s (camera %2, cloud %3, executor %4, truth %5)")
                    .arg(options_.readyTimeoutS)
                    .arg(c.liveFrame() ? "yes" : "no")
@@ -340,8 +391,7 @@ void DemoScript::tick() {
       if (s == WorkflowState::kDone) {
         screenshot("08_done");
         truthSequenceAsked_ = truth_->sequence;
-        if (SupervisedChild* sim = app_.child("pats-sim"); sim && sim->running())
-          ::kill(static_cast<pid_t>(sim->pid()), SIGUSR1);
+        if (!signalSimulator()) return;
         go(Step::kWaitTruth, "done: asking the simulator where the object is");
       } else if (s == WorkflowState::kFailed || s == WorkflowState::kStopped) {
         fail("the place ended " + QString(session::toString(s)) + ": " +

@@ -1,11 +1,16 @@
 #pragma once
 /// \file
 /// \brief The scripted demo (`pats-operator --demo --out DIR`): one whole pick-and-place on the
-/// embedded simulated robot, performed through the operator window like a user would — taps on
+/// embedded simulated robot — or, with `--robot --truth-json FILE --sim-pid PID`, on a pats-sim
+/// and pats-executor started separately — performed through the operator window like a user
+/// would — taps on
 /// the scene view (synthesised mouse events), clicks on the panel's buttons — at the pixels an
 /// operator who sees the scene would choose (pats-sim's ground truth: an object's interior
 /// pixel, a free table spot). Progress on stdout, screenshots in DIR, the outcome checked on the
-/// simulator's truth afterwards. Runs on the GUI thread from a timer: never blocks it.
+/// simulator's truth afterwards. Every truth the demo acts on is fresh: the simulator (the
+/// embedded child, or the process DemoOptions::simPid) is sent SIGUSR1 and the demo waits for a
+/// truth of a higher sequence — except the embedded simulator's first one, written at its first
+/// camera frame. Runs on the GUI thread from a timer: never blocks it.
 
 #include <QAction>
 #include <QElapsedTimer>
@@ -27,6 +32,9 @@ class OperatorApp;
 struct DemoOptions {
   QString outDir;     ///< screenshots go here (created)
   QString truthJson;  ///< the file pats-sim writes (--truth-json)
+  /// A simulator started separately: its process id, signalled (SIGUSR1) before each truth
+  /// read. Unset: the app's embedded pats-sim child.
+  std::optional<long long> simPid;
   double readyTimeoutS = 120;   ///< camera, executor and truth
   double stepTimeoutS = 90;     ///< each proposal / segmentation
   double motionTimeoutS = 240;  ///< each execution (grasp, place)
@@ -63,6 +71,10 @@ class DemoScript : public QObject {
   bool nextObject();
   /// The truth file (nullopt while not written yet); a malformed one fails the demo.
   std::optional<sim::SceneTruth> readTruth();
+  /// Sends SIGUSR1 to the simulator; fails the demo (false) when it cannot.
+  bool signalSimulator();
+  /// The truth to start from (nullopt while it is not there yet; see the file comment).
+  std::optional<sim::SceneTruth> startupTruth();
 
   OperatorApp& app_;
   DemoOptions options_;
@@ -76,6 +88,7 @@ class DemoScript : public QObject {
   std::string pickedName_;
   cv::Point pickPixel_;
   std::uint64_t truthSequenceAsked_ = 0;
+  bool startupTruthAsked_ = false;
   bool shotExecuting_ = false, shotPlacing_ = false;
   int failedPicks_ = 0;
   bool ok_ = false;

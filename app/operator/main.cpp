@@ -1,8 +1,11 @@
 // pats-operator: the operator station. With no arguments, the embedded default: pats-sim and
 // pats-executor as child processes on a private loopback DDS domain. --robot joins a robot's
-// domain instead. --demo --out DIR performs one scripted pick-and-place and exits.
+// domain instead. --demo --out DIR performs one scripted pick-and-place and exits: on the
+// embedded robot, or with --robot --truth-json FILE --sim-pid PID on a simulator and executor
+// started separately.
 #include <QApplication>
 #include <QDir>
+#include <QFileInfo>
 #include <QTimer>
 #include <algorithm>
 #include <atomic>
@@ -10,14 +13,15 @@
 #include <cstdio>
 #include <map>
 #include <numeric>
-#include <string>
 #include <optional>
+#include <string>
 #include <vector>
 
 #include <CLI/CLI.hpp>
 
 #include "demo_script.hpp"
 #include "operator_app.hpp"
+#include "pats/ui/operator_controller.hpp"
 #include "pats/ui/scene_view.hpp"
 #include "pats/ui/theme.hpp"
 #ifdef PATS_UI_HAS_CLOUD
@@ -166,8 +170,28 @@ int main(int argc, char** argv) {
   cli.add_option("--speed", options.simSpeed, "embedded simulator's speed (simulated s per s)")
       ->capture_default_str();
   cli.add_option("--bin-dir", binDir, "folder of pats-sim and pats-executor (default: this one's)");
-  cli.add_flag("--demo", demo, "perform one scripted pick-and-place on the embedded robot, exit");
+  cli.add_flag("--demo", demo,
+               "perform one scripted pick-and-place and exit (embedded robot; with --robot: the "
+               "simulator of --truth-json / --sim-pid)");
   cli.add_option("--out", out, "--demo: folder for the screenshots")->capture_default_str();
+  std::string truthJson;
+  cli.add_option("--truth-json", truthJson,
+                 "--demo: the simulator's truth file (pats-sim --truth-json; embedded default: "
+                 "DIR/truth.json of --out)");
+  std::optional<long long> simPid;
+  cli.add_option("--sim-pid", simPid,
+                 "--robot --demo: process id of that pats-sim, sent SIGUSR1 before each truth read")
+      ->check(CLI::PositiveNumber);
+  double readyTimeout = 120;
+  cli.add_option("--ready-timeout", readyTimeout,
+                 "--demo: seconds to wait for the camera, the executor and the truth")
+      ->check(CLI::PositiveNumber)
+      ->capture_default_str();
+  cli.add_option("--heartbeat-hz", options.heartbeatHz,
+                 "deadman heartbeats per second, sent from the GUI thread (10..200)")
+      ->check(CLI::Range(pats::ui::OperatorController::kMinHeartbeatHz,
+                         pats::ui::OperatorController::kMaxHeartbeatHz))
+      ->capture_default_str();
   cli.add_flag("--verbose-children", options.verboseChildren, "the executor logs on stderr");
   cli.add_option("--child-nice", options.childNice,
                  "embedded: nice increment of pats-sim and pats-executor over this process "
@@ -179,8 +203,16 @@ int main(int argc, char** argv) {
                "leave out the 3D cloud view (saves the CPU its render thread takes with software "
                "OpenGL)");
   CLI11_PARSE(cli, argc, argv);
-  if (demo && options.joinRobot) {
-    std::fprintf(stderr, "pats-operator: --demo runs on the embedded robot; drop --robot\n");
+  if (demo && options.joinRobot && (truthJson.empty() || !simPid)) {
+    std::fprintf(stderr,
+                 "pats-operator: --robot --demo needs the simulator's --truth-json FILE and "
+                 "--sim-pid PID (the pats-sim started with --truth-json FILE)\n");
+    return 2;
+  }
+  if (simPid && !(demo && options.joinRobot)) {
+    std::fprintf(stderr,
+                 "pats-operator: --sim-pid is for --robot --demo (the embedded demo "
+                 "signals its own simulator)\n");
     return 2;
   }
   options.domain = domain;
@@ -188,8 +220,15 @@ int main(int argc, char** argv) {
   options.binDir = QString::fromStdString(binDir);
   if (demo) {
     QDir().mkpath(QString::fromStdString(out));
-    options.truthJson = QDir(QString::fromStdString(out)).absoluteFilePath("truth.json");
-    QFile::remove(options.truthJson);
+    if (options.joinRobot) {
+      options.truthJson = QFileInfo(QString::fromStdString(truthJson)).absoluteFilePath();
+    } else {
+      // The embedded simulator writes it afresh: an earlier run's file must not be taken.
+      options.truthJson = truthJson.empty()
+                              ? QDir(QString::fromStdString(out)).absoluteFilePath("truth.json")
+                              : QFileInfo(QString::fromStdString(truthJson)).absoluteFilePath();
+      QFile::remove(options.truthJson);
+    }
   }
 
 #ifdef PATS_UI_HAS_CLOUD
@@ -216,8 +255,12 @@ int main(int argc, char** argv) {
     app.window().show();
     std::optional<pats::operator_app::DemoScript> script;
     if (demo) {
-      script.emplace(app, pats::operator_app::DemoOptions{QString::fromStdString(out),
-                                                          options.truthJson});
+      pats::operator_app::DemoOptions demoOptions;
+      demoOptions.outDir = QString::fromStdString(out);
+      demoOptions.truthJson = options.truthJson;
+      demoOptions.simPid = simPid;
+      demoOptions.readyTimeoutS = readyTimeout;
+      script.emplace(app, demoOptions);
       QObject::connect(&*script, &pats::operator_app::DemoScript::finished,
                        [](bool ok) { QApplication::exit(ok ? 0 : 1); });
 #ifdef PATS_UI_HAS_CLOUD

@@ -12,9 +12,11 @@
 #include <unistd.h>
 
 #include "nicer_participant.hpp"
-#include "supervised_child.hpp"
+#include "pats/common/station_id.hpp"
 #include "pats/comms/dds_environment.hpp"
+#include "pats/ui/help_overlay.hpp"
 #include "pats/ui/status_strip.hpp"
+#include "supervised_child.hpp"
 
 namespace pats::operator_app {
 
@@ -94,9 +96,21 @@ OperatorApp::OperatorApp(AppOptions options, QObject* parent)
   topics_ = std::make_unique<comms::TopicCatalog>(options_.robotNamespace);
   link_ = std::make_unique<comms::DdsRobotLink>(*participant_, *topics_);
   feeds_ = std::make_unique<comms::OperatorFeeds>(*participant_, *topics_);
+  const std::string station = common::formatStationId(link_->stationId());
+  std::printf(
+      "pats-operator: station %s (every request and command carries it), heartbeat "
+      "%g Hz\n",
+      station.c_str(), options_.heartbeatHz);
+  std::fflush(stdout);
 
-  controller_ = std::make_unique<ui::OperatorController>(*link_, clock_);
+  ui::ControllerOptions controllerOptions;
+  controllerOptions.heartbeatHz = options_.heartbeatHz;
+  controller_ = std::make_unique<ui::OperatorController>(*link_, clock_, controllerOptions);
   window_ = std::make_unique<ui::MainWindow>(*controller_, nullptr, options_.with3d);
+  window_->helpOverlay().setStationInfo(QString("Station %1 · DDS domain %2 · namespace %3")
+                                            .arg(QString::fromStdString(station))
+                                            .arg(domain_)
+                                            .arg(QString::fromStdString(options_.robotNamespace)));
   connect(&window_->statusStrip(), &ui::StatusStrip::restartRequested, this,
           &OperatorApp::restartChild);
 

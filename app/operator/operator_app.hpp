@@ -47,6 +47,8 @@ struct AppOptions {
   int childNice = 10;
   /// false: no 3D cloud view (slow software GL).
   bool with3d = true;
+  /// Deadman heartbeats per second, sent from the GUI thread (ui::OperatorController).
+  double heartbeatHz = 20;
 };
 
 class OperatorApp : public QObject {

@@ -23,3 +23,21 @@ pats_add_ui_test(operator_e2e_test LABELS integration physics TIMEOUT 300
 target_compile_definitions(operator_e2e_test PRIVATE
   PATS_BIN_DIR="$<TARGET_FILE_DIR:pats_sim_app>")
 add_dependencies(operator_e2e_test pats_operator_app pats_sim_app pats_executor_app)
+
+# `pats-operator --robot --demo` against a pats-sim and a pats-executor the test starts (~1–3 min).
+pats_add_ui_test(operator_robot_demo_test LABELS integration physics TIMEOUT 400
+  SOURCES robot_demo_test.cpp
+  LIBS pats_operator_core Qt6::Test)
+target_compile_definitions(operator_robot_demo_test PRIVATE
+  PATS_BIN_DIR="$<TARGET_FILE_DIR:pats_sim_app>")
+add_dependencies(operator_robot_demo_test pats_operator_app pats_sim_app pats_executor_app)
+
+# The station's STOP / latch / Resume over DDS against comms' scripted executor peer (~5 s).
+if(TARGET pats_comms_test_peer)
+  pats_add_ui_test(operator_stop_over_dds_test LABELS integration TIMEOUT 120
+    SOURCES stop_over_dds_test.cpp
+    LIBS pats_operator_core Qt6::Test)
+  target_compile_definitions(operator_stop_over_dds_test PRIVATE
+    PATS_COMMS_TEST_PEER="$<TARGET_FILE:pats_comms_test_peer>")
+  add_dependencies(operator_stop_over_dds_test pats_comms_test_peer)
+endif()
