@@ -5,7 +5,9 @@
 #include <gtest/gtest.h>
 #include <unistd.h>
 
+#include <QElapsedTimer>
 #include <QTest>
+#include <cstdio>
 #include <memory>
 
 #include "pats/comms/dds_environment.hpp"
@@ -51,12 +53,21 @@ TEST(OperatorStopOverDds, UnacknowledgedUntilTheEchoThenLatchedUntilResume) {
   EXPECT_EQ(controller.workflow().hold().hold, Hold::kNone);
   EXPECT_FALSE(controller.resume().ok);
 
+  const std::uint64_t beatsBefore = link.counters().heartbeatsSent;
+  QElapsedTimer sinceStop;
+  sinceStop.start();
   ASSERT_TRUE(controller.stop());
   EXPECT_TRUE(controller.workflow().stopUnacknowledged());
   EXPECT_EQ(controller.stationStatus().activity, ui::StationActivity::kStopUnacknowledged);
   ASSERT_TRUE(
       QTest::qWaitFor([&] { return !controller.workflow().stopUnacknowledged(); }, kAnswerMs))
       << "no status echoed the STOP";
+  const qint64 ackMs = sinceStop.elapsed();
+  std::printf("figure: STOP acknowledged %lld ms after the press over DDS, %llu STOP(s) sent; "
+              "%llu heartbeats meanwhile\n",
+              static_cast<long long>(ackMs),
+              static_cast<unsigned long long>(controller.workflow().stopsSent()),
+              static_cast<unsigned long long>(link.counters().heartbeatsSent - beatsBefore));
   const session::HoldNotice latched = controller.workflow().hold();
   EXPECT_EQ(latched.hold, Hold::kLatched);
   EXPECT_EQ(latched.latch, Latch::kStop);

@@ -12,6 +12,7 @@
 #include <QToolButton>
 #include <algorithm>
 #include <chrono>
+#include <cstdio>
 #include <stdexcept>
 #include <thread>
 
@@ -54,6 +55,8 @@ TEST(FailSafeHeartbeat, BeatsAtTheRateWhileTheEventLoopRunsAndNotWhileTheGuiThre
     gaps.push_back(msBetween(link.heartbeatTimes[i - 1], link.heartbeatTimes[i]));
   std::sort(gaps.begin(), gaps.end());
   const double median = gaps[gaps.size() / 2];
+  std::printf("figure: heartbeat gaps at 20 Hz: median %.1f ms, max %.1f ms over %zu beats\n",
+              median, gaps.back(), link.heartbeatTimes.size());
   EXPECT_GT(median, 40.0);
   EXPECT_LT(median, 60.0);
 
@@ -124,6 +127,7 @@ TEST(FailSafeStop, RepeatedEvery100MsUntilAStatusAcknowledgesIt) {
   // 7 repeats at 100 ms: at least ~0.6 s, and (with a loaded host) well under the wait's bound.
   EXPECT_GE(elapsed, 600.0);
   EXPECT_LE(link.stops, static_cast<int>(elapsed / 100.0) + 2);
+  std::printf("figure: %d STOPs in %.0f ms before the acknowledgement\n", link.stops, elapsed);
   // Acknowledged: the repeats end (checked over 10 more beats, 0.5 s of the event loop).
   link.push(latched(Latch::kStop, true, true));
   ASSERT_TRUE(test::waitUntil([&] { return !controller.workflow().stopUnacknowledged(); }));
