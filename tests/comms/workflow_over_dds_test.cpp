@@ -29,7 +29,6 @@ constexpr TimeNs kStart = 1'000'000'000'000;
 constexpr TimeNs kSnapshotStamp = 999'000'000'000;
 constexpr TimeNs kLiveStamp = 1'000'500'000'000;
 constexpr TimeNs kTtl = 2'000'000'000;
-constexpr std::uint16_t kStation = 7;
 
 enum class Transport { kFake, kDds };
 
@@ -66,7 +65,6 @@ class WorkflowOverLinkTest : public ::testing::Test {
     }
     session::WorkflowOptions o;
     o.requestTimeToLive = kTtl;
-    o.stationId = kStation;
     wf = std::make_unique<session::Workflow>(robot->link(), clock, o);
   }
 
@@ -141,7 +139,7 @@ TEST_P(WorkflowOverLink, GraspHoldPlaceDone) {
   ASSERT_EQ(sent.grasps.size(), 1u);
   const session::GraspRequest& g = sent.grasps[0];
   EXPECT_EQ(g.id, wf->currentRequest());
-  EXPECT_EQ(g.id >> 48, kStation);
+  EXPECT_EQ(g.id, 1U) << "request ids are a plain per-station sequence";
   EXPECT_EQ(g.snapshotStamp, kSnapshotStamp);
   EXPECT_EQ(g.expiry, kStart + kTtl);
   EXPECT_EQ(g.pixel, cv::Point(1, 1));

@@ -55,6 +55,7 @@ constexpr int kPlaceTargets = 6;       // place taps tried when the robot reject
 // cloud of that instant (large, so later than the colour image) must have reached the executor.
 constexpr auto kCloudLag = std::chrono::milliseconds(600);
 constexpr double kStatusWait = 2.0;  // s for the robot's status after a STOP
+constexpr auto kStopRepeat = std::chrono::milliseconds(100);  // an unacknowledged STOP is re-sent
 constexpr int kShelfInsetPx = 3;     // put-down tap above the lowest pixel of the object's mask
 // A request stays valid this long: the operator waits for a slow planner on a loaded machine.
 constexpr session::TimeNs kRequestTimeToLive = 60'000'000'000;
@@ -288,6 +289,29 @@ class SceneRun {
     return false;
   }
 
+  // STOP, as an operator presses it: repeated until the robot acknowledges it, then released
+  // with Resume (the robot latches on a STOP and moves again only after one).
+  void stopAndResume() {
+    workflow_->stop();
+    const auto deadline = SteadyClock::now() + wall(kStatusWait);
+    auto next_repeat = SteadyClock::now() + kStopRepeat;
+    while (workflow_->stopUnacknowledged() && SteadyClock::now() < deadline) {
+      workflow_->update();
+      if (SteadyClock::now() >= next_repeat) {
+        workflow_->repeatStop();
+        next_repeat += kStopRepeat;
+      }
+      checkChildren();
+      std::this_thread::sleep_for(kPoll);
+    }
+    if (workflow_->stopUnacknowledged()) say("STOP not acknowledged within " + std::to_string(kStatusWait) + " s");
+    pump([](WorkflowState) { return false; }, kStatusWait);
+    if (workflow_->resumeOffered()) {
+      workflow_->resume();
+      pump([this](WorkflowState) { return workflow_->hold().latch == session::Latch::kNone; }, kStatusWait);
+    }
+  }
+
   // Back to the live view (or holding), as an operator dismisses and cancels.
   void backToLive() {
     for (int i = 0; i < 4; ++i) {
@@ -383,13 +407,11 @@ class SceneRun {
       // pats-executor keeps its "holding" after a STOP while idle (it re-reads the gripper only
       // for a request it stops), so a robot whose object slipped out refuses every grasp; the
       // operator restarts the executor daemon, which starts from the gripper's real state.
-      workflow_->stop();
-      pump([](WorkflowState) { return false; }, kStatusWait);
+      stopAndResume();
       backToLive();
       executor_->terminate(kStopGrace);
       startExecutor();
-      workflow_->stop();  // the new executor's status (not holding) decides the dismiss
-      pump([](WorkflowState) { return false; }, kStatusWait);
+      stopAndResume();  // the new executor's status (not holding) decides the dismiss
       backToLive();
       ++executor_restarts_;
       notes_.push_back("pats-executor restarted (it kept holding an object that had slipped out)");
@@ -413,8 +435,7 @@ class SceneRun {
     backToLive();
     workflow_->update();
     if (workflow_->state() == WorkflowState::kHolding) {
-      workflow_->stop();
-      pump([](WorkflowState) { return false; }, kStatusWait);
+      stopAndResume();
       backToLive();
     }
   }
