@@ -10,19 +10,13 @@
 #include <memory>
 #include <string>
 
+#include "run_command.hpp"
+
 namespace {
 
 namespace fs = std::filesystem;
 
-std::string run(const std::string& command, int& status) {
-  std::string out;
-  std::unique_ptr<FILE, int (*)(FILE*)> pipe(popen(command.c_str(), "r"), pclose);
-  if (!pipe) return out;
-  std::array<char, 4096> buffer{};
-  while (fgets(buffer.data(), buffer.size(), pipe.get()) != nullptr) out += buffer.data();
-  status = pclose(pipe.release());
-  return out;
-}
+using pats::cli::testing::runCommand;
 
 nlohmann::json scenario(const std::string& name, int domain) {
   const fs::path out = fs::path(PATS_BINARY_DIR) / "tests" / ("pats_faults_" + name);
@@ -30,7 +24,7 @@ nlohmann::json scenario(const std::string& name, int domain) {
   const std::string command = std::string(PATS_BINARY_DIR) + "/bin/pats faults --scenario " + name +
                               " --domain " + std::to_string(domain) + " --json --quiet --out " + out.string();
   int status = -1;
-  const std::string text = run(command, status);
+  const std::string text = runCommand(command, status);
   const auto j = nlohmann::json::parse(text, nullptr, false);
   if (j.is_discarded() || !j.contains("scenarios") || j["scenarios"].size() != 1) {
     ADD_FAILURE() << "pats faults printed no report (status " << status << "): " << text;
@@ -74,6 +68,18 @@ TEST(PatsFaults, AnExecutorRestartedWhileHoldingPlacesTheObject) {
   const auto r = scenario("restart-holding", 185);
   ASSERT_TRUE(r.value("passed", false)) << r.value("reason", std::string("no report"));
   EXPECT_TRUE(r["notes"]["held_after"].get<std::string>().empty());
+}
+
+TEST(PatsFaults, ARestartedStationGetsItsOwnAnswersAndNeverAnEarlierProcesss) {
+  const auto r = scenario("restarted-station", 186);
+  ASSERT_TRUE(r.value("passed", false)) << r.value("reason", std::string("no report"));
+  EXPECT_NE(r["notes"]["first_station"], r["notes"]["restarted_station"]);
+}
+
+TEST(PatsFaults, AnotherStationsConfirmOrCancelIsRefusedAndNothingMoves) {
+  const auto r = scenario("two-stations", 187);
+  ASSERT_TRUE(r.value("passed", false)) << r.value("reason", std::string("no report"));
+  EXPECT_EQ(r["figures"]["moved"].get<double>(), 0.0);
 }
 
 }  // namespace

@@ -12,20 +12,14 @@
 #include <memory>
 #include <string>
 
+#include "run_command.hpp"
+
 namespace {
 
 namespace fs = std::filesystem;
 constexpr const char* kObject = "PATS_TRIAL_TEST_OBJECT";
 
-std::string run(const std::string& command, int& status) {
-  std::string out;
-  std::unique_ptr<FILE, int (*)(FILE*)> pipe(popen(command.c_str(), "r"), pclose);
-  if (!pipe) return out;
-  std::array<char, 4096> buffer{};
-  while (fgets(buffer.data(), buffer.size(), pipe.get()) != nullptr) out += buffer.data();
-  status = pclose(pipe.release());
-  return out;
-}
+using pats::cli::testing::runCommand;
 
 TEST(PatsTrial, OneObjectIsPickedAndPlacedAndJudgedFromPhysics) {
   const fs::path out = fs::path(PATS_BINARY_DIR) / "tests" / "pats_trial_one_object";
@@ -35,7 +29,7 @@ TEST(PatsTrial, OneObjectIsPickedAndPlacedAndJudgedFromPhysics) {
       std::string(PATS_BINARY_DIR) + "/bin/pats trial --scene cabinet1 --objects " + object +
       " --tries 1 --seed 1 --domain 231 --json --quiet --out " + out.string();
   int status = -1;
-  const std::string stdout_text = run(command, status);
+  const std::string stdout_text = runCommand(command, status);
   ASSERT_EQ(status, 0) << stdout_text;
   const auto j = nlohmann::json::parse(stdout_text);
   EXPECT_EQ(j["attempts"], 1);
@@ -59,10 +53,10 @@ TEST(PatsTrial, OneObjectIsPickedAndPlacedAndJudgedFromPhysics) {
 
 TEST(PatsTrial, BadArgumentsAreOneClearError) {
   int status = -1;
-  run(std::string(PATS_BINARY_DIR) + "/bin/pats trial 2>&1", status);
+  runCommand(std::string(PATS_BINARY_DIR) + "/bin/pats trial 2>&1", status);
   EXPECT_NE(status, 0);
   const std::string text =
-      run(std::string(PATS_BINARY_DIR) + "/bin/pats trial --scene kitchen 2>&1", status);
+      runCommand(std::string(PATS_BINARY_DIR) + "/bin/pats trial --scene kitchen 2>&1", status);
   EXPECT_NE(status, 0);
   EXPECT_NE(text.find("kitchen"), std::string::npos) << text;
 }

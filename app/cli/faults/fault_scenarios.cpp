@@ -45,17 +45,18 @@ constexpr auto kAfterResume = 2s;  // watched for motion after SIGCONT
 constexpr double kMemoryLimitMb = 50.0;
 constexpr double kStopAckLimitMs = 100.0;
 
-double wallNow() {
-  return std::chrono::duration<double>(std::chrono::system_clock::now().time_since_epoch()).count();
-}
-
-std::string readFile(const fs::path& path) {
+// A log file's text (empty when it cannot be read: a program that wrote nothing yet).
+std::string readLog(const fs::path& path) {
   std::ifstream in(path, std::ios::binary);
-  if (!in) throw std::runtime_error("cannot read " + path.string());
   std::ostringstream text;
   text << in.rdbuf();
   return text.str();
 }
+
+double wallNow() {
+  return std::chrono::duration<double>(std::chrono::system_clock::now().time_since_epoch()).count();
+}
+
 
 // VmRSS of a process, MB (0 when it cannot be read).
 double residentMb(pid_t pid) {
@@ -126,7 +127,7 @@ class Robot {
     if (!sim_->waitForLine([&](const std::string& l) { return l.rfind(prefix, 0) == 0; }, 60s)) {
       throw std::runtime_error("pats-sim wrote no truth " + std::to_string(want));
     }
-    return trial::parseSceneTruth(readFile(truth_));
+    return trial::parseSceneTruth(trial::readTruthText(truth_.string()));
   }
 
   // Waits until the arm has been at rest for kRestHold (from the joint log); the wall time it
@@ -182,8 +183,30 @@ class StatusWatch {
                   phase_ = std::string(comms::viewString(s.phase_));
                   progress_ = s.progress_;
                   latch_ = s.latch_;
+                  owner_ = s.owner_station_id_;
+                  last_station_ = s.last_station_id_;
+                  last_request_ = std::string(comms::viewString(s.last_request_id_));
+                  last_result_ = s.last_result_;
+                  message_ = std::string(comms::viewString(s.message_));
                   changed_.notify_all();
                 }) {}
+
+  // Waits until the last result names `request` of `station` and its message contains `text`.
+  bool waitForResult(std::uint64_t station, const std::string& request, const std::string& text,
+                     std::chrono::seconds timeout) {
+    std::unique_lock<std::mutex> lock(mutex_);
+    return changed_.wait_for(lock, timeout, [&] {
+      return last_station_ == station && last_request_ == request && message_.find(text) != std::string::npos;
+    });
+  }
+  std::uint64_t owner() const {
+    const std::lock_guard<std::mutex> lock(mutex_);
+    return owner_;
+  }
+  std::string message() const {
+    const std::lock_guard<std::mutex> lock(mutex_);
+    return message_;
+  }
 
   // Waits until the status's phase is `phase` with progress ≥ `progress`.
   bool waitForPhase(const std::string& phase, float progress, std::chrono::seconds timeout) {
@@ -203,6 +226,11 @@ class StatusWatch {
   std::string phase_;
   float progress_ = 0.0F;
   std::uint8_t latch_ = 0;
+  std::uint64_t owner_ = 0;
+  std::uint64_t last_station_ = 0;
+  std::string last_request_;
+  std::uint8_t last_result_ = 0;
+  std::string message_;
   comms::Reader<comms::msg::ExecutorStatus> reader_;
 };
 
@@ -437,11 +465,88 @@ FaultResult restartHolding(const FaultsOptions& options, Robot& robot) {
   return result;
 }
 
+// The station id a fault-station printed in its "station <hex> ready" line (0 if none).
+std::uint64_t stationIdOf(ChildProcess& station, const fs::path& log) {
+  std::istringstream in(readLog(log));
+  std::string line;
+  while (std::getline(in, line)) {
+    if (line.rfind("station ", 0) == 0 && line.find(" ready") != std::string::npos) {
+      return std::stoull(line.substr(8, 16), nullptr, 16);
+    }
+  }
+  (void)station;
+  return 0;
+}
+
+FaultResult restartedStation(const FaultsOptions& options, Robot& robot) {
+  FaultResult result{"restarted-station"};
+  auto first = startStation(options, robot, "station-first", {"--pick", options.object, "--no-confirm"});
+  if (!stationSays(*first, "grasp 1 proposed")) throw std::runtime_error("the first station's request 1 got no plan");
+  const std::uint64_t first_id = stationIdOf(*first, robot.dir() / "station-first.log");
+  first->killNow();
+  // A new process of the same station, request ids from 1 again: it must get its own answers.
+  auto again = startStation(options, robot, "station-again", {"--pick", options.object});
+  const bool proposed = stationSays(*again, "grasp 1 proposed");
+  const bool held = proposed && stationSays(*again, "holding");
+  const std::uint64_t again_id = stationIdOf(*again, robot.dir() / "station-again.log");
+  const std::string executor_log = readLog(robot.dir() / "pats-executor-1.log");
+  const auto mark = [](std::uint64_t id) { return "request 1 (station " + common::formatStationId(id) + ")"; };
+  const bool old_ran = executor_log.find(mark(first_id) + ": approaching") != std::string::npos;
+  const bool new_ran = executor_log.find(mark(again_id) + " succeeded") != std::string::npos;
+  result.notes["first_station"] = common::formatStationId(first_id);
+  result.notes["restarted_station"] = common::formatStationId(again_id);
+  if (first_id == 0 || again_id == 0 || first_id == again_id) {
+    result.reason = "the two station processes did not have two station ids";
+  } else if (!held) {
+    result.reason = "the restarted station's own request 1 did not end holding (see station-again.log)";
+  } else if (old_ran || !new_ran) {
+    result.reason = "the executor ran the first process's plan, or not the restarted one's";
+  } else {
+    result.passed = true;
+  }
+  return result;
+}
+
+FaultResult twoStations(const FaultsOptions& options, Robot& robot) {
+  FaultResult result{"two-stations"};
+  StatusWatch watch(options.domain);
+  auto owner = startStation(options, robot, "station-owner", {"--pick", options.object, "--no-confirm"});
+  if (!stationSays(*owner, "grasp 1 proposed")) throw std::runtime_error("the owner's request 1 got no plan");
+  const std::uint64_t owner_id = stationIdOf(*owner, robot.dir() / "station-owner.log");
+  OwnStation other(options.domain);
+  if (!other.ready(60s)) throw std::runtime_error("the executor does not answer the second station");
+  const std::uint64_t other_id = other.link().stationId();
+  const double before = wallNow();
+  other.link().confirm(1);  // the owner's request id, from another station
+  const bool confirm_refused = watch.waitForResult(other_id, "1", "belongs to station", 10s);
+  other.link().cancel(1);
+  const bool cancel_refused = watch.waitForResult(other_id, "1", "cancel refused", 10s);
+  std::this_thread::sleep_for(1s);  // watched: the arm must not move for the other's confirm
+  const bool moved = robot.movedBetween(before, wallNow());
+  result.notes["owner_station"] = common::formatStationId(owner_id);
+  result.notes["other_station"] = common::formatStationId(other_id);
+  result.notes["last_message"] = watch.message();
+  result.figures["moved"] = moved ? 1.0 : 0.0;
+  if (!confirm_refused) {
+    result.reason = "the other station's Confirm was not refused with a reason";
+  } else if (!cancel_refused) {
+    result.reason = "the other station's Cancel was not refused with a reason";
+  } else if (moved) {
+    result.reason = "the arm moved for another station's Confirm";
+  } else if (watch.owner() != owner_id) {
+    result.reason = "the owner's plan no longer awaits its confirmation";
+  } else {
+    result.passed = true;
+  }
+  return result;
+}
+
 }  // namespace
 
 const std::vector<std::string>& faultScenarios() {
-  static const std::vector<std::string> names = {"executor-kill", "station-kill", "station-freeze", "burst",
-                                                 "restart-holding"};
+  static const std::vector<std::string> names = {"executor-kill", "station-kill",    "station-freeze",
+                                                 "burst",         "restart-holding", "restarted-station",
+                                                 "two-stations"};
   return names;
 }
 
@@ -451,7 +556,9 @@ FaultResult runFaultScenario(const std::string& name, const FaultsOptions& optio
                                                   {"station-kill", stationKill},
                                                   {"station-freeze", stationFreeze},
                                                   {"burst", burst},
-                                                  {"restart-holding", restartHolding}};
+                                                  {"restart-holding", restartHolding},
+                                                  {"restarted-station", restartedStation},
+                                                  {"two-stations", twoStations}};
   const auto it = runs.find(name);
   if (it == runs.end()) throw std::invalid_argument("unknown fault scenario '" + name + "'");
   comms::useLoopbackConfigUnlessUserSet();

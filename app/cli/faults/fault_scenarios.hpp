@@ -8,7 +8,8 @@
 /// own records: the joint log (when the arm came to rest: the last physics step at which any
 /// joint was more than 1 mrad from its final position) and the truth file (what the hand holds).
 ///
-/// Scenarios: executor-kill, station-kill, station-freeze, burst, restart-holding.
+/// Scenarios: executor-kill, station-kill, station-freeze, burst, restart-holding,
+/// restarted-station, two-stations.
 
 #include <cstdint>
 #include <filesystem>

@@ -92,11 +92,7 @@ class ScriptedStation {
 
  private:
   trial::SceneTruthFile readTruth() const {
-    std::ifstream in(args_.truth);
-    if (!in) throw std::runtime_error("cannot read the truth file " + args_.truth);
-    std::ostringstream text;
-    text << in.rdbuf();
-    return trial::parseSceneTruth(text.str());
+    return trial::parseSceneTruth(trial::readTruthText(args_.truth));
   }
 
   // The loop of the station's main thread: it beats, takes the link's messages, and says

@@ -107,10 +107,11 @@ void addFaultsCommands(CLI::App& app) {
       "faults",
       "the fail-safe scenarios on the simulated robot: each starts pats-sim and pats-executor on a private "
       "loopback domain, injects one fault into a real process (kill -9 of the executor or the station, "
-      "SIGSTOP of the station, a flood of requests, an executor restart while holding) and judges from the "
-      "simulator's joint log and truth when the arm came to rest and what the hand holds");
-  cmd->add_option("--scenario", args->scenarios, "only these (executor-kill, station-kill, station-freeze, burst, "
-                                                 "restart-holding)")
+      "SIGSTOP of the station, a flood of requests, an executor restart while holding, a restarted station, "
+      "a second station) and judges from the simulator's joint log and truth when the arm came to rest and what the hand holds");
+  cmd->add_option("--scenario", args->scenarios,
+                  "only these (executor-kill, station-kill, station-freeze, burst, restart-holding, "
+                  "restarted-station, two-stations)")
       ->delimiter(',')
       ->check(CLI::IsMember(faults::faultScenarios()));
   cmd->add_flag("--json", args->json, "print {\"scenarios\": [{scenario, passed, reason, figures, notes}], \"passed\"}");

@@ -1,6 +1,9 @@
 #include "scene_truth_file.hpp"
 
 #include <algorithm>
+#include <fstream>
+#include <sstream>
+#include <stdexcept>
 
 #include "pats/sim/scene_truth_file.hpp"
 
@@ -48,6 +51,14 @@ SceneTruthFile parseSceneTruth(const std::string& text) {
     t.free_spots.push_back(TruthSpot{cv::Point(s.u, s.v), vec3(s.point_base), s.clearance_m});
   }
   return t;
+}
+
+std::string readTruthText(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw std::runtime_error("cannot read the truth file " + path);
+  std::ostringstream text;
+  text << in.rdbuf();
+  return text.str();
 }
 
 }  // namespace pats::cli::trial

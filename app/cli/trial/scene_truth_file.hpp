@@ -54,4 +54,8 @@ struct SceneTruthFile {
 /// JSON, missing, mistyped or non-finite field, pixel or mask run outside the image).
 SceneTruthFile parseSceneTruth(const std::string& text);
 
+/// \brief The whole text of a truth file (kept as written, for the record).
+/// \throws std::runtime_error naming the file when it cannot be read.
+std::string readTruthText(const std::string& path);
+
 }  // namespace pats::cli::trial

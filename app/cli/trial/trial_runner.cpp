@@ -68,13 +68,6 @@ bool startsWith(const std::string& text, const std::string& prefix) {
   return text.rfind(prefix, 0) == 0;
 }
 
-std::string readFile(const fs::path& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw std::runtime_error("cannot read " + path.string());
-  std::ostringstream text;
-  text << in.rdbuf();
-  return text.str();
-}
 
 // The selection's outline and the grasp point on the snapshot; the place target on the frame
 // after the place; side by side with a caption.
@@ -250,7 +243,7 @@ class SceneRun {
       throw std::runtime_error("pats-sim wrote no truth " + std::to_string(want));
     }
     truth_written_ = comms::Clock::now();
-    const std::string text = readFile(truth_path_);
+    const std::string text = readTruthText(truth_path_.string());
     SceneTruthFile truth = parseSceneTruth(text);
     std::ofstream(dir_ / ("truth_" + std::to_string(want) + ".json")) << text;  // for the record
     if (truth.sequence != want) {
