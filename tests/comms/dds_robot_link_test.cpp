@@ -164,7 +164,9 @@ TEST_F(DdsRobotLinkTest, SendsRequestsAndCommandsInTheWireForm) {
   for (std::size_t i = 0; i < sent.size(); ++i) {
     EXPECT_EQ(sent[i]->station_id_, station) << i;
     EXPECT_FALSE(checkCommand(*sent[i]).has_value()) << i;
-    if (i > 0) EXPECT_GT(sent[i]->command_id_, sent[i - 1]->command_id_) << i;
+    if (i > 0) {
+      EXPECT_GT(sent[i]->command_id_, sent[i - 1]->command_id_) << i;
+    }
   }
   EXPECT_GE(sent[0]->command_id_, 1u);
   const msg::Command& confirm = *sent[0];

@@ -45,6 +45,12 @@ constexpr auto kAfterResume = 2s;  // watched for motion after SIGCONT
 constexpr double kMemoryLimitMb = 50.0;
 constexpr double kStopAckLimitMs = 100.0;
 
+FaultResult named(std::string scenario) {
+  FaultResult result;
+  result.scenario = std::move(scenario);
+  return result;
+}
+
 // A log file's text (empty when it cannot be read: a program that wrote nothing yet).
 std::string readLog(const fs::path& path) {
   std::ifstream in(path, std::ios::binary);
@@ -275,7 +281,7 @@ void judgeRest(FaultResult& result, Robot& robot, double fault_wall, double limi
 }
 
 FaultResult executorKill(const FaultsOptions& options, Robot& robot) {
-  FaultResult result{"executor-kill"};
+  FaultResult result = named("executor-kill");
   StatusWatch watch(options.domain);
   auto station = startStation(options, robot, "station", {"--pick", options.object});
   if (!stationSays(*station, "confirmed: the robot picks")) throw std::runtime_error("the pick was not confirmed");
@@ -287,7 +293,7 @@ FaultResult executorKill(const FaultsOptions& options, Robot& robot) {
 }
 
 FaultResult stationKill(const FaultsOptions& options, Robot& robot) {
-  FaultResult result{"station-kill"};
+  FaultResult result = named("station-kill");
   StatusWatch watch(options.domain);
   auto station = startStation(options, robot, "station", {"--pick", options.object, "--place"});
   if (!stationSays(*station, "holding")) throw std::runtime_error("the pick did not end holding");
@@ -311,7 +317,7 @@ FaultResult stationKill(const FaultsOptions& options, Robot& robot) {
 }
 
 FaultResult stationFreeze(const FaultsOptions& options, Robot& robot) {
-  FaultResult result{"station-freeze"};
+  FaultResult result = named("station-freeze");
   StatusWatch watch(options.domain);
   auto station = startStation(options, robot, "station", {"--pick", options.object});
   if (!stationSays(*station, "confirmed: the robot picks")) throw std::runtime_error("the pick was not confirmed");
@@ -382,7 +388,7 @@ class OwnStation {
 };
 
 FaultResult burst(const FaultsOptions& options, Robot& robot) {
-  FaultResult result{"burst"};
+  FaultResult result = named("burst");
   const auto truth = robot.truth();
   const trial::TruthObject* object = truth.find(options.object);
   if (object == nullptr) throw std::runtime_error("no object " + options.object + " in the truth");
@@ -443,7 +449,7 @@ FaultResult burst(const FaultsOptions& options, Robot& robot) {
 }
 
 FaultResult restartHolding(const FaultsOptions& options, Robot& robot) {
-  FaultResult result{"restart-holding"};
+  FaultResult result = named("restart-holding");
   {
     auto picker = startStation(options, robot, "station-pick", {"--pick", options.object});
     if (!stationSays(*picker, "holding")) throw std::runtime_error("the pick did not end holding");
@@ -466,7 +472,7 @@ FaultResult restartHolding(const FaultsOptions& options, Robot& robot) {
 }
 
 // The station id a fault-station printed in its "station <hex> ready" line (0 if none).
-std::uint64_t stationIdOf(ChildProcess& station, const fs::path& log) {
+std::uint64_t stationIdOf(const fs::path& log) {
   std::istringstream in(readLog(log));
   std::string line;
   while (std::getline(in, line)) {
@@ -474,21 +480,20 @@ std::uint64_t stationIdOf(ChildProcess& station, const fs::path& log) {
       return std::stoull(line.substr(8, 16), nullptr, 16);
     }
   }
-  (void)station;
   return 0;
 }
 
 FaultResult restartedStation(const FaultsOptions& options, Robot& robot) {
-  FaultResult result{"restarted-station"};
+  FaultResult result = named("restarted-station");
   auto first = startStation(options, robot, "station-first", {"--pick", options.object, "--no-confirm"});
   if (!stationSays(*first, "grasp 1 proposed")) throw std::runtime_error("the first station's request 1 got no plan");
-  const std::uint64_t first_id = stationIdOf(*first, robot.dir() / "station-first.log");
+  const std::uint64_t first_id = stationIdOf(robot.dir() / "station-first.log");
   first->killNow();
   // A new process of the same station, request ids from 1 again: it must get its own answers.
   auto again = startStation(options, robot, "station-again", {"--pick", options.object});
   const bool proposed = stationSays(*again, "grasp 1 proposed");
   const bool held = proposed && stationSays(*again, "holding");
-  const std::uint64_t again_id = stationIdOf(*again, robot.dir() / "station-again.log");
+  const std::uint64_t again_id = stationIdOf(robot.dir() / "station-again.log");
   const std::string executor_log = readLog(robot.dir() / "pats-executor-1.log");
   const auto mark = [](std::uint64_t id) { return "request 1 (station " + common::formatStationId(id) + ")"; };
   const bool old_ran = executor_log.find(mark(first_id) + ": approaching") != std::string::npos;
@@ -508,11 +513,11 @@ FaultResult restartedStation(const FaultsOptions& options, Robot& robot) {
 }
 
 FaultResult twoStations(const FaultsOptions& options, Robot& robot) {
-  FaultResult result{"two-stations"};
+  FaultResult result = named("two-stations");
   StatusWatch watch(options.domain);
   auto owner = startStation(options, robot, "station-owner", {"--pick", options.object, "--no-confirm"});
   if (!stationSays(*owner, "grasp 1 proposed")) throw std::runtime_error("the owner's request 1 got no plan");
-  const std::uint64_t owner_id = stationIdOf(*owner, robot.dir() / "station-owner.log");
+  const std::uint64_t owner_id = stationIdOf(robot.dir() / "station-owner.log");
   OwnStation other(options.domain);
   if (!other.ready(60s)) throw std::runtime_error("the executor does not answer the second station");
   const std::uint64_t other_id = other.link().stationId();
@@ -569,7 +574,7 @@ FaultResult runFaultScenario(const std::string& name, const FaultsOptions& optio
     if (options.progress) options.progress(name + ": " + (result.passed ? "passed" : "FAILED: " + result.reason));
     return result;
   } catch (const std::exception& error) {
-    FaultResult failed{name};
+    FaultResult failed = named(name);
     failed.reason = error.what();
     if (options.progress) options.progress(name + ": FAILED: " + failed.reason);
     return failed;
