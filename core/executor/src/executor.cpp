@@ -86,6 +86,7 @@ struct Executor::Impl {
   ExecutorOptions options;
   std::shared_ptr<const motion::ArmModel> model;
   TaskPlanner planner;
+  Eigen::VectorXd acceleration_limits;  // rad/s², the model's, per joint: stop tails decelerate within them
   DriverLink driver;
   CloudRing ring;
   StatusBoard board;
@@ -118,8 +119,6 @@ struct Executor::Impl {
   RequestLifecycle lifecycle;
   std::atomic<Abort> abort{Abort::kNone};
 
-  // The station whose loss aborted the motion (for the message), under state_mutex.
-  StationId lost_station = common::kNoStation;
   bool hold_checked = false;  // the start-up check of the gripper state (status thread)
 
   std::atomic<bool> running{true};
@@ -135,7 +134,8 @@ struct Executor::Impl {
         options(std::move(opts)),
         model(motion::ArmModel::load(robotConfig(options.robot, options.robotsDir))),
         planner(model, plannerOptions(options)),
-        driver(port, planner.jointNames(), options.stream.decelerationScale * accelerationLimits(*model)),
+        acceleration_limits(accelerationLimits(*model)),
+        driver(port, planner.jointNames(), options.stream.decelerationScale * acceleration_limits),
         ring(options.ring),
         board([this](const StatusValue& v) { publishStatus(v); }),
         lifecycle(board, options.planStartTolerance) {
@@ -350,7 +350,6 @@ struct Executor::Impl {
         std::to_string(options.stationLease.count()) + " ms; the arm was stopped");
     {
       const std::lock_guard<std::mutex> lock(state_mutex);
-      lost_station = station;
       lifecycle.stationLost(station, name, handGrasped());
     }
     dropQueuedJobs("the station that confirmed the motion was lost before it was planned");
@@ -588,7 +587,6 @@ struct Executor::Impl {
     const ExecutionStep& step = steps[index];
     const motion::Trajectory& t = step.trajectory;
     if (t.positions.empty()) return std::nullopt;
-    const Eigen::VectorXd max_deceleration = accelerationLimits(*model);
     const auto start = Clock::now() + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(kChunkLead));
     const auto at = [&](double s) {
       return start + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(s));
@@ -602,7 +600,7 @@ struct Executor::Impl {
                       1000.0 * (now_s - sent_until));
         return ExecutionFailure{Result::kFailed, "the executor fell behind streaming " + step.what + text};
       }
-      const MotionChunk chunk = motionChunk(t, std::max(0.0, now_s), options.stream, max_deceleration);
+      const MotionChunk chunk = motionChunk(t, std::max(0.0, now_s), options.stream, acceleration_limits);
       {
         const std::lock_guard<std::mutex> gate(motion_gate);
         if (aborted()) return abortFailure(step.what);
